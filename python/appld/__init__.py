@@ -1,0 +1,1 @@
+"""APPLD: adaptive planner parameter learning from demonstration."""

@@ -509,9 +509,10 @@ def segment(demo, clip_max: float = DEFAULT_CLIP_MAX, **champ_kwargs):
     The slices are contiguous and half-open: the first ``t0`` is
     ``scan_times[0]``, each ``t1`` is the next slice's ``t0`` (the time stamp
     of the scan that starts it), and the last ``t1`` is the end of the
-    demonstration: the later of the last command time and the last scan time
-    plus the median scan period, so every scan falls in a slice and no
-    command lies after the end.
+    demonstration: the latest of the last command time, the last odometry
+    time (if ``demo`` has ``odom_times``) and the last scan time plus the
+    median scan period, so every scan falls in a slice and no command lies
+    after the end.
     """
     st = np.asarray(demo.scan_times, dtype=np.float64)
     if st.ndim != 1 or st.size < 2:
@@ -522,8 +523,9 @@ def segment(demo, clip_max: float = DEFAULT_CLIP_MAX, **champ_kwargs):
     feats = scan_features_for_segmentation(demo.ranges, cmds, clip=(lo, hi))
     champ = Champ(**champ_kwargs).fit(feats, st)
     end = st[-1] + float(np.median(np.diff(st)))
-    ct = np.asarray(demo.cmd_times, dtype=np.float64).reshape(-1)
-    if ct.size:
-        end = max(end, float(ct[-1]))
+    for name in ("cmd_times", "odom_times"):  # odom_times is optional
+        other = np.asarray(getattr(demo, name, ()), dtype=np.float64).reshape(-1)
+        if other.size:
+            end = max(end, float(other[-1]))
     bounds = [float(st[0])] + [float(st[i]) for i in champ.changepoints_] + [end]
     return [(bounds[k], bounds[k + 1]) for k in range(len(bounds) - 1)]

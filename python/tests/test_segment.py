@@ -308,6 +308,12 @@ def test_segment_demo_covers_and_finds_contexts():
     assert np.all(np.abs(found - planted) <= 0.35), (found, planted)
 
 
+def test_segment_demo_end_includes_odometry():
+    demo, _ = make_demo()
+    demo.odom_times = np.append(demo.scan_times, demo.scan_times[-1] + 2.0)
+    assert segment(demo)[-1][1] == pytest.approx(demo.scan_times[-1] + 2.0)
+
+
 def test_segment_demo_stationary_single_slice_and_kwargs():
     demo, _ = make_demo()
     rng = np.random.default_rng(5)

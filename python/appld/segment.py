@@ -522,7 +522,7 @@ def segment(demo, clip_max: float = DEFAULT_CLIP_MAX, **champ_kwargs):
     cmds = _commands_at(st, demo.cmd_times, demo.commands)
     feats = scan_features_for_segmentation(demo.ranges, cmds, clip=(lo, hi))
     champ = Champ(**champ_kwargs).fit(feats, st)
-    end = st[-1] + float(np.median(np.diff(st)))
+    end = float(st[-1]) + float(np.median(np.diff(st)))
     for name in ("cmd_times", "odom_times"):  # odom_times is optional
         other = np.asarray(getattr(demo, name, ()), dtype=np.float64).reshape(-1)
         if other.size:

@@ -1,0 +1,368 @@
+"""Read and write ROS bags as :class:`~appld.demonstration.Demonstration` objects.
+
+Demonstrations are recorded on robots, so they arrive as bags: ROS 1 ``.bag`` files or ROS 2
+bag directories (sqlite3 or mcap storage).  The pure-Python ``rosbags`` library reads both
+without a ROS installation, which keeps APPLD installable on a plain Debian machine.
+
+Conventions (the same for reading and writing):
+
+- Time stamps are absolute seconds as float64 (ROS time; not shifted to start at zero), from
+  the bag's receive time, or from ``header.stamp`` when ``use_header_stamps=True``.  Messages
+  without a header (``geometry_msgs/Twist``) always use the receive time.
+- Laser ranges follow ``sensor_msgs/LaserScan``: a reading below ``range_min``, above
+  ``range_max`` or NaN is no return (many drivers report 0 or NaN for it) and becomes
+  ``+inf``.  Consequently finite readings outside that interval do not survive a write/read
+  round trip; they come back as ``+inf``.
+- Frames are not transformed (there is no tf here): poses, goal and map are taken in the
+  frames they were recorded in, and a goal or map whose ``frame_id`` differs from the
+  odometry's is reported with a warning.
+- ``region_labels`` are evaluation-only ground truth with no ROS message; ``write_bag`` does
+  not store them.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+from rosbags.highlevel import AnyReader
+from rosbags.rosbag1 import Writer as Writer1
+from rosbags.rosbag2 import StoragePlugin
+from rosbags.rosbag2 import Writer as Writer2
+from rosbags.typesys import Stores, get_typestore
+from tqdm import tqdm
+
+from appld.demonstration import Demonstration, StaticMap
+
+LASER_SCAN = "sensor_msgs/msg/LaserScan"
+ODOMETRY = "nav_msgs/msg/Odometry"
+TWIST = "geometry_msgs/msg/Twist"
+TWIST_STAMPED = "geometry_msgs/msg/TwistStamped"
+JOY = "sensor_msgs/msg/Joy"
+POSE_STAMPED = "geometry_msgs/msg/PoseStamped"
+OCCUPANCY_GRID = "nav_msgs/msg/OccupancyGrid"
+
+JACKAL_JOY_SCALE = (0.4, 1.4)
+"""(m/s, rad/s) per unit axis deflection: Jackal's teleop_twist_joy configuration."""
+
+
+class _TopicError(ValueError):
+    """A problem found in a readable bag, already described with bag and topic."""
+
+
+def read_bag(path, scan="/scan", odom="/odom", cmd="/cmd_vel", goal=None, map=None, joy=None,
+             joy_axes=(1, 0), joy_scale=JACKAL_JOY_SCALE, use_header_stamps=False,
+             progress=None) -> Demonstration:
+    """Build a demonstration from a ROS 1 ``.bag`` file or a ROS 2 bag directory.
+
+    ``scan`` (LaserScan), ``odom`` (Odometry) and the command source are required.  Commands
+    come from ``cmd`` (Twist or TwistStamped: ``linear.x``, ``angular.z``) unless ``joy``
+    names a ``sensor_msgs/Joy`` topic, for bags that recorded the joystick instead: then
+    ``v = joy_scale[0]·axes[joy_axes[0]]`` and ``ω = joy_scale[1]·axes[joy_axes[1]]``, as
+    teleop_twist_joy computes them (defaults: left stick, Jackal's scales).  Every Joy
+    message becomes a command; enable and turbo buttons are not interpreted.
+
+    ``goal`` names a PoseStamped topic whose last message is the goal (an operator may
+    re-send it); without it the goal is the final odometry pose, which is where a complete
+    demonstration ended.  ``map`` names an OccupancyGrid topic whose last message becomes the
+    static map.  ``progress`` shows a tqdm bar; ``None`` means "when stderr is a terminal".
+
+    Every problem with the bag — unreadable, missing or empty topic, wrong message type,
+    time stamps that do not strictly increase, inconsistent scans — is a ``ValueError``
+    naming the bag and the topic.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise ValueError(f"bag {str(path)!r} does not exist")
+    if path.is_file() and path.suffix != ".bag":
+        raise ValueError(f"bag {str(path)!r}: a ROS 1 bag file must end in .bag; "
+                         f"a ROS 2 bag is read from its directory")
+    command_topic = joy if joy is not None else cmd
+    if command_topic is None:
+        raise ValueError("read_bag needs a command topic: cmd (Twist) or joy (Joy)")
+    wanted = {scan: (LASER_SCAN,), odom: (ODOMETRY,),
+              command_topic: (JOY,) if joy is not None else (TWIST, TWIST_STAMPED),
+              goal: (POSE_STAMPED,), map: (OCCUPANCY_GRID,)}
+    wanted.pop(None, None)
+    named = [t for t in (scan, odom, command_topic, goal, map) if t is not None]
+    if len(wanted) != len(named):
+        raise ValueError(f"read_bag needs distinct topics, got scan={scan!r} odom={odom!r} "
+                         f"{'joy' if joy is not None else 'cmd'}={command_topic!r} goal={goal!r} map={map!r}")
+
+    try:
+        messages = _read_topics(path, wanted, use_header_stamps, progress)
+    except _TopicError:
+        raise
+    except Exception as e:
+        # A damaged file makes rosbags (and apsw, numpy, the mcap parser below it) raise
+        # nearly anything — fuzzing found a dozen exception types, including MemoryError for
+        # a corrupted length field — so everything from reading is reported as one kind.
+        raise ValueError(f"bag {str(path)!r} is unreadable (corrupt or truncated?): "
+                         f"{type(e).__name__}: {e}") from e
+
+    fields = _topic(scan, lambda: _scans(messages[scan]))
+    fields.update(_topic(odom, lambda: _odometry(messages[odom])))
+    if joy is not None:
+        fields.update(_topic(joy, lambda: _joy_commands(messages[joy], joy_axes, joy_scale)))
+    else:
+        fields.update(_topic(cmd, lambda: _twist_commands(messages[cmd])))
+    odom_frame = messages[odom][0][1].header.frame_id
+    if goal is not None:
+        fields["goal"] = _topic(goal, lambda: _goal(messages[goal], odom_frame))
+    else:
+        fields["goal"] = fields["poses"][-1]
+    if map is not None:
+        fields["static_map"] = _topic(map, lambda: _static_map(messages[map], odom_frame))
+    try:
+        return Demonstration(**fields)
+    except ValueError as e:
+        raise ValueError(f"bag {str(path)!r}: {e}") from e
+
+
+def write_bag(demo: Demonstration, path, version=1, storage="sqlite3") -> None:
+    """Write ``demo`` as a bag that :func:`read_bag` (and ROS tools) read back.
+
+    ``version=1`` writes a ROS 1 ``.bag`` file (``storage`` is then ignored); ``version=2`` a
+    ROS 2 bag directory with ``storage`` ``"sqlite3"`` or ``"mcap"``.  Topics: ``/scan``
+    (LaserScan, ranges as float32), ``/odom`` (Odometry), ``/cmd_vel`` (Twist),
+    ``/move_base_simple/goal`` (PoseStamped, at the first time stamp) and ``/map``
+    (OccupancyGrid, if the demonstration has one).  Header stamps equal the receive times,
+    so either reading mode gives the same clock.  Existing paths are not overwritten.
+    """
+    path = Path(path)
+    if path.exists():
+        raise ValueError(f"{str(path)!r} exists already; write_bag does not overwrite")
+    if version == 1:
+        if path.suffix != ".bag":
+            raise ValueError(f"a ROS 1 bag path must end in .bag (readers rely on it), got {str(path)!r}")
+        typestore = get_typestore(Stores.ROS1_NOETIC)
+        writer = Writer1(path)
+        serialize = typestore.serialize_ros1
+    elif version == 2:
+        plugins = {"sqlite3": StoragePlugin.SQLITE3, "mcap": StoragePlugin.MCAP}
+        if storage not in plugins:
+            raise ValueError(f"storage must be 'sqlite3' or 'mcap', got {storage!r}")
+        typestore = get_typestore(Stores.ROS2_HUMBLE)
+        writer = Writer2(path, version=Writer2.VERSION_LATEST, storage_plugin=plugins[storage])
+        serialize = typestore.serialize_cdr
+    else:
+        raise ValueError(f"version must be 1 (ROS 1 .bag) or 2 (ROS 2 bag directory), got {version!r}")
+
+    make = _MessageFactory(typestore)
+    start = min(demo.scan_times[0], demo.odom_times[0], demo.cmd_times[0])
+    streams = [("/scan", LASER_SCAN, demo.scan_times, make.scans(demo)),
+               ("/odom", ODOMETRY, demo.odom_times, make.odometry(demo)),
+               ("/cmd_vel", TWIST, demo.cmd_times, make.twists(demo)),
+               ("/move_base_simple/goal", POSE_STAMPED, [start], [make.goal(demo, start)])]
+    if demo.static_map is not None:
+        streams.append(("/map", OCCUPANCY_GRID, [start], [make.static_map(demo.static_map, start)]))
+
+    with writer:
+        connections = [writer.add_connection(topic, msgtype, typestore=typestore)
+                       for topic, msgtype, _, _ in streams]
+        # Written in global time order, as a recorder would, so every storage's index is sorted.
+        timed = [[(_nanoseconds(t), i) for t in times] for i, (_, _, times, _) in enumerate(streams)]
+        messages = [iter(msgs) for _, _, _, msgs in streams]
+        for ns, i in heapq.merge(*timed):
+            msg = next(messages[i])
+            writer.write(connections[i], ns, serialize(msg, connections[i].msgtype))
+
+
+def _read_topics(path, wanted, use_header_stamps, progress):
+    """``{topic: [(time, message), ...]}`` for the wanted topics, after checking their types."""
+    with AnyReader([path], default_typestore=get_typestore(Stores.LATEST)) as reader:
+        topics = reader.topics
+        for topic, types in wanted.items():
+            if topic not in topics:
+                raise _TopicError(f"bag {str(path)!r} has no topic {topic!r}; "
+                                  f"it has {sorted(topics)}")
+            found = topics[topic].msgtype
+            if found not in types:
+                raise _TopicError(f"topic {topic!r} in bag {str(path)!r} carries "
+                                  f"{found or 'several message types'}, expected {' or '.join(types)}")
+        connections = [c for c in reader.connections if c.topic in wanted]
+        messages = {topic: [] for topic in wanted}
+        total = sum(topics[topic].msgcount for topic in wanted)
+        show = sys.stderr.isatty() if progress is None else bool(progress)
+        for connection, receive_ns, raw in tqdm(reader.messages(connections=connections),
+                                                total=total, disable=not show, unit="msg",
+                                                desc=f"reading {path.name}"):
+            msg = reader.deserialize(raw, connection.msgtype)
+            if use_header_stamps and hasattr(msg, "header"):
+                stamp = msg.header.stamp
+                t = stamp.sec + stamp.nanosec * 1e-9
+            else:
+                t = receive_ns // 1_000_000_000 + (receive_ns % 1_000_000_000) * 1e-9
+            messages[connection.topic].append((t, msg))
+    for topic, received in messages.items():
+        if not received:
+            raise _TopicError(f"topic {topic!r} in bag {str(path)!r} has no messages")
+    return messages
+
+
+def _topic(topic, convert):
+    """Run one topic's conversion, naming the topic in any ``ValueError`` it raises."""
+    try:
+        return convert()
+    except ValueError as e:
+        raise ValueError(f"topic {topic!r}: {e}") from e
+
+
+def _times(received):
+    times = np.array([t for t, _ in received], dtype=np.float64)
+    steps = np.diff(times)
+    if (steps <= 0).any():
+        i = int(np.argmax(steps <= 0))
+        raise ValueError(f"time stamps must strictly increase; message {i + 1} at {times[i + 1]:.9f} s "
+                         f"follows message {i} at {times[i]:.9f} s")
+    return times
+
+
+def _scans(received):
+    first = received[0][1]
+    geometry = (first.angle_min, first.angle_increment, first.range_min, first.range_max,
+                len(first.ranges))
+    ranges = np.empty((len(received), geometry[-1]), dtype=np.float64)
+    for i, (_, msg) in enumerate(received):
+        here = (msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max, len(msg.ranges))
+        if here != geometry:
+            raise ValueError(f"scan {i} has (angle_min, angle_increment, range_min, range_max, beams) "
+                             f"= {here}, but the first scan has {geometry}")
+        ranges[i] = msg.ranges
+    with np.errstate(invalid="ignore"):
+        no_return = ~((ranges >= first.range_min) & (ranges <= first.range_max))
+    ranges[no_return] = np.inf
+    angle_min, angle_increment, range_min, range_max, _ = (float(x) for x in geometry)
+    return dict(scan_times=_times(received), ranges=ranges, angle_min=angle_min,
+                angle_increment=angle_increment, range_min=range_min, range_max=range_max)
+
+
+def _yaw(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def _odometry(received):
+    poses = np.array([(m.pose.pose.position.x, m.pose.pose.position.y, _yaw(m.pose.pose.orientation))
+                      for _, m in received])
+    velocities = np.array([(m.twist.twist.linear.x, m.twist.twist.angular.z) for _, m in received])
+    return dict(odom_times=_times(received), poses=poses, velocities=velocities)
+
+
+def _twist_commands(received):
+    twists = [m.twist if hasattr(m, "twist") else m for _, m in received]
+    return dict(cmd_times=_times(received),
+                commands=np.array([(t.linear.x, t.angular.z) for t in twists]))
+
+
+def _joy_commands(received, axes, scale):
+    axes = tuple(int(a) for a in axes)
+    scale = tuple(float(s) for s in scale)
+    if len(axes) != 2 or len(scale) != 2 or min(axes) < 0:
+        raise ValueError(f"joy_axes and joy_scale must be (v, ω) pairs of non-negative axis indices "
+                         f"and scales, got {axes} and {scale}")
+    commands = np.empty((len(received), 2))
+    for i, (_, msg) in enumerate(received):
+        if max(axes) >= len(msg.axes):
+            raise ValueError(f"Joy message {i} has {len(msg.axes)} axes; joy_axes={axes} needs "
+                             f"{max(axes) + 1}")
+        commands[i] = scale[0] * msg.axes[axes[0]], scale[1] * msg.axes[axes[1]]
+    return dict(cmd_times=_times(received), commands=commands)
+
+
+def _check_frame(msg, odom_frame, what):
+    if msg.header.frame_id != odom_frame:
+        warnings.warn(f"{what} is in frame {msg.header.frame_id!r} but odometry in {odom_frame!r}; "
+                      f"no transform is applied", stacklevel=4)
+
+
+def _goal(received, odom_frame):
+    msg = received[-1][1]
+    _check_frame(msg, odom_frame, "goal")
+    return np.array([msg.pose.position.x, msg.pose.position.y, _yaw(msg.pose.orientation)])
+
+
+def _static_map(received, odom_frame):
+    msg = received[-1][1]
+    _check_frame(msg, odom_frame, "map")
+    info = msg.info
+    if abs(_yaw(info.origin.orientation)) > 1e-9:
+        raise ValueError(f"map origin is rotated by {_yaw(info.origin.orientation)} rad; "
+                         f"rotated maps are not supported")
+    data = np.asarray(msg.data, dtype=np.int8)
+    if data.size != info.width * info.height:
+        raise ValueError(f"map data has {data.size} cells, info says {info.width} × {info.height}")
+    return StaticMap(occupancy=data.reshape(info.height, info.width),
+                     map_resolution=float(info.resolution),
+                     map_origin=(info.origin.position.x, info.origin.position.y))
+
+
+def _nanoseconds(t):
+    """Seconds → integer nanoseconds without the float64 rounding of ``t · 1e9``."""
+    seconds = math.floor(t)
+    return seconds * 1_000_000_000 + round((t - seconds) * 1e9)
+
+
+class _MessageFactory:
+    """Builds typestore message objects, hiding the ROS 1 / ROS 2 header difference."""
+
+    def __init__(self, typestore):
+        self.types = typestore.types
+        self.ros1 = "seq" in self.types["std_msgs/msg/Header"].__dataclass_fields__
+
+    def _header(self, t, frame, seq=0):
+        ns = _nanoseconds(t)
+        stamp = self.types["builtin_interfaces/msg/Time"](sec=ns // 1_000_000_000,
+                                                         nanosec=ns % 1_000_000_000)
+        extra = {"seq": seq} if self.ros1 else {}
+        return self.types["std_msgs/msg/Header"](stamp=stamp, frame_id=frame, **extra)
+
+    def _vector(self, x=0.0, y=0.0, z=0.0):
+        return self.types["geometry_msgs/msg/Vector3"](x=x, y=y, z=z)
+
+    def _pose(self, x, y, yaw):
+        t = self.types
+        return t["geometry_msgs/msg/Pose"](
+            position=t["geometry_msgs/msg/Point"](x=x, y=y, z=0.0),
+            orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=math.sin(yaw / 2),
+                                                          w=math.cos(yaw / 2)))
+
+    def scans(self, demo):
+        scan_time = float(np.median(np.diff(demo.scan_times))) if len(demo.scan_times) > 1 else 0.0
+        angle_max = demo.angle_min + demo.angle_increment * (demo.ranges.shape[1] - 1)
+        for i, (t, ranges) in enumerate(zip(demo.scan_times, demo.ranges)):
+            yield self.types[LASER_SCAN](
+                header=self._header(t, "base_laser", i), angle_min=demo.angle_min,
+                angle_max=angle_max, angle_increment=demo.angle_increment, time_increment=0.0,
+                scan_time=scan_time, range_min=demo.range_min, range_max=demo.range_max,
+                ranges=ranges.astype(np.float32), intensities=np.empty(0, dtype=np.float32))
+
+    def odometry(self, demo):
+        t = self.types
+        zeros = np.zeros(36)
+        for i, (stamp, (x, y, yaw), (v, w)) in enumerate(zip(demo.odom_times, demo.poses, demo.velocities)):
+            yield t[ODOMETRY](
+                header=self._header(stamp, "odom", i), child_frame_id="base_link",
+                pose=t["geometry_msgs/msg/PoseWithCovariance"](pose=self._pose(x, y, yaw), covariance=zeros),
+                twist=t["geometry_msgs/msg/TwistWithCovariance"](
+                    twist=t[TWIST](linear=self._vector(x=v), angular=self._vector(z=w)),
+                    covariance=zeros))
+
+    def twists(self, demo):
+        for v, w in demo.commands:
+            yield self.types[TWIST](linear=self._vector(x=v), angular=self._vector(z=w))
+
+    def goal(self, demo, t):
+        return self.types[POSE_STAMPED](header=self._header(t, "odom"), pose=self._pose(*demo.goal))
+
+    def static_map(self, grid, t):
+        height, width = grid.occupancy.shape
+        info = self.types["nav_msgs/msg/MapMetaData"](
+            map_load_time=self._header(t, "odom").stamp, resolution=grid.map_resolution,
+            width=width, height=height, origin=self._pose(*grid.map_origin, 0.0))
+        # uint8 255 is int8 -1, ROS's "unknown"; 0..100 are the same in both.
+        data = grid.occupancy.reshape(-1).view(np.int8)
+        return self.types[OCCUPANCY_GRID](header=self._header(t, "odom"), info=info, data=data)

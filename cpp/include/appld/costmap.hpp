@@ -1,0 +1,59 @@
+// A costmap snapshot as the planners see it: a lethal grid and its Euclidean
+// distance field. Costs are not stored: they depend on inflation_radius, a tuned
+// parameter, and follow from the distance through InflationModel. Cell (0, 0) has
+// its lower-left corner at `origin`; row index grows with y.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "appld/types.hpp"
+
+namespace appld {
+
+class APPLD_API Costmap {
+ public:
+  Costmap() = default;
+  // Builds from a lethal mask (non-zero = lethal) and computes the distance field.
+  Costmap(std::vector<std::uint8_t> lethal, int width, int height, double resolution,
+          Point2 origin);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double resolution() const { return resolution_; }
+  Point2 origin() const { return origin_; }
+  const std::vector<std::uint8_t>& lethal() const { return lethal_; }
+  const std::vector<float>& distance() const { return distance_; }
+
+  bool inBounds(int cx, int cy) const {
+    return cx >= 0 && cy >= 0 && cx < width_ && cy < height_;
+  }
+  // Like costmap_2d's worldToMap: false when the point lies outside the grid.
+  bool worldToCell(double x, double y, int& cx, int& cy) const {
+    const double fx = (x - origin_.x) / resolution_;
+    const double fy = (y - origin_.y) / resolution_;
+    if (fx < 0.0 || fy < 0.0) return false;
+    cx = static_cast<int>(fx);
+    cy = static_cast<int>(fy);
+    return cx < width_ && cy < height_;
+  }
+  Point2 cellCenter(int cx, int cy) const {
+    return {origin_.x + (cx + 0.5) * resolution_, origin_.y + (cy + 0.5) * resolution_};
+  }
+  std::size_t index(int cx, int cy) const {
+    return static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) + cx;
+  }
+  // Metres from this cell's centre to the nearest lethal cell's centre.
+  float distanceAt(int cx, int cy) const { return distance_[index(cx, cy)]; }
+
+ private:
+  std::vector<std::uint8_t> lethal_;
+  std::vector<float> distance_;
+  int width_ = 0;
+  int height_ = 0;
+  double resolution_ = 0.05;
+  Point2 origin_;
+};
+
+}  // namespace appld

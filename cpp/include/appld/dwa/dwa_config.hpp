@@ -1,0 +1,43 @@
+// DWA's parameters: the eight the paper tunes (a theta vector ordered like
+// dwaParamSpec()) and the Jackal values that stay fixed (base_local_planner names).
+#pragma once
+
+#include <vector>
+
+#include "appld/param_spec.hpp"
+
+namespace appld::dwa {
+
+struct APPLD_API DwaParams {
+  double max_vel_x = 0.5;
+  double max_vel_theta = 1.57;
+  int vx_samples = 6;
+  int vtheta_samples = 20;
+  double occdist_scale = 0.1;
+  double pdist_scale = 0.75;
+  double gdist_scale = 1.0;
+  double inflation_radius = 0.30;
+
+  // Throws appld::Error (see validateParams).
+  static DwaParams fromVector(const std::vector<double>& values);
+  std::vector<double> toVector() const;
+};
+
+struct DwaFixedConfig {
+  double acc_lim_x = 10.0;
+  double acc_lim_theta = 20.0;
+  double min_vel_x = 0.1;
+  double min_in_place_vel_theta = 0.314;
+  double sim_time = 2.0;
+  double sim_granularity = 0.02;
+  double angular_sim_granularity = 0.02;
+  double controller_frequency = 20.0;
+  double heading_lookahead = 0.325;
+  double xy_goal_tolerance = 0.2;
+  double cost_scaling_factor = 10.0;
+  double footprint_padding = 0.1;
+};
+
+APPLD_API const std::vector<ParamSpec>& dwaParamSpec();
+
+}  // namespace appld::dwa

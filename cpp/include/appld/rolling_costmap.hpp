@@ -1,0 +1,55 @@
+// costmap_2d's rolling local window with an obstacle layer: the window stays centred
+// on the robot (its origin snapped to whole cells), obstacles persist between scans
+// until a ray clears them, and every scan first clears along its rays up to
+// raytrace_range and then marks its returns within obstacle_range. A beam with no
+// return (inf, NaN, outside [range_min, range_max]) never marks; an inf beam clears
+// up to raytrace_range, as costmap_2d does with inf_is_valid.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "appld/costmap.hpp"
+#include "appld/laser_scan.hpp"
+
+namespace appld {
+
+struct CostmapConfig {
+  double width = 10.0;   // metres
+  double height = 10.0;  // metres
+  double resolution = 0.05;
+  double obstacle_range = 2.5;
+  double raytrace_range = 3.0;
+};
+
+class APPLD_API RollingCostmap {
+ public:
+  explicit RollingCostmap(const CostmapConfig& config = CostmapConfig());
+
+  // Moves the window to `pose` (the sensor is at the robot's centre) and applies the scan.
+  void update(const LaserScan& scan, const Pose2D& pose);
+  // Forgets every obstacle.
+  void reset();
+  // The current window with its distance field.
+  Costmap snapshot() const;
+
+  const CostmapConfig& config() const { return config_; }
+
+ private:
+  void rollTo(const Pose2D& pose);
+  void clearRay(double x0, double y0, double x1, double y1);
+
+  CostmapConfig config_;
+  int cells_x_;
+  int cells_y_;
+  long origin_cx_ = 0;  // world cell index of the window's cell (0, 0)
+  long origin_cy_ = 0;
+  bool placed_ = false;
+  std::vector<std::uint8_t> lethal_;
+};
+
+// A fresh costmap from a single scan (no memory of earlier scans).
+APPLD_API Costmap costmapFromScan(const LaserScan& scan, const Pose2D& pose,
+                                  const CostmapConfig& config = CostmapConfig());
+
+}  // namespace appld

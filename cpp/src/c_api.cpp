@@ -1,0 +1,169 @@
+// The core part of the C ABI: errors, parameter specs, worlds and one-cycle planning.
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "appld/cycle.hpp"
+#include "appld/ray_caster.hpp"
+#include "c_api_support.hpp"
+
+struct appld_world {
+  appld::World world;
+};
+
+struct appld_planner {
+  std::unique_ptr<appld::LocalPlanner> planner;
+};
+
+namespace appld::capi {
+
+namespace {
+thread_local std::string last_error;
+}
+
+void setError(const std::string& message) { last_error = message; }
+
+}  // namespace appld::capi
+
+using appld::capi::guarded;
+using appld::capi::readPose;
+using appld::capi::requireNonNull;
+
+extern "C" {
+
+const char* appld_last_error(void) { return appld::capi::last_error.c_str(); }
+
+const char* appld_version(void) { return "0.1.0"; }
+
+int appld_planner_spec_size(const char* kind, int32_t* n_out) {
+  return guarded([&] {
+    requireNonNull(kind, "kind");
+    requireNonNull(n_out, "n_out");
+    *n_out = static_cast<int32_t>(appld::plannerSpec(kind).size());
+  });
+}
+
+int appld_planner_spec_get(const char* kind, int32_t index, appld_param_spec* out) {
+  return guarded([&] {
+    requireNonNull(kind, "kind");
+    requireNonNull(out, "out");
+    const auto& spec = appld::plannerSpec(kind);
+    if (index < 0 || static_cast<std::size_t>(index) >= spec.size()) {
+      throw appld::Error("parameter index " + std::to_string(index) + " out of range");
+    }
+    const appld::ParamSpec& p = spec[index];
+    out->name = p.name.c_str();
+    out->default_value = p.default_value;
+    out->lower = p.lower;
+    out->upper = p.upper;
+    out->integer = p.integer ? 1 : 0;
+  });
+}
+
+void appld_lidar_default(appld_lidar_config* out) {
+  if (out == nullptr) return;
+  const appld::LidarConfig c;
+  out->fov = c.fov;
+  out->beams = c.beams;
+  out->range_min = c.range_min;
+  out->range_max = c.range_max;
+  out->noise_std = c.noise_std;
+}
+
+int appld_world_create(const uint8_t* cells, int32_t width, int32_t height, double resolution,
+                       double origin_x, double origin_y, appld_world** out) {
+  return guarded([&] {
+    requireNonNull(cells, "cells");
+    requireNonNull(out, "out");
+    if (width <= 0 || height <= 0) throw appld::Error("world: width and height must be positive");
+    std::vector<std::uint8_t> v(cells, cells + static_cast<std::size_t>(width) * height);
+    *out = new appld_world{appld::World(std::move(v), width, height, resolution, {origin_x, origin_y})};
+  });
+}
+
+void appld_world_destroy(appld_world* world) { delete world; }
+
+int appld_world_scan(const appld_world* world, const double* pose3, const appld_lidar_config* lidar,
+                     uint64_t seed, double* ranges_out, int64_t n_ranges) {
+  return guarded([&] {
+    requireNonNull(world, "world");
+    requireNonNull(lidar, "lidar");
+    requireNonNull(ranges_out, "ranges_out");
+    const appld::Pose2D pose = readPose(pose3, "pose");
+    appld::LidarConfig config;
+    config.fov = lidar->fov;
+    config.beams = lidar->beams;
+    config.range_min = lidar->range_min;
+    config.range_max = lidar->range_max;
+    config.noise_std = lidar->noise_std;
+    if (n_ranges != config.beams) {
+      throw appld::Error("ranges_out has " + std::to_string(n_ranges) + " entries, the lidar has " +
+                         std::to_string(config.beams) + " beams");
+    }
+    const appld::LaserScan scan = appld::castScan(world->world, pose, config, seed);
+    std::memcpy(ranges_out, scan.ranges.data(), sizeof(double) * scan.ranges.size());
+  });
+}
+
+int appld_planner_create(const char* kind, appld_planner** out) {
+  return guarded([&] {
+    requireNonNull(kind, "kind");
+    requireNonNull(out, "out");
+    *out = new appld_planner{appld::makePlanner(kind)};
+  });
+}
+
+void appld_planner_destroy(appld_planner* planner) { delete planner; }
+
+int appld_planner_set_params(appld_planner* planner, const double* values, int64_t n) {
+  return guarded([&] {
+    requireNonNull(planner, "planner");
+    requireNonNull(values, "values");
+    planner->planner->setParams(std::vector<double>(values, values + n));
+  });
+}
+
+int appld_planner_plan_scan(appld_planner* planner, const appld_scan* scan, const double* pose3,
+                            const double* velocity2, const double* goal3, const double* path_xy,
+                            int64_t n_path, appld_plan_result* out) {
+  return guarded([&] {
+    requireNonNull(planner, "planner");
+    requireNonNull(scan, "scan");
+    requireNonNull(out, "out");
+    requireNonNull(velocity2, "velocity");
+    if (scan->n_ranges <= 0) throw appld::Error("scan has no ranges");
+    requireNonNull(scan->ranges, "scan ranges");
+    if (!(scan->angle_increment > 0.0) || !std::isfinite(scan->angle_min)) {
+      throw appld::Error("scan angle_min/angle_increment are invalid");
+    }
+    const appld::Pose2D pose = readPose(pose3, "pose");
+    const appld::Pose2D goal = readPose(goal3, "goal");
+    appld::LaserScan s;
+    s.angle_min = scan->angle_min;
+    s.angle_increment = scan->angle_increment;
+    s.range_min = scan->range_min;
+    s.range_max = scan->range_max;
+    s.ranges.assign(scan->ranges, scan->ranges + scan->n_ranges);
+    std::vector<appld::Point2> path;
+    if (path_xy != nullptr && n_path > 0) {
+      path.reserve(n_path);
+      for (int64_t i = 0; i < n_path; ++i) {
+        const appld::Point2 p{path_xy[2 * i], path_xy[2 * i + 1]};
+        if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw appld::Error("path point is not finite");
+        path.push_back(p);
+      }
+    }
+    const appld::PlanResult r = appld::planFromScan(*planner->planner, s, pose,
+                                                    {velocity2[0], velocity2[1]}, goal,
+                                                    path.empty() ? nullptr : &path);
+    out->v = r.cmd.v;
+    out->omega = r.cmd.omega;
+    out->valid = r.valid ? 1 : 0;
+    out->goal_reached = r.goal_reached ? 1 : 0;
+    out->reason = r.reason;
+    out->work = {r.work.rollouts, r.work.steps, r.work.footprint_checks, r.work.band_iterations,
+                 r.work.bubbles};
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,136 @@
+#include "appld/dwa/dwa_planner.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "appld/dwa/map_grid_critic.hpp"
+
+namespace appld::dwa {
+
+namespace {
+
+InflationModel inflationFor(const Footprint& fp, const DwaParams& p, const DwaFixedConfig& c,
+                            double resolution) {
+  return InflationModel({fp.inscribedRadius(), p.inflation_radius, c.cost_scaling_factor},
+                        resolution);
+}
+
+}  // namespace
+
+DwaPlanner::DwaPlanner(const DwaFixedConfig& config, const Footprint& footprint)
+    : footprint_(footprint),
+      generator_(config),
+      params_(),
+      values_(params_.toVector()),
+      obstacle_(footprint, inflationFor(footprint, params_, config, 0.05)) {}
+
+void DwaPlanner::setParams(const std::vector<double>& values) {
+  params_ = DwaParams::fromVector(values);
+  values_ = values;
+}
+
+DwaPlanner::Scored DwaPlanner::scoreRollout(const PlanningFrame& frame, const Pose2D& pose,
+                                            const Velocity& velocity,
+                                            const VelocitySample& sample) const {
+  const Costmap& map = *frame.costmap;
+  const PathDistanceMaps& maps = *frame.maps;
+  double occ = 0.0;
+  MapGridScore last{0.0, 0.0, true};
+  bool legal = true;
+  Pose2D end = pose;
+  const int steps = generator_.rollout(pose, velocity, sample.vx, sample.vtheta, [&](const Pose2D& p) {
+    int cx, cy;
+    if (!map.worldToCell(p.x, p.y, cx, cy)) {
+      legal = false;
+      return false;
+    }
+    const double fc = obstacle_.footprintCost(map, p);
+    if (fc < 0) {
+      legal = false;
+      return false;
+    }
+    occ = std::max(occ, fc);
+    last = mapGridScore(maps, map.index(cx, cy), map.resolution());
+    if (!last.reachable) {
+      legal = false;
+      return false;
+    }
+    end = p;
+    return true;
+  });
+  if (!legal) return {-1.0, steps, end};
+  const double cost = params_.pdist_scale * last.path_dist + params_.gdist_scale * last.goal_dist +
+                      params_.occdist_scale * occ;
+  return {cost, steps, end};
+}
+
+PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose, const Velocity& velocity) {
+  PlanResult result;
+  if (frame.costmap == nullptr || frame.maps == nullptr) {
+    result.reason = "no costmap";
+    return result;
+  }
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta) ||
+      !std::isfinite(velocity.v) || !std::isfinite(velocity.omega)) {
+    result.reason = "pose or velocity is not finite";
+    return result;
+  }
+  if (std::hypot(frame.goal.x - pose.x, frame.goal.y - pose.y) <= config().xy_goal_tolerance) {
+    result.valid = true;
+    result.goal_reached = true;
+    result.reason = "goal reached";
+    return result;
+  }
+  if (!frame.maps->has_path) {
+    result.reason = "global path does not enter the local costmap";
+    return result;
+  }
+  const Costmap& map = *frame.costmap;
+  obstacle_.setInflation(inflationFor(footprint_, params_, config(), map.resolution()));
+
+  const VelocityWindow window = computeWindow(velocity, params_, config());
+  sampleVelocities(window, params_, config(), samples_);
+
+  double best_cost = -1.0;
+  VelocitySample best{0.0, 0.0, false, 0.0};
+  double heading_dist = std::numeric_limits<double>::max();
+  for (const VelocitySample& s : samples_) {
+    const Scored scored = scoreRollout(frame, pose, velocity, s);
+    result.work.rollouts += 1;
+    result.work.steps += scored.steps;
+    result.work.footprint_checks += scored.steps;
+    if (scored.cost < 0) continue;
+    if (!s.in_place) {
+      if (best_cost < 0 || scored.cost < best_cost) {
+        best_cost = scored.cost;
+        best = s;
+      }
+      continue;
+    }
+    // In-place rotations: only worth taking when no worse than the best so far and
+    // when they turn toward open space, judged by the goal distance just ahead.
+    if (!(best_cost < 0 || scored.cost <= best_cost)) continue;
+    if (!(s.sampled_vtheta > window.dvtheta || s.sampled_vtheta < -window.dvtheta)) continue;
+    const double ax = scored.end.x + config().heading_lookahead * std::cos(scored.end.theta);
+    const double ay = scored.end.y + config().heading_lookahead * std::sin(scored.end.theta);
+    int cx, cy;
+    if (!map.worldToCell(ax, ay, cx, cy)) continue;
+    const auto g = frame.maps->goal_dist[map.index(cx, cy)];
+    const double ahead = g == PathDistanceMaps::kUnreachable ? std::numeric_limits<double>::max()
+                                                             : static_cast<double>(g);
+    if (ahead < heading_dist) {
+      heading_dist = ahead;
+      best_cost = scored.cost;
+      best = s;
+    }
+  }
+  if (best_cost < 0) {
+    result.reason = "no legal rollout";
+    return result;
+  }
+  result.valid = true;
+  result.cmd = {best.vx, best.vtheta};
+  return result;
+}
+
+}  // namespace appld::dwa

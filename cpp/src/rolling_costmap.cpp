@@ -1,0 +1,118 @@
+#include "appld/rolling_costmap.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace appld {
+
+RollingCostmap::RollingCostmap(const CostmapConfig& config) : config_(config) {
+  if (!(config.resolution > 0.0) || !(config.width > 0.0) || !(config.height > 0.0)) {
+    throw Error("costmap: width, height and resolution must be positive");
+  }
+  cells_x_ = static_cast<int>(std::lround(config.width / config.resolution));
+  cells_y_ = static_cast<int>(std::lround(config.height / config.resolution));
+  lethal_.assign(static_cast<std::size_t>(cells_x_) * cells_y_, 0);
+}
+
+void RollingCostmap::reset() {
+  std::fill(lethal_.begin(), lethal_.end(), 0);
+  placed_ = false;
+}
+
+void RollingCostmap::rollTo(const Pose2D& pose) {
+  const double res = config_.resolution;
+  const long ncx = static_cast<long>(std::floor(pose.x / res)) - cells_x_ / 2;
+  const long ncy = static_cast<long>(std::floor(pose.y / res)) - cells_y_ / 2;
+  if (placed_ && ncx == origin_cx_ && ncy == origin_cy_) return;
+  if (placed_) {
+    // Keep what the old and new windows share; new cells start free.
+    std::vector<std::uint8_t> moved(lethal_.size(), 0);
+    const long sx = ncx - origin_cx_, sy = ncy - origin_cy_;
+    for (int y = 0; y < cells_y_; ++y) {
+      const long oy = y + sy;
+      if (oy < 0 || oy >= cells_y_) continue;
+      for (int x = 0; x < cells_x_; ++x) {
+        const long ox = x + sx;
+        if (ox < 0 || ox >= cells_x_) continue;
+        moved[static_cast<std::size_t>(y) * cells_x_ + x] =
+            lethal_[static_cast<std::size_t>(oy) * cells_x_ + ox];
+      }
+    }
+    lethal_.swap(moved);
+  }
+  origin_cx_ = ncx;
+  origin_cy_ = ncy;
+  placed_ = true;
+}
+
+void RollingCostmap::clearRay(double x0, double y0, double x1, double y1) {
+  // Walks the cells from the sensor to just before the end point, clearing them.
+  const double res = config_.resolution;
+  const double ox = static_cast<double>(origin_cx_) * res, oy = static_cast<double>(origin_cy_) * res;
+  int cx = static_cast<int>(std::floor((x0 - ox) / res));
+  int cy = static_cast<int>(std::floor((y0 - oy) / res));
+  const int ex = static_cast<int>(std::floor((x1 - ox) / res));
+  const int ey = static_cast<int>(std::floor((y1 - oy) / res));
+  int dx = std::abs(ex - cx), dy = -std::abs(ey - cy);
+  const int sx = cx < ex ? 1 : -1, sy = cy < ey ? 1 : -1;
+  int err = dx + dy;
+  while (!(cx == ex && cy == ey)) {
+    if (cx < 0 || cy < 0 || cx >= cells_x_ || cy >= cells_y_) return;
+    lethal_[static_cast<std::size_t>(cy) * cells_x_ + cx] = 0;
+    const int e2 = 2 * err;
+    if (e2 >= dy) {
+      err += dy;
+      cx += sx;
+    }
+    if (e2 <= dx) {
+      err += dx;
+      cy += sy;
+    }
+  }
+}
+
+void RollingCostmap::update(const LaserScan& scan, const Pose2D& pose) {
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) {
+    throw Error("costmap: pose is not finite");
+  }
+  rollTo(pose);
+  const double res = config_.resolution;
+  const double ox = static_cast<double>(origin_cx_) * res, oy = static_cast<double>(origin_cy_) * res;
+  const std::size_t n = scan.ranges.size();
+  // Clear first, then mark, so a return always survives its own scan's rays.
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = scan.ranges[i];
+    double reach;
+    if (std::isinf(r) && r > 0) {
+      reach = config_.raytrace_range;
+    } else if (scan.isReturn(r)) {
+      reach = std::min(r, config_.raytrace_range);
+    } else {
+      continue;
+    }
+    const double a = pose.theta + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    clearRay(pose.x, pose.y, pose.x + reach * std::cos(a), pose.y + reach * std::sin(a));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = scan.ranges[i];
+    if (!scan.isReturn(r) || r > config_.obstacle_range) continue;
+    const double a = pose.theta + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    const int cx = static_cast<int>(std::floor((pose.x + r * std::cos(a) - ox) / res));
+    const int cy = static_cast<int>(std::floor((pose.y + r * std::sin(a) - oy) / res));
+    if (cx < 0 || cy < 0 || cx >= cells_x_ || cy >= cells_y_) continue;
+    lethal_[static_cast<std::size_t>(cy) * cells_x_ + cx] = 1;
+  }
+}
+
+Costmap RollingCostmap::snapshot() const {
+  const double res = config_.resolution;
+  return Costmap(lethal_, cells_x_, cells_y_, res, {static_cast<double>(origin_cx_) * res, static_cast<double>(origin_cy_) * res});
+}
+
+Costmap costmapFromScan(const LaserScan& scan, const Pose2D& pose, const CostmapConfig& config) {
+  RollingCostmap map(config);
+  map.update(scan, pose);
+  return map.snapshot();
+}
+
+}  // namespace appld

@@ -1,19 +1,22 @@
 #include "appld/local_planner.hpp"
 
 #include "appld/dwa/dwa_planner.hpp"
+#include "appld/eband/eband_planner.hpp"
 
 namespace appld {
 
 std::unique_ptr<LocalPlanner> makePlanner(const std::string& kind) {
   if (kind == "dwa") return std::make_unique<dwa::DwaPlanner>();
-  throw Error("unknown planner '" + kind + "' (known: dwa)");
+  if (kind == "eband") return std::make_unique<eband::EbandPlanner>();
+  throw Error("unknown planner '" + kind + "' (known: dwa, eband)");
 }
 
 const std::vector<ParamSpec>& plannerSpec(const std::string& kind) {
   if (kind == "dwa") return dwa::dwaParamSpec();
-  throw Error("unknown planner '" + kind + "' (known: dwa)");
+  if (kind == "eband") return eband::ebandParamSpec();
+  throw Error("unknown planner '" + kind + "' (known: dwa, eband)");
 }
 
-std::vector<std::string> plannerKinds() { return {"dwa"}; }
+std::vector<std::string> plannerKinds() { return {"dwa", "eband"}; }
 
 }  // namespace appld

@@ -41,6 +41,8 @@ class APPLD_API LocalPlanner {
   virtual const Footprint& footprint() const = 0;
   virtual PlanResult plan(const PlanningFrame& frame, const Pose2D& pose,
                           const Velocity& velocity) = 0;
+  // Forgets state kept between cycles (e-band's band) so an evaluation starts fresh.
+  virtual void reset() {}
 };
 
 // "dwa" or "eband"; throws appld::Error for another name.

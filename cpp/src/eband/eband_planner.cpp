@@ -1,0 +1,205 @@
+#include "appld/eband/eband_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+namespace appld::eband {
+
+namespace {
+
+struct Window {
+  std::size_t start;
+  std::size_t end;  // one past the last point
+};
+
+// The first run of path points, searching from `from`, that lie within half the
+// costmap's larger side of the robot and inside the grid.
+Window pathWindow(const std::vector<Point2>& path, std::size_t from, const Costmap& map, Point2 robot) {
+  const double half = std::max(map.width(), map.height()) * map.resolution() / 2.0;
+  const double limit = half * half;
+  auto inside = [&](const Point2& p) {
+    const double dx = p.x - robot.x, dy = p.y - robot.y;
+    int cx, cy;
+    return dx * dx + dy * dy < limit && map.worldToCell(p.x, p.y, cx, cy);
+  };
+  std::size_t s = std::min(from, path.size());
+  while (s < path.size() && !inside(path[s])) ++s;
+  std::size_t e = s;
+  while (e < path.size() && inside(path[e])) ++e;
+  return {s, e};
+}
+
+bool samePath(const std::vector<Point2>& a, const std::vector<Point2>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].x != b[i].x || a[i].y != b[i].y) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+EbandPlanner::EbandPlanner(const EbandFixedConfig& config, const Footprint& footprint)
+    : config_(config),
+      footprint_(footprint),
+      params_(),
+      values_(params_.toVector()),
+      controller_(config) {}
+
+void EbandPlanner::setParams(const std::vector<double>& values) {
+  params_ = EbandParams::fromVector(values);
+  values_ = values;
+}
+
+void EbandPlanner::reset() {
+  band_.clear();
+  path_.clear();
+  have_band_ = false;
+  window_start_ = window_end_ = 0;
+  controller_.reset();
+}
+
+const BubbleSizer& EbandPlanner::sizerFor(const Costmap& map) {
+  if (!sizer_ || sizer_weight_ != params_.costmap_weight || sizer_resolution_ != map.resolution()) {
+    const InflationModel inflation(
+        {footprint_.inscribedRadius(), config_.inflation_radius, config_.cost_scaling_factor},
+        map.resolution());
+    sizer_ = std::make_unique<BubbleSizer>(inflation, params_.costmap_weight);
+    sizer_weight_ = params_.costmap_weight;
+    sizer_resolution_ = map.resolution();
+  }
+  return *sizer_;
+}
+
+PlanResult EbandPlanner::fail(PlanResult& result, const char* reason) {
+  // As move_base would after a controller failure, the next cycle starts from a new plan.
+  have_band_ = false;
+  controller_.reset();
+  result.valid = false;
+  result.goal_reached = false;
+  result.cmd = {0.0, 0.0};
+  result.reason = reason;
+  return result;
+}
+
+bool EbandPlanner::setPlan(BandOptimizer& opt, const Costmap& map, Point2 robot, PlanResult& result) {
+  const Window w = pathWindow(path_, 0, map, robot);
+  if (w.start == w.end) {
+    fail(result, "global path does not enter the local costmap");
+    return false;
+  }
+  band_.clear();
+  for (std::size_t i = w.start; i < w.end; ++i) {
+    const double e = opt.expansion(path_[i]);
+    if (e <= 0.0) {
+      fail(result, "global path in collision in the local costmap");
+      return false;
+    }
+    band_.push_back({path_[i], e});
+  }
+  if (band_.size() == 1) band_.insert(band_.begin(), Bubble{robot, opt.expansion(robot)});
+  if (!opt.refine(band_)) {
+    fail(result, opt.failure());
+    return false;
+  }
+  // eband's setPlan then optimises once and ignores the outcome.
+  spare_ = band_;
+  if (opt.optimize(spare_)) band_.swap(spare_);
+  window_start_ = w.start;
+  window_end_ = w.end;
+  have_band_ = true;
+  return true;
+}
+
+PlanResult EbandPlanner::plan(const PlanningFrame& frame, const Pose2D& pose, const Velocity& velocity) {
+  (void)velocity;  // the differential-drive law does not use odometry
+  PlanResult result;
+  if (frame.costmap == nullptr || frame.costmap->width() <= 0 || frame.costmap->height() <= 0 ||
+      !(frame.costmap->resolution() > 0.0)) {
+    return fail(result, "no costmap");
+  }
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) {
+    return fail(result, "pose is not finite");
+  }
+  if (frame.path == nullptr || frame.path->empty()) return fail(result, "empty global path");
+  for (const Point2& p : *frame.path) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return fail(result, "global path is not finite");
+  }
+  try {
+    const Costmap& map = *frame.costmap;
+    const BubbleSizer& sizer = sizerFor(map);
+    sizer.resetLookups();
+    BandOptimizer opt(config_, sizer, map, params_.eband_internal_force_gain,
+                      params_.eband_external_force_gain);
+    auto finish = [&]() {
+      result.work.band_iterations = opt.work().passes;
+      result.work.steps = opt.work().bubble_updates + opt.work().equilibrium_steps;
+      result.work.footprint_checks = sizer.lookups();
+      result.work.bubbles = static_cast<std::int64_t>(band_.size());
+    };
+    const Point2 robot{pose.x, pose.y};
+
+    if (!have_band_ || !samePath(path_, *frame.path)) {
+      path_ = *frame.path;
+      if (!setPlan(opt, map, robot, result)) {
+        finish();
+        return result;
+      }
+    }
+    // The robot must not stand in inscribed space (eband's addFrames rejects the pose).
+    if (opt.expansion(robot) <= 0.0) {
+      fail(result, "robot pose in collision (lethal or inscribed cell)");
+      finish();
+      return result;
+    }
+    if (!opt.connectFront(band_, robot)) {
+      fail(result, opt.failure());
+      finish();
+      return result;
+    }
+    // Path points that entered the moving window since the last cycle.
+    const Window w = pathWindow(path_, window_start_, map, robot);
+    if (w.start == w.end) {
+      fail(result, "global path does not enter the local costmap");
+      finish();
+      return result;
+    }
+    window_start_ = w.start;
+    if (w.end > window_end_) {
+      new_points_.clear();
+      for (std::size_t i = std::max(window_end_, w.start); i < w.end; ++i) {
+        if (opt.expansion(path_[i]) <= 0.0) {
+          fail(result, "global path in collision in the local costmap");
+          finish();
+          return result;
+        }
+        new_points_.push_back(path_[i]);
+      }
+      if (!opt.appendBack(band_, new_points_)) {
+        fail(result, opt.failure());
+        finish();
+        return result;
+      }
+      window_end_ = w.end;
+    }
+    if (!opt.optimize(band_)) {
+      fail(result, opt.failure());
+      finish();
+      return result;
+    }
+    const ControlOutput out =
+        controller_.compute(band_, pose.theta, frame.goal.theta, params_.max_vel_lin, params_.max_vel_th);
+    finish();
+    if (!out.valid) return fail(result, "band has fewer than two bubbles");
+    result.valid = true;
+    result.cmd = out.cmd;
+    result.goal_reached = out.goal_reached;
+    result.reason = out.goal_reached ? "goal reached" : "";
+    return result;
+  } catch (const std::exception&) {
+    return fail(result, "internal error in the e-band planner");
+  }
+}
+
+}  // namespace appld::eband

@@ -35,6 +35,16 @@ const char* appld_last_error(void) { return appld::capi::last_error.c_str(); }
 
 const char* appld_version(void) { return "0.1.0"; }
 
+int32_t appld_planner_kind_count(void) {
+  return static_cast<int32_t>(appld::plannerKinds().size());
+}
+
+const char* appld_planner_kind_name(int32_t index) {
+  static const std::vector<std::string> kinds = appld::plannerKinds();
+  if (index < 0 || static_cast<std::size_t>(index) >= kinds.size()) return nullptr;
+  return kinds[index].c_str();
+}
+
 int appld_planner_spec_size(const char* kind, int32_t* n_out) {
   return guarded([&] {
     requireNonNull(kind, "kind");

@@ -19,7 +19,7 @@ TEST(TrajectoryGenerator, StepCountKeepsRosQuirk) {
 TEST(TrajectoryGenerator, RolloutEndPose) {
   const appld::dwa::TrajectoryGenerator gen{DwaFixedConfig()};
   appld::Pose2D last;
-  const int n = gen.rollout({0, 0, 0}, {0.5, 0.0}, 0.5, 0.0, [&](const appld::Pose2D& p) {
+  const int n = gen.rollout({0, 0, 0}, {0.5, 0.0}, 0.5, 0.0, [&](const appld::Pose2D& p, double, double) {
     last = p;
     return true;
   });
@@ -27,7 +27,7 @@ TEST(TrajectoryGenerator, RolloutEndPose) {
   // Poses are recorded before each move: 49 moves of 0.5 m/s * 0.04 s.
   EXPECT_NEAR(last.x, 0.98, 1e-9);
   // From rest the first step ramps to 0.4 m/s (acc 10 * dt 0.04).
-  gen.rollout({0, 0, 0}, {0.0, 0.0}, 0.5, 0.0, [&](const appld::Pose2D& p) {
+  gen.rollout({0, 0, 0}, {0.0, 0.0}, 0.5, 0.0, [&](const appld::Pose2D& p, double, double) {
     last = p;
     return true;
   });

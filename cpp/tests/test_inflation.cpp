@@ -25,6 +25,13 @@ TEST(Inflation, RadiusRoundsUpToWholeCellsLikeCostmap2d) {
   EXPECT_EQ(m.cost(0.40), 0);
 }
 
+TEST(Inflation, RadiusBelowInscribedLeavesOuterCellsFree) {
+  const InflationModel m({0.265, 0.10, 10.0}, 0.05);
+  EXPECT_EQ(m.cost(0.05), 253);
+  EXPECT_EQ(m.cost(0.10), 253);
+  EXPECT_EQ(m.cost(0.15), 0);
+}
+
 TEST(Inflation, MonotoneInDistance) {
   const InflationModel m({0.2, 0.6, 10.0}, 0.05);
   int prev = 255;

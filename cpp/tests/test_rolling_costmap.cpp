@@ -42,7 +42,8 @@ TEST(RollingCostmap, InfAndNanNeverMark) {
   appld::RollingCostmap map;
   map.update(uniformScan(360, std::nan("")), {0.0, 0.0, 0.0});
   map.update(uniformScan(360, std::numeric_limits<double>::infinity()), {0.0, 0.0, 0.0});
-  for (std::uint8_t c : map.snapshot().lethal()) ASSERT_EQ(c, 0);
+  const appld::Costmap snap = map.snapshot();
+  for (std::uint8_t c : snap.lethal()) ASSERT_EQ(c, 0);
 }
 
 TEST(RollingCostmap, ObstaclesPersistAndAreClearedByLaterRays) {
@@ -63,7 +64,8 @@ TEST(RollingCostmap, ObstaclesPersistAndAreClearedByLaterRays) {
 
 TEST(RollingCostmap, DistanceFieldOfSnapshot) {
   const double inf = std::numeric_limits<double>::infinity();
-  const appld::Costmap m = appld::costmapFromScan(uniformScan(360, inf, 180, 2.0), {0.0, 0.0, 0.0});
+  const appld::LaserScan scan = uniformScan(360, inf, 180, 2.0);
+  const appld::Costmap m = appld::costmapFromScan(scan, {0.0, 0.0, 0.0});
   int cx, cy;
   ASSERT_TRUE(m.worldToCell(1.52, 0.01, cx, cy));
   // The mark is in the cell whose centre is (2.025, 0.025); this cell's centre is (1.525, 0.025).

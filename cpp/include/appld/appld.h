@@ -76,7 +76,9 @@ typedef struct {
 const char* appld_last_error(void);
 const char* appld_version(void);
 
-/* Parameter spaces: kinds are "dwa" (and later "eband"). */
+/* Planner kinds ("dwa", "eband") and their parameter spaces. */
+int32_t appld_planner_kind_count(void);
+const char* appld_planner_kind_name(int32_t index); /* NULL when out of range */
 int appld_planner_spec_size(const char* kind, int32_t* n_out);
 int appld_planner_spec_get(const char* kind, int32_t index, appld_param_spec* out);
 void appld_lidar_default(appld_lidar_config* out);

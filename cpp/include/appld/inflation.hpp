@@ -27,12 +27,14 @@ class APPLD_API InflationModel {
   InflationModel(const InflationParams& params, double resolution);
 
   // Cost of a cell whose centre is `d` metres from the nearest lethal cell's centre:
-  // 254 at d = 0, 253 up to the inscribed radius, 252*exp(-k(d - r_in)) up to the
-  // inflation radius (rounded up to whole cells, as costmap_2d does), else 0.
+  // 254 at d = 0; 0 beyond the inflation radius (rounded up to whole cells, as
+  // costmap_2d does); within it, 253 up to the inscribed radius and
+  // 252*exp(-k(d - r_in)) beyond. An inflation radius below the inscribed radius
+  // leaves cells past it at 0, as costmap_2d's inflation never reaches them.
   std::uint8_t cost(double d) const {
     if (d <= 0.0) return kLethalCost;
-    if (d <= params_.inscribed_radius + kDistanceTolerance) return kInscribedCost;
     if (d > cutoff_) return kFreeCost;
+    if (d <= params_.inscribed_radius + kDistanceTolerance) return kInscribedCost;
     return decayCost(d);
   }
   // Distance beyond which every cost is zero.

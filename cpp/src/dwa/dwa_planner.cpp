@@ -34,23 +34,18 @@ DwaPlanner::Scored DwaPlanner::scoreRollout(const PlanningFrame& frame, const Po
                                             const VelocitySample& sample) const {
   const Costmap& map = *frame.costmap;
   const PathDistanceMaps& maps = *frame.maps;
-  double occ = 0.0;
+  RolloutObstacleState obstacle;
   MapGridScore last{0.0, 0.0, true};
   bool legal = true;
   Pose2D end = pose;
-  const int steps = generator_.rollout(pose, velocity, sample.vx, sample.vtheta, [&](const Pose2D& p) {
-    int cx, cy;
-    if (!map.worldToCell(p.x, p.y, cx, cy)) {
+  const int steps = generator_.rollout(pose, velocity, sample.vx, sample.vtheta,
+                                       [&](const Pose2D& p, double c, double s) {
+    std::size_t cell;
+    if (!obstacle_.visit(map, p, c, s, obstacle, cell)) {
       legal = false;
       return false;
     }
-    const double fc = obstacle_.footprintCost(map, p);
-    if (fc < 0) {
-      legal = false;
-      return false;
-    }
-    occ = std::max(occ, fc);
-    last = mapGridScore(maps, map.index(cx, cy), map.resolution());
+    last = mapGridScore(maps, cell, map.resolution());
     if (!last.reachable) {
       legal = false;
       return false;
@@ -60,7 +55,7 @@ DwaPlanner::Scored DwaPlanner::scoreRollout(const PlanningFrame& frame, const Po
   });
   if (!legal) return {-1.0, steps, end};
   const double cost = params_.pdist_scale * last.path_dist + params_.gdist_scale * last.goal_dist +
-                      params_.occdist_scale * occ;
+                      params_.occdist_scale * obstacle_.cost(obstacle);
   return {cost, steps, end};
 }
 

@@ -1,12 +1,17 @@
-// Footprint legality and cost, as base_local_planner's CostmapModel: the polygon's
-// outline is rasterised (Bresenham, closed) at the pose; touching a lethal cell or
-// leaving the map is illegal, otherwise the cost is the highest inflation cost on the
-// outline. Because inflation cost is monotone in the distance to the nearest lethal
-// cell, a pose whose centre is farther than circumscribed radius + cutoff (+ a cell
-// of rounding) from every obstacle has cost 0 without walking the outline: the same
-// answer, found faster.
+// Footprint legality and cost along a rollout, as base_local_planner's CostmapModel:
+// at every step the polygon's outline is rasterised (Bresenham, closed); touching a
+// lethal cell or leaving the map is illegal, and the rollout's occ_cost is the highest
+// inflation cost met on any outline or centre cell. Inflation cost falls monotonically
+// with the distance to the nearest lethal cell, so that highest cost is the cost at
+// the smallest distance met, and the critic only tracks that distance. This makes
+// most outline walks unnecessary without changing the answer: a step whose centre is
+// so far from obstacles that no outline cell can come nearer than the smallest
+// distance already met (the field is 1-Lipschitz), or than the inflation cutoff, is
+// skipped, and so is any stretch of an edge whose end points bound it the same way.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "appld/costmap.hpp"
@@ -15,18 +20,33 @@
 
 namespace appld::dwa {
 
+// What the critic carries along one rollout (one per rollout, never shared).
+struct RolloutObstacleState {
+  float min_dist = std::numeric_limits<float>::infinity();
+};
+
 class APPLD_API ObstacleCritic {
  public:
   ObstacleCritic(const Footprint& footprint, const InflationModel& inflation);
 
-  // -1 when illegal; else max(outline cost, cost of the centre cell).
+  // Adds the footprint at `pose` (cos_theta, sin_theta of its heading, which the
+  // caller has already) to the rollout; false when the pose is illegal. On success
+  // `cell` is the index of the centre's cell.
+  bool visit(const Costmap& costmap, const Pose2D& pose, double cos_theta, double sin_theta,
+             RolloutObstacleState& state, std::size_t& cell) const;
+  // The rollout's occ_cost so far.
+  double cost(const RolloutObstacleState& state) const { return inflation_.cost(state.min_dist); }
+
+  // The single-pose form: -1 when illegal, else max(outline cost, centre cell cost).
   double footprintCost(const Costmap& costmap, const Pose2D& pose) const;
 
   void setInflation(const InflationModel& inflation) { inflation_ = inflation; }
   const InflationModel& inflation() const { return inflation_; }
 
  private:
-  double outlineCost(const Costmap& costmap, const Pose2D& pose) const;
+  // min(bound, smallest distance on the outline), or -1 when a vertex leaves the map.
+  float outlineDistance(const Costmap& costmap, const Pose2D& pose, double c, double s,
+                        float bound) const;
 
   Footprint footprint_;
   InflationModel inflation_;

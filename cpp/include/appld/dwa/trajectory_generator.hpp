@@ -16,8 +16,8 @@ class APPLD_API TrajectoryGenerator {
 
   int stepCount(double vx, double vtheta) const;
 
-  // Calls visit(pose) for each step's pose in order; stops early when visit returns
-  // false. Returns the number of poses visited.
+  // Calls visit(pose, cos(theta), sin(theta)) for each step's pose in order; stops
+  // early when visit returns false. Returns the number of poses visited.
   template <typename Visitor>
   int rollout(const Pose2D& start, const Velocity& current, double vx_samp,
               double vtheta_samp, Visitor&& visit) const;
@@ -47,13 +47,25 @@ int TrajectoryGenerator::rollout(const Pose2D& start, const Velocity& current, d
   Pose2D p = start;
   double vx = current.v;
   double vth = current.omega;
+  // The heading's cosine and sine advance by the angle-addition formulas: one sincos
+  // per change of rotational speed instead of one per step.
+  double c = std::cos(p.theta), s = std::sin(p.theta);
+  double turn_vth = 0.0, turn_c = 1.0, turn_s = 0.0;
   for (int i = 0; i < n; ++i) {
-    if (!visit(p)) return i + 1;
+    if (!visit(p, c, s)) return i + 1;
     vx = ramp(vx_samp, vx, config_.acc_lim_x, dt);
     vth = ramp(vtheta_samp, vth, config_.acc_lim_theta, dt);
-    p.x += vx * std::cos(p.theta) * dt;
-    p.y += vx * std::sin(p.theta) * dt;
+    p.x += vx * c * dt;
+    p.y += vx * s * dt;
     p.theta += vth * dt;
+    if (vth != turn_vth) {
+      turn_vth = vth;
+      turn_c = std::cos(vth * dt);
+      turn_s = std::sin(vth * dt);
+    }
+    const double nc = c * turn_c - s * turn_s;
+    s = s * turn_c + c * turn_s;
+    c = nc;
   }
   return n;
 }

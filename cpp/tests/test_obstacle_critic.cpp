@@ -1,0 +1,95 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "appld/dwa/obstacle_critic.hpp"
+#include "appld/dwa/trajectory_generator.hpp"
+#include "scenes.hpp"
+
+namespace {
+
+// Reference: costmap_2d's LineIterator over every outline edge and the centre cell,
+// pricing every cell, exactly as base_local_planner's CostmapModel would.
+double referenceCost(const appld::Costmap& map, const appld::Footprint& fp,
+                     const appld::InflationModel& infl, const appld::Pose2D& pose) {
+  int cx, cy;
+  if (!map.worldToCell(pose.x, pose.y, cx, cy)) return -1;
+  if (map.distanceAt(cx, cy) <= 0) return -1;
+  double worst = infl.cost(map.distanceAt(cx, cy));
+  const auto verts = fp.at(pose);
+  std::vector<int> vx(verts.size()), vy(verts.size());
+  for (std::size_t i = 0; i < verts.size(); ++i)
+    if (!map.worldToCell(verts[i].x, verts[i].y, vx[i], vy[i])) return -1;
+  for (std::size_t e = 0; e < verts.size(); ++e) {
+    const int x0 = vx[e], y0 = vy[e], x1 = vx[(e + 1) % verts.size()], y1 = vy[(e + 1) % verts.size()];
+    const int dx = std::abs(x1 - x0), dy = std::abs(y1 - y0);
+    const int sx = x1 >= x0 ? 1 : -1, sy = y1 >= y0 ? 1 : -1;
+    int x = x0, y = y0;
+    const bool xm = dx >= dy;
+    const int den = xm ? dx : dy, add = xm ? dy : dx;
+    int num = den / 2;
+    for (int k = 0; k <= den; ++k) {
+      const float d = map.distanceAt(x, y);
+      if (d <= 0) return -1;
+      worst = std::max(worst, static_cast<double>(infl.cost(d)));
+      num += add;
+      if (num >= den) {
+        num -= den;
+        if (xm) y += sy; else x += sx;
+      }
+      if (xm) x += sx; else y += sy;
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(ObstacleCritic, ShortcutsGiveTheReferenceAnswerAlongRollouts) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  std::vector<std::pair<double, double>> posts;
+  for (int i = 0; i < 40; ++i) posts.push_back({u(rng), u(rng)});
+  const appld::Costmap map = scenes::costmap([&](double x, double y) {
+    for (auto& p : posts)
+      if (std::hypot(x - p.first, y - p.second) < 0.12) return true;
+    return false;
+  });
+  const appld::Footprint fp = appld::Footprint::jackal();
+  const appld::dwa::TrajectoryGenerator gen{appld::dwa::DwaFixedConfig()};
+  std::uniform_real_distribution<double> heading(-M_PI, M_PI), speed(0.1, 1.5), turn(-1.5, 1.5);
+  int compared = 0, illegal = 0, priced = 0;
+  for (double radius : {0.1, 0.3, 0.6}) {
+    const appld::InflationModel infl({fp.inscribedRadius(), radius, 10.0}, 0.05);
+    const appld::dwa::ObstacleCritic critic(fp, infl);
+    for (int trial = 0; trial < 150; ++trial) {
+      const appld::Pose2D start{u(rng), u(rng), heading(rng)};
+      appld::dwa::RolloutObstacleState state;
+      double ref = 0.0;
+      bool ref_legal = true, legal = true;
+      gen.rollout(start, {0.3, 0.0}, speed(rng), turn(rng), [&](const appld::Pose2D& p, double c, double s) {
+        const double r = referenceCost(map, fp, infl, p);
+        std::size_t cell;
+        const bool ok = critic.visit(map, p, c, s, state, cell);
+        EXPECT_EQ(ok, r >= 0) << "pose " << p.x << "," << p.y << "," << p.theta;
+        if (r < 0) ref_legal = false;
+        if (!ok) legal = false;
+        ref = std::max(ref, r);
+        return ok && r >= 0;
+      });
+      ++compared;
+      if (!ref_legal) {
+        ++illegal;
+        continue;
+      }
+      ASSERT_TRUE(legal);
+      EXPECT_EQ(critic.cost(state), ref) << "trial " << trial;
+      if (ref > 0) ++priced;
+    }
+  }
+  // The scene must exercise all three outcomes.
+  EXPECT_GT(illegal, 20);
+  EXPECT_GT(priced, 20);
+  EXPECT_GT(compared - illegal - priced, 5);
+}

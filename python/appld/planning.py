@@ -1,0 +1,224 @@
+"""The planner core seen from Python: parameter specs, worlds with a simulated LiDAR, and
+local planners that turn one scan into one command.
+
+Parameter spaces are read from the C++ library, never repeated here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from appld._native import array_ptr, check, ffi, lib
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """One tunable planner parameter, with the ROS name the planner reads."""
+
+    name: str
+    default: float
+    lower: float
+    upper: float
+    integer: bool
+
+
+def planner_kinds() -> list[str]:
+    """Planner names the library knows."""
+    return [ffi.string(lib().appld_planner_kind_name(i)).decode()
+            for i in range(lib().appld_planner_kind_count())]
+
+
+def planner_spec(kind: str) -> list[ParamSpec]:
+    """The parameter space of planner `kind` ("dwa", "eband"), in the planner's order."""
+    if not isinstance(kind, str):
+        raise TypeError(f"planner kind must be a string, got {type(kind).__name__}")
+    n = ffi.new("int32_t *")
+    check(lib().appld_planner_spec_size(kind.encode(), n))
+    out = []
+    spec = ffi.new("appld_param_spec *")
+    for i in range(n[0]):
+        check(lib().appld_planner_spec_get(kind.encode(), i, spec))
+        out.append(ParamSpec(ffi.string(spec.name).decode(), spec.default_value, spec.lower,
+                             spec.upper, bool(spec.integer)))
+    return out
+
+
+def param_vector(kind: str, params) -> np.ndarray:
+    """θ as a float64 vector in spec order from a mapping (missing names take their
+    defaults) or a full sequence; unknown names are an error."""
+    spec = planner_spec(kind)
+    values = np.array([p.default for p in spec], dtype=np.float64)
+    if params is None:
+        return values
+    if isinstance(params, Mapping):
+        index = {p.name: i for i, p in enumerate(spec)}
+        for name, value in params.items():
+            if name not in index:
+                raise ValueError(f"unknown {kind} parameter '{name}' (known: {', '.join(index)})")
+            values[index[name]] = float(value)
+        return values
+    seq = np.asarray(params, dtype=np.float64)
+    if seq.shape != values.shape:
+        raise ValueError(f"{kind} takes {len(spec)} parameters ({', '.join(p.name for p in spec)}), "
+                         f"got {seq.size}")
+    return np.ascontiguousarray(seq)
+
+
+@dataclass(frozen=True)
+class LidarConfig:
+    """A planar LiDAR; the defaults are the Jackal's (270°, 720 beams, 30 m)."""
+
+    fov: float = math.radians(270.0)
+    beams: int = 720
+    range_min: float = 0.1
+    range_max: float = 30.0
+    noise_std: float = 0.01
+
+    @property
+    def angle_min(self) -> float:
+        return -0.5 * self.fov
+
+    @property
+    def angle_increment(self) -> float:
+        return self.fov / (self.beams - 1) if self.beams > 1 else 0.0
+
+    def _c(self):
+        c = ffi.new("appld_lidar_config *")
+        c.fov, c.beams, c.range_min, c.range_max, c.noise_std = (
+            self.fov, self.beams, self.range_min, self.range_max, self.noise_std)
+        return c
+
+
+@dataclass(frozen=True, eq=False)
+class LaserScan:
+    """One scan with sensor_msgs/LaserScan's fields; +inf (or NaN) = no return."""
+
+    ranges: np.ndarray
+    angle_min: float
+    angle_increment: float
+    range_min: float
+    range_max: float
+
+    @classmethod
+    def from_lidar(cls, ranges, lidar: LidarConfig = LidarConfig()) -> "LaserScan":
+        """Interprets bare ranges with a LiDAR's geometry (their count must match)."""
+        ranges = np.asarray(ranges)
+        if ranges.ndim != 1 or ranges.size != lidar.beams:
+            raise ValueError(f"ranges must be a 1-D array of {lidar.beams} beams for this LiDAR, "
+                             f"got shape {ranges.shape}")
+        return cls(ranges, lidar.angle_min, lidar.angle_increment, lidar.range_min, lidar.range_max)
+
+
+class World:
+    """A static occupancy grid in metres with a simulated LiDAR.
+
+    `occupancy` is H × W, row index = y, non-zero = occupied; `origin` is the world (x, y)
+    of cell (0, 0)'s lower-left corner.
+    """
+
+    def __init__(self, occupancy, resolution: float = 0.05, origin=(0.0, 0.0)):
+        grid = np.asarray(occupancy)
+        if grid.ndim != 2 or grid.size == 0:
+            raise ValueError(f"occupancy must be a non-empty 2-D array, got shape {grid.shape}")
+        self.occupancy = np.ascontiguousarray(grid != 0, dtype=np.uint8)
+        self.resolution = float(resolution)
+        self.origin = (float(origin[0]), float(origin[1]))
+        out = ffi.new("appld_world **")
+        h, w = self.occupancy.shape
+        check(lib().appld_world_create(array_ptr(self.occupancy, "occupancy", np.uint8), w, h,
+                                       self.resolution, self.origin[0], self.origin[1], out))
+        self._handle = ffi.gc(out[0], lib().appld_world_destroy)
+
+    def scan(self, pose, lidar: LidarConfig = LidarConfig(), seed: int = 0) -> LaserScan:
+        """The scan seen from `pose` (x, y, yaw), with seeded Gaussian range noise."""
+        pose = _vector(pose, 3, "pose")
+        ranges = np.empty(lidar.beams, dtype=np.float64)
+        check(lib().appld_world_scan(self._handle, array_ptr(pose, "pose"), lidar._c(),
+                                     int(seed) & 0xFFFFFFFFFFFFFFFF, array_ptr(ranges, "ranges"),
+                                     ranges.size))
+        return LaserScan(ranges, lidar.angle_min, lidar.angle_increment, lidar.range_min,
+                         lidar.range_max)
+
+
+class LocalPlanner:
+    """A local planner of the C++ core ("dwa" or "eband") with parameters θ.
+
+    `params` is a mapping name → value (missing names keep their defaults) or a full
+    vector in spec order; values outside their bounds are a ValueError.
+    """
+
+    kind = ""
+
+    def __init__(self, params=None, *, kind: str | None = None):
+        if kind is not None:
+            self.kind = kind
+        out = ffi.new("appld_planner **")
+        check(lib().appld_planner_create(self.kind.encode(), out))
+        self._handle = ffi.gc(out[0], lib().appld_planner_destroy)
+        self.spec = planner_spec(self.kind)
+        self.last_result: dict = {}
+        self.set_params(params)
+
+    def set_params(self, params) -> None:
+        values = param_vector(self.kind, params)
+        check(lib().appld_planner_set_params(self._handle, array_ptr(values, "params"), values.size))
+        self.params = {p.name: (int(v) if p.integer else float(v)) for p, v in zip(self.spec, values)}
+
+    def plan(self, scan, pose, velocity, goal, path=None) -> tuple[float, float]:
+        """One control cycle: (v, ω) from a scan, the robot's pose (x, y, yaw) and velocity
+        (v, ω), the goal (x, y, yaw) and optionally a global path (N × 2); without a path
+        the planner runs Dijkstra on the scan's costmap toward the goal. The work done and
+        the planner's reason for a zero command are left in `last_result`."""
+        if not isinstance(scan, LaserScan):
+            scan = LaserScan.from_lidar(scan)
+        ranges = scan.ranges
+        if ranges.ndim != 1 or ranges.size == 0:
+            raise ValueError(f"scan ranges must be a non-empty 1-D array, got shape {ranges.shape}")
+        c_scan = ffi.new("appld_scan *")
+        c_scan.angle_min, c_scan.angle_increment = scan.angle_min, scan.angle_increment
+        c_scan.range_min, c_scan.range_max = scan.range_min, scan.range_max
+        c_scan.ranges = array_ptr(ranges, "scan ranges", shape=(None,))
+        c_scan.n_ranges = ranges.size
+        pose = _vector(pose, 3, "pose")
+        velocity = _vector(velocity, 2, "velocity")
+        goal = _vector(goal, 3, "goal")
+        path_ptr, n_path = ffi.NULL, 0
+        if path is not None:
+            if not isinstance(path, np.ndarray):
+                path = np.asarray(path, dtype=np.float64)
+            path_ptr = array_ptr(path, "path", shape=(None, 2))
+            n_path = path.shape[0]
+        result = ffi.new("appld_plan_result *")
+        check(lib().appld_planner_plan_scan(self._handle, c_scan, array_ptr(pose, "pose"),
+                                            array_ptr(velocity, "velocity"), array_ptr(goal, "goal"),
+                                            path_ptr, n_path, result))
+        self.last_result = {
+            "valid": bool(result.valid), "goal_reached": bool(result.goal_reached),
+            "reason": ffi.string(result.reason).decode(),
+            "work": {f: getattr(result.work, f) for f in
+                     ("rollouts", "steps", "footprint_checks", "band_iterations", "bubbles")},
+        }
+        return float(result.v), float(result.omega)
+
+
+class DwaPlanner(LocalPlanner):
+    """base_local_planner's TrajectoryPlanner (dwa: true) with the Jackal's settings."""
+
+    kind = "dwa"
+
+
+def _vector(value, n: int, name: str) -> np.ndarray:
+    array = np.asarray(value, dtype=np.float64)
+    if array.shape != (n,):
+        raise ValueError(f"{name} must have {n} elements, got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"{name} must be finite, got {array.tolist()}")
+    return np.ascontiguousarray(array)
+
+
+__all__ = ["ParamSpec", "planner_spec", "planner_kinds", "param_vector", "LidarConfig", "LaserScan",
+           "World", "LocalPlanner", "DwaPlanner"]

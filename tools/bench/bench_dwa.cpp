@@ -1,0 +1,102 @@
+// One DWA cycle in a cluttered scene: the whole cycle (scan -> rolling costmap update
+// -> distance field -> path/goal maps -> DWA) and the planning part alone (costmap
+// precomputed), at the Jackal defaults and at vx_samples 20 x vtheta_samples 60.
+// Prints microseconds per cycle; the targets are <= 100 us (planning, defaults) and
+// <= 2 ms (whole cycle).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "appld/dwa/dwa_planner.hpp"
+#include "appld/ray_caster.hpp"
+#include "appld/rolling_costmap.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+appld::World clutter() {
+  // 20 m x 20 m with 0.15 m posts every ~1.2 m (jittered), leaving a clear start.
+  const int n = 400;
+  std::vector<std::uint8_t> cells(n * n, 0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.35, 0.35);
+  for (double px = 1.0; px < 20.0; px += 1.2) {
+    for (double py = 1.0; py < 20.0; py += 1.2) {
+      const double cx = px + jitter(rng), cy = py + jitter(rng);
+      if (std::hypot(cx - 10.0, cy - 10.0) < 0.9) continue;
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x)
+          if (std::hypot((x + 0.5) * 0.05 - cx, (y + 0.5) * 0.05 - cy) < 0.15) cells[y * n + x] = 1;
+    }
+  }
+  return appld::World(cells, n, n, 0.05, {0.0, 0.0});
+}
+
+template <typename F>
+double microsPerCall(F&& f, int reps) {
+  f();  // warm-up
+  const auto t0 = Clock::now();
+  for (int i = 0; i < reps; ++i) f();
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / reps;
+}
+
+}  // namespace
+
+int main() {
+  const appld::World world = clutter();
+  const appld::Pose2D pose{10.0, 10.0, 0.3};
+  const appld::Velocity vel{0.4, 0.1};
+  const appld::LaserScan scan = appld::castScan(world, pose, appld::LidarConfig(), 1);
+  const std::vector<appld::Point2> path = {{10.0, 10.0}, {16.0, 12.0}};
+  const appld::Pose2D goal{16.0, 12.0, 0.0};
+
+  appld::dwa::DwaPlanner dwa;
+  appld::RollingCostmap rolling;
+  rolling.update(scan, pose);
+  const appld::Costmap map = rolling.snapshot();
+  const auto maps = appld::computePathDistanceMaps(map, path, dwa.footprint().inscribedRadius());
+  appld::PlanningFrame frame;
+  frame.costmap = &map;
+  frame.maps = &maps;
+  frame.path = &path;
+  frame.goal = goal;
+
+  struct Case {
+    const char* name;
+    int vx, vt;
+    double max_v;
+  };
+  const Case cases[] = {{"defaults (6 x 20, 0.5 m/s)", 6, 20, 0.5}, {"dense (20 x 60, 2.0 m/s)", 20, 60, 2.0}};
+  double plan_defaults = 0.0;
+  for (const Case& c : cases) {
+    appld::dwa::DwaParams p;
+    p.vx_samples = c.vx;
+    p.vtheta_samples = c.vt;
+    p.max_vel_x = c.max_v;
+    dwa.setParams(p.toVector());
+    const appld::Velocity v{std::min(c.max_v, 1.5) * 0.8, 0.1};
+    appld::PlanResult last;
+    const double plan_us = microsPerCall([&] { last = dwa.plan(frame, pose, v); }, 2000);
+    const double cycle_us = microsPerCall(
+        [&] {
+          rolling.update(scan, pose);
+          const appld::Costmap m = rolling.snapshot();
+          const auto mg = appld::computePathDistanceMaps(m, path, dwa.footprint().inscribedRadius());
+          appld::PlanningFrame f = frame;
+          f.costmap = &m;
+          f.maps = &mg;
+          last = dwa.plan(f, pose, v);
+        },
+        300);
+    if (c.vx == 6) plan_defaults = plan_us;
+    std::printf("%-28s planning %8.1f us   whole cycle %8.1f us   rollouts %lld steps %lld  cmd (%.2f, %.2f)\n",
+                c.name, plan_us, cycle_us, static_cast<long long>(last.work.rollouts),
+                static_cast<long long>(last.work.steps), last.cmd.v, last.cmd.omega);
+  }
+  std::printf("targets: planning <= 100 us at defaults (%.2fx of target), whole cycle <= 2000 us\n",
+              plan_defaults / 100.0);
+  return 0;
+}

@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# Set-up (tools/setup.sh), then the main job.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tools/setup.sh
+./build/bench_dwa

@@ -6,14 +6,9 @@
 #include "appld/cycle.hpp"
 #include "appld/ray_caster.hpp"
 #include "c_api_support.hpp"
+#include "c_api_types.hpp"
 
-struct appld_world {
-  appld::World world;
-};
 
-struct appld_planner {
-  std::unique_ptr<appld::LocalPlanner> planner;
-};
 
 namespace appld::capi {
 
@@ -171,8 +166,7 @@ int appld_planner_plan_scan(appld_planner* planner, const appld_scan* scan, cons
     out->valid = r.valid ? 1 : 0;
     out->goal_reached = r.goal_reached ? 1 : 0;
     out->reason = r.reason;
-    out->work = {r.work.rollouts, r.work.steps, r.work.footprint_checks, r.work.band_iterations,
-                 r.work.bubbles};
+    out->work = appld::capi::toC(r.work);
   });
 }
 

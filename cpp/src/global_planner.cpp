@@ -39,70 +39,79 @@ bool snapToFree(const Costmap& map, const std::vector<std::uint8_t>& blocked, in
 
 }  // namespace
 
-std::vector<Point2> planGlobalPath(const Costmap& map, const Point2& start, const Point2& goal,
-                                   const GlobalPlannerConfig& config) {
-  if (!std::isfinite(start.x) || !std::isfinite(start.y)) throw Error("global planner: start is not finite");
+NavigationFunction::NavigationFunction(const Costmap& map, const Point2& goal,
+                                       const GlobalPlannerConfig& config)
+    : map_(&map), config_(config), goal_(goal) {
   if (!std::isfinite(goal.x) || !std::isfinite(goal.y)) throw Error("global planner: goal is not finite");
-  int sx, sy, gx, gy;
-  if (!map.worldToCell(start.x, start.y, sx, sy)) throw Error("global planner: start lies outside the map");
+  int gx, gy;
   if (!map.worldToCell(goal.x, goal.y, gx, gy)) throw Error("global planner: goal lies outside the map");
 
   const InflationModel inflation(config.inflation, map.resolution());
   const std::size_t n = static_cast<std::size_t>(map.width()) * map.height();
-  std::vector<std::uint8_t> blocked(n);
+  blocked_.resize(n);
   std::vector<float> cell_cost(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint8_t c = inflation.cost(map.distance()[i]);
-    blocked[i] = c >= kInscribedCost;
-    cell_cost[i] = static_cast<float>(config.neutral_cost + config.cost_factor * c);
+    const double d = map.distance()[i];
+    blocked_[i] = d <= config.inflation.inscribed_radius + kDistanceTolerance;
+    cell_cost[i] = static_cast<float>(config.neutral_cost + config.cost_factor * inflation.cost(d));
   }
   const int snap = static_cast<int>(std::ceil(config.snap_radius / map.resolution()));
-  if (!snapToFree(map, blocked, sx, sy, snap)) throw Error("global planner: the robot is inside an obstacle");
-  if (!snapToFree(map, blocked, gx, gy, snap)) throw Error("global planner: the goal is inside an obstacle");
+  if (!snapToFree(map, blocked_, gx, gy, snap)) throw Error("global planner: the goal is inside an obstacle");
 
   const float inf = std::numeric_limits<float>::infinity();
-  std::vector<float> dist(n, inf);
-  std::vector<int> parent(n, -1);
+  potential_.assign(n, inf);
+  next_.assign(n, -1);
   using Item = std::pair<float, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  const int start_i = static_cast<int>(map.index(sx, sy));
-  const int goal_i = static_cast<int>(map.index(gx, gy));
-  dist[start_i] = 0.0f;
-  open.push({0.0f, start_i});
+  goal_index_ = static_cast<int>(map.index(gx, gy));
+  potential_[goal_index_] = 0.0f;
+  open.push({0.0f, goal_index_});
   const int w = map.width();
   const int ddx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   const int ddy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  const float step[8] = {1, 1, 1, 1, static_cast<float>(M_SQRT2), static_cast<float>(M_SQRT2),
-                         static_cast<float>(M_SQRT2), static_cast<float>(M_SQRT2)};
+  const float diag = static_cast<float>(M_SQRT2);
+  const float step[8] = {1, 1, 1, 1, diag, diag, diag, diag};
   while (!open.empty()) {
     auto [d, i] = open.top();
     open.pop();
-    if (d > dist[i]) continue;
-    if (i == goal_i) break;
+    if (d > potential_[i]) continue;
     const int x = i % w, y = i / w;
     for (int k = 0; k < 8; ++k) {
       const int nx = x + ddx[k], ny = y + ddy[k];
       if (!map.inBounds(nx, ny)) continue;
       const int j = static_cast<int>(map.index(nx, ny));
-      if (blocked[j]) continue;
+      if (blocked_[j]) continue;
       // Diagonal moves may not cut the corner of a blocked cell.
-      if (k >= 4 && (blocked[map.index(nx, y)] || blocked[map.index(x, ny)])) continue;
+      if (k >= 4 && (blocked_[map.index(nx, y)] || blocked_[map.index(x, ny)])) continue;
       const float nd = d + step[k] * 0.5f * (cell_cost[i] + cell_cost[j]);
-      if (nd < dist[j]) {
-        dist[j] = nd;
-        parent[j] = i;
+      if (nd < potential_[j]) {
+        potential_[j] = nd;
+        next_[j] = i;
         open.push({nd, j});
       }
     }
   }
-  if (!std::isfinite(dist[goal_i])) throw Error("global planner: the goal is unreachable");
+}
 
-  std::vector<Point2> path;
-  for (int i = goal_i; i >= 0; i = parent[i]) path.push_back(map.cellCenter(i % w, i / w));
-  std::vector<Point2> forward(path.rbegin(), path.rend());
-  forward.front() = start;
-  forward.push_back(goal);
-  return forward;
+std::vector<Point2> NavigationFunction::pathFrom(const Point2& start) const {
+  if (!std::isfinite(start.x) || !std::isfinite(start.y)) throw Error("global planner: start is not finite");
+  const Costmap& map = *map_;
+  int sx, sy;
+  if (!map.worldToCell(start.x, start.y, sx, sy)) throw Error("global planner: start lies outside the map");
+  const int snap = static_cast<int>(std::ceil(config_.snap_radius / map.resolution()));
+  if (!snapToFree(map, blocked_, sx, sy, snap)) throw Error("global planner: the robot is inside an obstacle");
+  int i = static_cast<int>(map.index(sx, sy));
+  if (!std::isfinite(potential_[i])) throw Error("global planner: the goal is unreachable");
+  std::vector<Point2> path{start};
+  const int w = map.width();
+  for (; i != goal_index_; i = next_[i]) path.push_back(map.cellCenter(i % w, i / w));
+  path.push_back(goal_);
+  return path;
+}
+
+std::vector<Point2> planGlobalPath(const Costmap& map, const Point2& start, const Point2& goal,
+                                   const GlobalPlannerConfig& config) {
+  return NavigationFunction(map, goal, config).pathFrom(start);
 }
 
 }  // namespace appld

@@ -17,7 +17,7 @@ import threading
 import cffi
 import numpy as np
 
-ffi = cffi.FFI()
+_ffi = cffi.FFI()
 _lib = None
 _load_lock = threading.Lock()
 
@@ -64,9 +64,20 @@ def lib():
                 header = path.parent / "appld.h"
                 if not header.exists():
                     raise ImportError(f"{header} is missing: it must sit next to {path.name}")
-                ffi.cdef(_declarations(header))
-                _lib = ffi.dlopen(str(path))
+                _ffi.cdef(_declarations(header))
+                _lib = _ffi.dlopen(str(path))
     return _lib
+
+
+class _LoadingFFI:
+    """The cffi instance, loading the library (and so its declarations) on first use."""
+
+    def __getattr__(self, name):
+        lib()
+        return getattr(_ffi, name)
+
+
+ffi = _LoadingFFI()
 
 
 def check(status: int) -> None:

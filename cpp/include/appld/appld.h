@@ -99,6 +99,101 @@ int appld_planner_set_params(appld_planner* planner, const double* values, int64
 int appld_planner_plan_scan(appld_planner* planner, const appld_scan* scan, const double* pose3,
                             const double* velocity2, const double* goal3, const double* path_xy,
                             int64_t n_path, appld_plan_result* out);
+/* A demonstration's arrays (row-major float64; map uint8, may be NULL). */
+typedef struct {
+  const double* scan_times; int64_t n_scans;
+  const double* ranges; int32_t beams;
+  double angle_min; double angle_increment; double range_min; double range_max;
+  const double* odom_times; int64_t n_odom;
+  const double* poses;       /* n_odom x 3 */
+  const double* velocities;  /* n_odom x 2 */
+  const double* cmd_times; int64_t n_cmds;
+  const double* commands;    /* n_cmds x 2 */
+  const double* goal3;
+  const uint8_t* map; int32_t map_width; int32_t map_height;
+  double map_resolution; double map_origin_x; double map_origin_y;
+} appld_demo;
+
+typedef struct {
+  double t0; double t1;
+  double epsilon;
+  double weight_v; double weight_omega;
+  double controller_frequency;
+  double jitter;
+  uint64_t seed;
+} appld_replay_options;
+
+typedef struct appld_replay_cache appld_replay_cache;
+typedef struct appld_replay_result appld_replay_result;
+
+enum {
+  APPLD_REPLAY_CYCLES = 0,   /* n x 4: cycle start, publish time, v, omega */
+  APPLD_REPLAY_MATCHED = 1   /* k x 3: command time, matched v, matched omega */
+};
+
+void appld_replay_options_default(appld_replay_options* out);
+/* The cache depends on the planner kind only through its footprint. */
+int appld_replay_cache_create(const appld_demo* demo, const char* planner_kind,
+                              appld_replay_cache** out);
+void appld_replay_cache_destroy(appld_replay_cache* cache);
+int appld_replay_cache_memory(const appld_replay_cache* cache, int64_t* bytes_out);
+/* Thread-safe for different planners on the same cache. */
+int appld_bc_loss(const appld_replay_cache* cache, appld_planner* planner,
+                  const appld_replay_options* options, double* loss_out, appld_work* work_out);
+int appld_replay_run(const appld_replay_cache* cache, appld_planner* planner,
+                     const appld_replay_options* options, appld_replay_result** out);
+int appld_replay_result_loss(const appld_replay_result* result, double* loss_out);
+int appld_replay_result_rows(const appld_replay_result* result, int32_t which, int64_t* rows_out);
+int appld_replay_result_copy(const appld_replay_result* result, int32_t which, double* out,
+                             int64_t rows);
+void appld_replay_result_destroy(appld_replay_result* result);
+
+/* Scan features for context prediction (see scan_features.hpp). */
+int appld_scan_features(const double* ranges, int32_t beams, double range_min, double range_max,
+                        int32_t bins, double clip, double* out);
+/* The simulator: robot is "jackal" or "bwibot". */
+typedef struct appld_sim appld_sim;
+typedef struct appld_run appld_run;
+
+typedef struct {
+  double odom_rate; double scan_rate; double controller_frequency; double epsilon;
+  double time_limit; double goal_tolerance; double stuck_window; double stuck_distance;
+  double jitter;
+  uint64_t seed;
+} appld_run_config;
+
+enum {
+  APPLD_RUN_ODOM = 0,      /* m x 6: t, x, y, yaw, v, omega */
+  APPLD_RUN_COMMANDS = 1,  /* k x 3: t, v, omega at the wheels, per odometry tick */
+  APPLD_RUN_SCAN_TIMES = 2,/* n x 1 */
+  APPLD_RUN_RANGES = 3,    /* n x beams */
+  APPLD_RUN_CYCLES = 4     /* p x 5: cycle start, publish, v, omega, context */
+};
+
+int appld_sim_create(const appld_world* world, const char* robot, appld_sim** out);
+void appld_sim_destroy(appld_sim* sim);
+int appld_sim_reset(appld_sim* sim, const double* pose3);
+int appld_sim_step(appld_sim* sim, const double* cmd2, double dt);
+int appld_sim_state(const appld_sim* sim, double* pose3_out, double* velocity2_out,
+                    int32_t* collided_out);
+int appld_sim_collides(const appld_sim* sim, const double* pose3, int32_t* collides_out);
+int appld_sim_lidar(const appld_sim* sim, appld_lidar_config* out);
+int appld_sim_scan(const appld_sim* sim, uint64_t seed, double* ranges_out, int64_t n_ranges);
+
+void appld_run_config_default(appld_run_config* out);
+/* Closed loop from start to goal. With region_map (world-sized int32 grid: region index
+ * per cell, -1 for none) and region_params (n_regions x n_params), every cycle uses the
+ * parameters of the region under the robot (the planted demonstrator); without, the
+ * planner's own parameters. */
+int appld_sim_run(appld_sim* sim, appld_planner* planner, const double* start3, const double* goal3,
+                  const appld_run_config* config, const int32_t* region_map,
+                  const double* region_params, int32_t n_regions, appld_run** out);
+int appld_run_outcome(const appld_run* run, int32_t* outcome_out, double* time_out);
+int appld_run_table_shape(const appld_run* run, int32_t which, int64_t* rows_out, int64_t* cols_out);
+int appld_run_table_copy(const appld_run* run, int32_t which, double* out, int64_t n_values);
+int appld_run_scan_geometry(const appld_run* run, double* angle_min, double* angle_increment,
+                            double* range_min, double* range_max);
+void appld_run_destroy(appld_run* run);
 /* cdef-end */
 
 #pragma GCC visibility pop

@@ -1,9 +1,11 @@
-// Dijkstra from the robot to the goal over a costmap, with navfn's cell costs:
-// 50 + 0.8 * inflation cost, lethal and inscribed cells blocked, 8-connected moves
-// (navfn interpolates a 4-connected potential; diagonal steps weighted by sqrt(2)
-// give a similar shortest path on a grid). A robot or goal standing inside a
-// blocked cell is moved to the nearest free cell first, as a robot whose footprint
-// brushes an inflated wall still has to be able to plan.
+// Dijkstra over a costmap with navfn's cell costs: 50 + 0.8 * inflation cost, lethal
+// and inscribed cells blocked, 8-connected moves (navfn interpolates a 4-connected
+// potential; diagonal steps weighted by sqrt(2) give a similar shortest path on a
+// grid). Like navfn, the search runs from the goal outward once, giving a navigation
+// function from which the path from any start is traced cheaply, so a replay or a
+// closed-loop run can plan from every frame's pose against one computation. A start
+// or goal standing inside a blocked cell is moved to the nearest free cell first, as a
+// robot whose footprint brushes an inflated wall still has to be able to plan.
 #pragma once
 
 #include <vector>
@@ -20,8 +22,28 @@ struct GlobalPlannerConfig {
   double snap_radius = 0.5;  // how far a blocked start/goal may be moved, metres
 };
 
-// World-frame path from `start` to `goal`, one point per cell centre, ending at `goal`.
-// Throws appld::Error when the goal is outside the map or unreachable.
+class APPLD_API NavigationFunction {
+ public:
+  // Throws appld::Error when the goal lies outside the map or inside an obstacle.
+  // `map` must outlive this object.
+  NavigationFunction(const Costmap& map, const Point2& goal, const GlobalPlannerConfig& config);
+
+  // World-frame path from `start` to the goal, one point per cell centre, starting at
+  // `start` and ending at the goal. Throws appld::Error when the start lies outside
+  // the map or cannot reach the goal.
+  std::vector<Point2> pathFrom(const Point2& start) const;
+
+ private:
+  const Costmap* map_;
+  GlobalPlannerConfig config_;
+  std::vector<std::uint8_t> blocked_;
+  std::vector<int> next_;  // toward the goal; -1 at the goal and where unreachable
+  std::vector<float> potential_;
+  Point2 goal_;
+  int goal_index_ = -1;
+};
+
+// One-shot form: the path from `start` to `goal`.
 APPLD_API std::vector<Point2> planGlobalPath(const Costmap& costmap, const Point2& start,
                                              const Point2& goal,
                                              const GlobalPlannerConfig& config);

@@ -1,0 +1,66 @@
+// The closed loop: the simulated robot driven by a local planner under the controller
+// schedule. Odometry is sampled at odom_rate, scans at scan_rate (on odometry ticks);
+// each scan updates the rolling costmap and, as in replay, that frame's global path
+// (traced from the goal's navigation function on the world map) and path/goal maps.
+// A cycle starting at s_k plans from the newest frame and odometry at or before s_k;
+// its command reaches the wheels at s_k + c_k (the compute model's latency) and holds
+// for epsilon, after which the base halts. The run ends at the goal, on collision,
+// when the robot is stuck, or at the time limit. Everything is recorded so a run can
+// serve as a demonstration (the planted demonstrator) or be scored (evaluation).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "appld/compute_model.hpp"
+#include "appld/local_planner.hpp"
+#include "appld/rolling_costmap.hpp"
+#include "appld/simulator.hpp"
+
+namespace appld {
+
+struct ClosedLoopConfig {
+  double odom_rate = 50.0;
+  double scan_rate = 10.0;
+  double controller_frequency = 20.0;
+  double epsilon = 0.25;
+  double time_limit = 60.0;
+  double goal_tolerance = 0.35;
+  double stuck_window = 10.0;    // seconds
+  double stuck_distance = 0.15;  // metres moved within the window
+  ComputeModel compute;
+  std::uint64_t seed = 0;  // sensor noise and compute jitter
+  CostmapConfig costmap;
+};
+
+enum class Outcome { Success = 0, Collision = 1, Stuck = 2, Timeout = 3 };
+
+APPLD_API const char* outcomeName(Outcome outcome);
+
+// Called before every planning cycle; may change the planner's parameters. Returns a
+// context index recorded with the cycle (-1 when not meaningful).
+struct CycleInputs {
+  double time;
+  const LaserScan* scan;
+  Pose2D pose;
+};
+using ParameterPolicy = std::function<int(const CycleInputs&, LocalPlanner&)>;
+
+struct ClosedLoopResult {
+  Outcome outcome = Outcome::Timeout;
+  double time = 0.0;  // when the run ended
+  std::vector<double> odom_times, poses, velocities;  // m, m x 3, m x 2
+  std::vector<double> cmd_times, commands;            // at odometry ticks: the wheels' command
+  std::vector<double> scan_times, ranges;             // n, n x beams
+  int beams = 0;
+  LaserScan scan_geometry;                             // angles and limits (ranges empty)
+  std::vector<double> cycle_start, publish, out_v, out_omega;
+  std::vector<int> cycle_context;
+};
+
+APPLD_API ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose2D& start,
+                                         const Pose2D& goal, const ClosedLoopConfig& config,
+                                         const ParameterPolicy& policy = {});
+
+}  // namespace appld

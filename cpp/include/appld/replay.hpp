@@ -1,0 +1,106 @@
+// Replay of a recorded demonstration through a planner with parameters theta, and the
+// behaviour-cloning loss of the paper's Fig. 4. Everything that does not depend on
+// theta — each frame's local costmap (lethal grid + distance field), its global path
+// and its path/goal distance maps — is computed once into a ReplayCache that any
+// number of threads read at once; one evaluation is then a pass over the controller
+// schedule calling the planner and matching its outputs to the demonstrated commands.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "appld/compute_model.hpp"
+#include "appld/costmap.hpp"
+#include "appld/global_planner.hpp"
+#include "appld/laser_scan.hpp"
+#include "appld/local_planner.hpp"
+#include "appld/rolling_costmap.hpp"
+
+namespace appld {
+
+// A demonstration's arrays (row-major, float64), as recorded.
+struct DemonstrationData {
+  std::vector<double> scan_times;  // n
+  std::vector<double> ranges;      // n x beams
+  int beams = 0;
+  double angle_min = 0, angle_increment = 0, range_min = 0, range_max = 0;
+  std::vector<double> odom_times;  // m
+  std::vector<double> poses;       // m x 3
+  std::vector<double> velocities;  // m x 2
+  std::vector<double> cmd_times;   // k
+  std::vector<double> commands;    // k x 2
+  Pose2D goal;
+  // Optional static map: cells >= 65 (and not 255, unknown) are lethal.
+  std::vector<std::uint8_t> map;
+  int map_width = 0, map_height = 0;
+  double map_resolution = 0.05;
+  Point2 map_origin;
+
+  // Throws appld::Error naming the first inconsistency.
+  void validate() const;
+};
+
+struct ReplayFrame {
+  double time;
+  Pose2D pose;  // newest odometry at or before the scan
+  Costmap costmap;
+  PathDistanceMaps maps;
+  std::vector<Point2> path;
+  bool has_path;  // false when no global path exists from this pose
+};
+
+class APPLD_API ReplayCache {
+ public:
+  // `inscribed_radius` is the planner footprint's (it decides which cells the path
+  // maps block); the global planner inflates the static or accumulated map with it.
+  ReplayCache(DemonstrationData data, double inscribed_radius,
+              const CostmapConfig& costmap = CostmapConfig());
+
+  const DemonstrationData& data() const { return data_; }
+  const std::vector<ReplayFrame>& frames() const { return frames_; }
+  double inscribedRadius() const { return inscribed_radius_; }
+  // Index of the newest scan frame / odometry sample at or before t, or -1.
+  int frameAt(double t) const;
+  int odomAt(double t) const;
+  // Bytes held by the frames.
+  std::size_t memoryBytes() const;
+
+ private:
+  DemonstrationData data_;
+  double inscribed_radius_;
+  std::vector<ReplayFrame> frames_;
+};
+
+struct ReplayOptions {
+  double t0 = -1e300;  // segment [t0, t1); commands outside are ignored
+  double t1 = 1e300;
+  double epsilon = 0.25;
+  double weight_v = 1.0;
+  double weight_omega = 1.0;
+  double controller_frequency = 20.0;
+  ComputeModel compute;
+  std::uint64_t seed = 0;  // jitter
+};
+
+struct ReplayResult {
+  double loss = 0.0;
+  std::vector<double> cycle_start;  // per cycle that ran the planner
+  std::vector<double> publish;
+  std::vector<double> v, omega;
+  std::vector<double> cmd_time;  // demonstrated commands in the segment
+  std::vector<double> matched_v, matched_omega;
+  PlannerWork work;
+};
+
+// Throws appld::Error when the segment holds no demonstrated command.
+APPLD_API ReplayResult replay(const ReplayCache& cache, LocalPlanner& planner,
+                              const ReplayOptions& options);
+
+// Action matching: for each command time, the newest output published in
+// (t - epsilon, t], else none (the robot halts): indices into `publish`, -1 for none.
+// `publish` must be sorted.
+APPLD_API std::vector<int> matchOutputs(const std::vector<double>& cmd_times,
+                                        const std::vector<double>& publish, double epsilon);
+
+}  // namespace appld

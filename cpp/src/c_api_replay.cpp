@@ -1,0 +1,193 @@
+// The C ABI of replay, the BC loss and scan features.
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "appld/replay.hpp"
+#include "appld/scan_features.hpp"
+#include "c_api_support.hpp"
+#include "c_api_types.hpp"
+
+struct appld_replay_cache {
+  appld::ReplayCache cache;
+};
+
+struct appld_replay_result {
+  appld::ReplayResult result;
+};
+
+using appld::capi::guarded;
+using appld::capi::requireNonNull;
+
+namespace {
+
+template <typename T>
+std::vector<T> copyArray(const T* p, std::int64_t n, const char* name) {
+  if (n < 0) throw appld::Error(std::string(name) + " has a negative length");
+  if (n > 0) requireNonNull(p, name);
+  return std::vector<T>(p, p + n);
+}
+
+appld::DemonstrationData readDemo(const appld_demo& d) {
+  appld::DemonstrationData out;
+  out.scan_times = copyArray(d.scan_times, d.n_scans, "scan_times");
+  out.beams = d.beams;
+  if (d.beams <= 0) throw appld::Error("demonstration: scans have no beams");
+  out.ranges = copyArray(d.ranges, d.n_scans * d.beams, "ranges");
+  out.angle_min = d.angle_min;
+  out.angle_increment = d.angle_increment;
+  out.range_min = d.range_min;
+  out.range_max = d.range_max;
+  out.odom_times = copyArray(d.odom_times, d.n_odom, "odom_times");
+  out.poses = copyArray(d.poses, d.n_odom * 3, "poses");
+  out.velocities = copyArray(d.velocities, d.n_odom * 2, "velocities");
+  out.cmd_times = copyArray(d.cmd_times, d.n_cmds, "cmd_times");
+  out.commands = copyArray(d.commands, d.n_cmds * 2, "commands");
+  out.goal = appld::capi::readPose(d.goal3, "goal");
+  if (d.map != nullptr) {
+    if (d.map_width <= 0 || d.map_height <= 0) throw appld::Error("demonstration: static map is empty");
+    out.map.assign(d.map, d.map + static_cast<std::size_t>(d.map_width) * d.map_height);
+    out.map_width = d.map_width;
+    out.map_height = d.map_height;
+    out.map_resolution = d.map_resolution;
+    out.map_origin = {d.map_origin_x, d.map_origin_y};
+  }
+  return out;
+}
+
+appld::ReplayOptions readOptions(const appld_replay_options* o) {
+  appld::ReplayOptions out;
+  if (o == nullptr) return out;
+  out.t0 = o->t0;
+  out.t1 = o->t1;
+  out.epsilon = o->epsilon;
+  out.weight_v = o->weight_v;
+  out.weight_omega = o->weight_omega;
+  out.controller_frequency = o->controller_frequency;
+  out.compute.jitter = o->jitter;
+  out.seed = o->seed;
+  if (!(out.weight_v >= 0.0) || !(out.weight_omega >= 0.0)) throw appld::Error("replay: weights must be >= 0");
+  if (!(out.controller_frequency > 0.0)) throw appld::Error("replay: controller_frequency must be positive");
+  if (!(out.compute.jitter >= 0.0)) throw appld::Error("replay: jitter must be >= 0");
+  return out;
+}
+
+}  // namespace
+
+extern "C" {
+
+void appld_replay_options_default(appld_replay_options* out) {
+  if (out == nullptr) return;
+  const appld::ReplayOptions d;
+  out->t0 = d.t0;
+  out->t1 = d.t1;
+  out->epsilon = d.epsilon;
+  out->weight_v = d.weight_v;
+  out->weight_omega = d.weight_omega;
+  out->controller_frequency = d.controller_frequency;
+  out->jitter = d.compute.jitter;
+  out->seed = d.seed;
+}
+
+int appld_replay_cache_create(const appld_demo* demo, const char* planner_kind, appld_replay_cache** out) {
+  return guarded([&] {
+    requireNonNull(demo, "demo");
+    requireNonNull(planner_kind, "planner_kind");
+    requireNonNull(out, "out");
+    const double r_in = appld::makePlanner(planner_kind)->footprint().inscribedRadius();
+    *out = new appld_replay_cache{appld::ReplayCache(readDemo(*demo), r_in)};
+  });
+}
+
+void appld_replay_cache_destroy(appld_replay_cache* cache) { delete cache; }
+
+int appld_replay_cache_memory(const appld_replay_cache* cache, int64_t* bytes_out) {
+  return guarded([&] {
+    requireNonNull(cache, "cache");
+    requireNonNull(bytes_out, "bytes_out");
+    *bytes_out = static_cast<int64_t>(cache->cache.memoryBytes());
+  });
+}
+
+int appld_bc_loss(const appld_replay_cache* cache, appld_planner* planner,
+                  const appld_replay_options* options, double* loss_out, appld_work* work_out) {
+  return guarded([&] {
+    requireNonNull(cache, "cache");
+    requireNonNull(planner, "planner");
+    requireNonNull(loss_out, "loss_out");
+    const appld::ReplayResult r = appld::replay(cache->cache, appld::capi::plannerOf(planner), readOptions(options));
+    *loss_out = r.loss;
+    if (work_out != nullptr) *work_out = appld::capi::toC(r.work);
+  });
+}
+
+int appld_replay_run(const appld_replay_cache* cache, appld_planner* planner,
+                     const appld_replay_options* options, appld_replay_result** out) {
+  return guarded([&] {
+    requireNonNull(cache, "cache");
+    requireNonNull(planner, "planner");
+    requireNonNull(out, "out");
+    *out = new appld_replay_result{appld::replay(cache->cache, appld::capi::plannerOf(planner), readOptions(options))};
+  });
+}
+
+int appld_replay_result_loss(const appld_replay_result* result, double* loss_out) {
+  return guarded([&] {
+    requireNonNull(result, "result");
+    requireNonNull(loss_out, "loss_out");
+    *loss_out = result->result.loss;
+  });
+}
+
+int appld_replay_result_rows(const appld_replay_result* result, int32_t which, int64_t* rows_out) {
+  return guarded([&] {
+    requireNonNull(result, "result");
+    requireNonNull(rows_out, "rows_out");
+    if (which == APPLD_REPLAY_CYCLES) {
+      *rows_out = static_cast<int64_t>(result->result.cycle_start.size());
+    } else if (which == APPLD_REPLAY_MATCHED) {
+      *rows_out = static_cast<int64_t>(result->result.cmd_time.size());
+    } else {
+      throw appld::Error("unknown replay result table " + std::to_string(which));
+    }
+  });
+}
+
+int appld_replay_result_copy(const appld_replay_result* result, int32_t which, double* out, int64_t rows) {
+  return guarded([&] {
+    requireNonNull(result, "result");
+    requireNonNull(out, "out");
+    const appld::ReplayResult& r = result->result;
+    if (which == APPLD_REPLAY_CYCLES) {
+      if (rows != static_cast<int64_t>(r.cycle_start.size())) throw appld::Error("row count mismatch");
+      for (std::size_t i = 0; i < r.cycle_start.size(); ++i) {
+        out[4 * i] = r.cycle_start[i];
+        out[4 * i + 1] = r.publish[i];
+        out[4 * i + 2] = r.v[i];
+        out[4 * i + 3] = r.omega[i];
+      }
+    } else if (which == APPLD_REPLAY_MATCHED) {
+      if (rows != static_cast<int64_t>(r.cmd_time.size())) throw appld::Error("row count mismatch");
+      for (std::size_t i = 0; i < r.cmd_time.size(); ++i) {
+        out[3 * i] = r.cmd_time[i];
+        out[3 * i + 1] = r.matched_v[i];
+        out[3 * i + 2] = r.matched_omega[i];
+      }
+    } else {
+      throw appld::Error("unknown replay result table " + std::to_string(which));
+    }
+  });
+}
+
+void appld_replay_result_destroy(appld_replay_result* result) { delete result; }
+
+int appld_scan_features(const double* ranges, int32_t beams, double range_min, double range_max,
+                        int32_t bins, double clip, double* out) {
+  return guarded([&] {
+    requireNonNull(ranges, "ranges");
+    requireNonNull(out, "out");
+    appld::scanFeatures(ranges, beams, range_min, range_max, {bins, clip}, out);
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,160 @@
+#include "appld/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <memory>
+
+#include "appld/global_planner.hpp"
+
+namespace appld {
+
+const char* outcomeName(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::Success: return "success";
+    case Outcome::Collision: return "collision";
+    case Outcome::Stuck: return "stuck";
+    case Outcome::Timeout: return "timeout";
+  }
+  return "unknown";
+}
+
+namespace {
+
+struct Frame {
+  Costmap costmap;
+  PathDistanceMaps maps;
+  std::vector<Point2> path;
+  bool has_path = false;
+};
+
+}  // namespace
+
+ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose2D& start,
+                               const Pose2D& goal, const ClosedLoopConfig& config,
+                               const ParameterPolicy& policy) {
+  if (!(config.odom_rate > 0) || !(config.scan_rate > 0) || !(config.controller_frequency > 0)) {
+    throw Error("closed loop: rates must be positive");
+  }
+  if (!(config.time_limit > 0) || !(config.epsilon > 0)) throw Error("closed loop: time_limit and epsilon must be positive");
+  const int ticks_per_scan = std::max(1, static_cast<int>(std::lround(config.odom_rate / config.scan_rate)));
+  const double dt = 1.0 / config.odom_rate;
+  const World& world = sim.world();
+  const Costmap world_map(world.cells(), world.width(), world.height(), world.resolution(), world.origin());
+  const double r_in = planner.footprint().inscribedRadius();
+  GlobalPlannerConfig gconf;
+  gconf.inflation.inscribed_radius = r_in;
+  gconf.inflation.inflation_radius = r_in + 0.25;
+  const NavigationFunction nav(world_map, {goal.x, goal.y}, gconf);
+
+  ClosedLoopResult out;
+  sim.reset(start);
+  planner.reset();
+  RollingCostmap rolling(config.costmap);
+  ControllerSchedule schedule(kControllerPhase, config.controller_frequency, config.compute,
+                              config.seed ^ 0xA5A5A5A5ull);
+  std::unique_ptr<Frame> frame;
+  LaserScan latest_scan;
+  Pose2D odom_pose = start;
+  Velocity odom_vel{};
+
+  struct Output {
+    double publish;
+    Velocity cmd;
+  };
+  std::deque<Output> pending;
+  bool active = false;
+  Output current{0.0, {}};
+  std::deque<std::pair<double, Point2>> history;
+
+  long tick = 0;
+  double t = 0.0;
+  auto finish = [&](Outcome o) {
+    out.outcome = o;
+    out.time = t;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  while (true) {
+    // Events due now, in the order that makes "newest output in (t - eps, t]" and
+    // "newest sensor frame at or before s" hold exactly.
+    while (!pending.empty() && pending.front().publish <= t) {
+      current = pending.front();
+      active = true;
+      pending.pop_front();
+    }
+    if (active && current.publish + config.epsilon <= t) active = false;
+    const double tick_time = static_cast<double>(tick) * dt;
+    if (tick_time <= t) {
+      const Pose2D p = sim.pose();
+      odom_pose = p;
+      odom_vel = sim.velocity();
+      out.odom_times.push_back(tick_time);
+      out.poses.insert(out.poses.end(), {p.x, p.y, p.theta});
+      out.velocities.insert(out.velocities.end(), {odom_vel.v, odom_vel.omega});
+      const Velocity wheels = active ? current.cmd : Velocity{};
+      out.cmd_times.push_back(tick_time);
+      out.commands.insert(out.commands.end(), {wheels.v, wheels.omega});
+      if (tick % ticks_per_scan == 0) {
+        latest_scan = sim.scan(config.seed * 1000003ull + static_cast<std::uint64_t>(tick));
+        out.scan_times.push_back(tick_time);
+        out.ranges.insert(out.ranges.end(), latest_scan.ranges.begin(), latest_scan.ranges.end());
+        out.beams = static_cast<int>(latest_scan.ranges.size());
+        out.scan_geometry = {latest_scan.angle_min, latest_scan.angle_increment,
+                             latest_scan.range_min, latest_scan.range_max, {}};
+        rolling.update(latest_scan, p);
+        frame = std::make_unique<Frame>();
+        frame->costmap = rolling.snapshot();
+        try {
+          frame->path = nav.pathFrom({p.x, p.y});
+          frame->has_path = true;
+          frame->maps = computePathDistanceMaps(frame->costmap, frame->path, r_in);
+        } catch (const Error&) {
+          frame->has_path = false;
+        }
+      }
+      history.push_back({tick_time, {p.x, p.y}});
+      while (!history.empty() && history.front().first < tick_time - config.stuck_window) history.pop_front();
+      ++tick;
+      if (sim.collided()) return finish(Outcome::Collision), out;
+      if (std::hypot(p.x - goal.x, p.y - goal.y) <= config.goal_tolerance) return finish(Outcome::Success), out;
+      if (tick_time >= config.stuck_window && !history.empty() &&
+          std::hypot(p.x - history.front().second.x, p.y - history.front().second.y) < config.stuck_distance) {
+        return finish(Outcome::Stuck), out;
+      }
+      if (tick_time >= config.time_limit) return finish(Outcome::Timeout), out;
+    }
+    if (schedule.cycleStart() <= t && frame) {
+      const double s = schedule.cycleStart();
+      int context = -1;
+      if (policy) context = policy({s, &latest_scan, odom_pose}, planner);
+      PlanResult r;
+      if (frame->has_path) {
+        PlanningFrame view;
+        view.costmap = &frame->costmap;
+        view.maps = &frame->maps;
+        view.path = &frame->path;
+        view.goal = goal;
+        r = planner.plan(view, odom_pose, odom_vel);
+      }
+      const double published = schedule.finishCycle(r.work);
+      pending.push_back({published, r.cmd});
+      out.cycle_start.push_back(s);
+      out.publish.push_back(published);
+      out.out_v.push_back(r.cmd.v);
+      out.out_omega.push_back(r.cmd.omega);
+      out.cycle_context.push_back(context);
+      continue;  // a zero-latency output may be due now
+    }
+    double next = static_cast<double>(tick) * dt;
+    if (!pending.empty()) next = std::min(next, pending.front().publish);
+    if (active) next = std::min(next, current.publish + config.epsilon);
+    next = std::min(next, frame ? schedule.cycleStart() : inf);
+    if (next > t) {
+      sim.step(active ? current.cmd : Velocity{}, next - t);
+      t = next;
+    }
+  }
+}
+
+}  // namespace appld

@@ -1,0 +1,220 @@
+#include "appld/replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace appld {
+
+namespace {
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw Error("demonstration: " + message);
+}
+
+void requireIncreasing(const std::vector<double>& t, const char* name) {
+  require(!t.empty(), std::string(name) + " is empty");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    require(std::isfinite(t[i]), std::string(name) + " holds a non-finite time");
+    if (i) require(t[i] > t[i - 1], std::string(name) + " is not strictly increasing");
+  }
+}
+
+int newestAtOrBefore(const std::vector<double>& times, double t) {
+  const auto it = std::upper_bound(times.begin(), times.end(), t);
+  return static_cast<int>(it - times.begin()) - 1;
+}
+
+// The global map the path is planned on: the static map when there is one, else every
+// return of every scan marked on a grid that covers the whole run.
+Costmap globalMap(const DemonstrationData& d, const std::vector<Pose2D>& scan_poses) {
+  if (!d.map.empty()) {
+    std::vector<std::uint8_t> lethal(d.map.size());
+    for (std::size_t i = 0; i < d.map.size(); ++i) lethal[i] = d.map[i] >= 65 && d.map[i] != 255;
+    return Costmap(std::move(lethal), d.map_width, d.map_height, d.map_resolution, d.map_origin);
+  }
+  const double res = 0.05, margin = 6.0;
+  double x0 = d.goal.x, x1 = d.goal.x, y0 = d.goal.y, y1 = d.goal.y;
+  for (const Pose2D& p : scan_poses) {
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  }
+  x0 -= margin, y0 -= margin, x1 += margin, y1 += margin;
+  const int w = static_cast<int>(std::ceil((x1 - x0) / res));
+  const int h = static_cast<int>(std::ceil((y1 - y0) / res));
+  std::vector<std::uint8_t> lethal(static_cast<std::size_t>(w) * h, 0);
+  for (std::size_t f = 0; f < scan_poses.size(); ++f) {
+    const Pose2D& p = scan_poses[f];
+    for (int b = 0; b < d.beams; ++b) {
+      const double r = d.ranges[f * d.beams + b];
+      if (!(r >= d.range_min && r <= d.range_max) || r > margin) continue;
+      const double a = p.theta + d.angle_min + b * d.angle_increment;
+      const int cx = static_cast<int>(std::floor((p.x + r * std::cos(a) - x0) / res));
+      const int cy = static_cast<int>(std::floor((p.y + r * std::sin(a) - y0) / res));
+      if (cx >= 0 && cy >= 0 && cx < w && cy < h) lethal[static_cast<std::size_t>(cy) * w + cx] = 1;
+    }
+  }
+  return Costmap(std::move(lethal), w, h, res, {x0, y0});
+}
+
+}  // namespace
+
+void DemonstrationData::validate() const {
+  requireIncreasing(scan_times, "scan_times");
+  requireIncreasing(odom_times, "odom_times");
+  requireIncreasing(cmd_times, "cmd_times");
+  require(beams > 0, "scans have no beams");
+  require(ranges.size() == scan_times.size() * static_cast<std::size_t>(beams),
+          "ranges do not hold scan_times x beams values");
+  require(angle_increment > 0.0 && std::isfinite(angle_min), "scan angles are invalid");
+  require(range_max > range_min && range_min >= 0.0, "need 0 <= range_min < range_max");
+  require(poses.size() == odom_times.size() * 3, "poses do not hold odom_times x 3 values");
+  require(velocities.size() == odom_times.size() * 2, "velocities do not hold odom_times x 2 values");
+  require(commands.size() == cmd_times.size() * 2, "commands do not hold cmd_times x 2 values");
+  for (double v : poses) require(std::isfinite(v), "a pose is not finite");
+  for (double v : velocities) require(std::isfinite(v), "a velocity is not finite");
+  for (double v : commands) require(std::isfinite(v), "a command is not finite");
+  require(std::isfinite(goal.x) && std::isfinite(goal.y) && std::isfinite(goal.theta), "goal is not finite");
+  if (!map.empty()) {
+    require(map_width > 0 && map_height > 0 &&
+                map.size() == static_cast<std::size_t>(map_width) * map_height,
+            "static map size does not match its width x height");
+    require(map_resolution > 0.0, "static map resolution must be positive");
+  }
+}
+
+ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius, const CostmapConfig& config)
+    : data_(std::move(data)), inscribed_radius_(inscribed_radius) {
+  data_.validate();
+  const std::size_t n = data_.scan_times.size();
+  std::vector<Pose2D> scan_poses(n);
+  for (std::size_t f = 0; f < n; ++f) {
+    // Before the first odometry sample the robot is where that sample says.
+    const int o = std::max(0, newestAtOrBefore(data_.odom_times, data_.scan_times[f]));
+    scan_poses[f] = {data_.poses[3 * o], data_.poses[3 * o + 1], data_.poses[3 * o + 2]};
+  }
+  const Costmap global = globalMap(data_, scan_poses);
+  GlobalPlannerConfig gconf;
+  gconf.inflation.inscribed_radius = inscribed_radius;
+  gconf.inflation.inflation_radius = inscribed_radius + 0.25;
+  const NavigationFunction nav(global, {data_.goal.x, data_.goal.y}, gconf);
+
+  RollingCostmap rolling(config);
+  LaserScan scan;
+  scan.angle_min = data_.angle_min;
+  scan.angle_increment = data_.angle_increment;
+  scan.range_min = data_.range_min;
+  scan.range_max = data_.range_max;
+  frames_.reserve(n);
+  for (std::size_t f = 0; f < n; ++f) {
+    scan.ranges.assign(data_.ranges.begin() + static_cast<std::ptrdiff_t>(f * data_.beams),
+                       data_.ranges.begin() + static_cast<std::ptrdiff_t>((f + 1) * data_.beams));
+    rolling.update(scan, scan_poses[f]);
+    ReplayFrame frame{data_.scan_times[f], scan_poses[f], rolling.snapshot(), {}, {}, false};
+    try {
+      frame.path = nav.pathFrom({scan_poses[f].x, scan_poses[f].y});
+      frame.has_path = true;
+    } catch (const Error&) {
+      frame.has_path = false;  // the planner gets no path and halts, as move_base would
+    }
+    if (frame.has_path) frame.maps = computePathDistanceMaps(frame.costmap, frame.path, inscribed_radius);
+    frames_.push_back(std::move(frame));
+  }
+}
+
+int ReplayCache::frameAt(double t) const { return newestAtOrBefore(data_.scan_times, t); }
+
+int ReplayCache::odomAt(double t) const { return newestAtOrBefore(data_.odom_times, t); }
+
+std::size_t ReplayCache::memoryBytes() const {
+  std::size_t bytes = 0;
+  for (const ReplayFrame& f : frames_) {
+    bytes += f.costmap.lethal().size() + f.costmap.distance().size() * sizeof(float) +
+             (f.maps.path_dist.size() + f.maps.goal_dist.size()) * sizeof(std::uint16_t) +
+             f.path.size() * sizeof(Point2);
+  }
+  return bytes;
+}
+
+std::vector<int> matchOutputs(const std::vector<double>& cmd_times, const std::vector<double>& publish,
+                              double epsilon) {
+  std::vector<int> out(cmd_times.size(), -1);
+  for (std::size_t i = 0; i < cmd_times.size(); ++i) {
+    const int j = newestAtOrBefore(publish, cmd_times[i]);
+    if (j >= 0 && publish[j] > cmd_times[i] - epsilon) out[i] = j;
+  }
+  return out;
+}
+
+ReplayResult replay(const ReplayCache& cache, LocalPlanner& planner, const ReplayOptions& options) {
+  if (!(options.epsilon > 0.0)) throw Error("replay: epsilon must be positive");
+  if (!(options.t1 > options.t0)) throw Error("replay: the segment is empty (t1 <= t0)");
+  if (std::fabs(planner.footprint().inscribedRadius() - cache.inscribedRadius()) > 1e-9) {
+    throw Error("replay: the cache was built for a different footprint than this planner's");
+  }
+  const DemonstrationData& d = cache.data();
+  ReplayResult result;
+  const auto first = std::lower_bound(d.cmd_times.begin(), d.cmd_times.end(), options.t0);
+  const auto last = std::lower_bound(d.cmd_times.begin(), d.cmd_times.end(), options.t1);
+  if (first == last) throw Error("replay: the segment holds no demonstrated command");
+  result.cmd_time.assign(first, last);
+
+  planner.reset();
+  // The controller runs on the recording's clock, as if it had started with the first
+  // scan: cycles fall on that grid (exactly the closed loop's while cycles fit in the
+  // period), beginning a little before t0 so the segment's first commands can match.
+  const double period = 1.0 / options.controller_frequency;
+  const double origin = d.scan_times.front() + kControllerPhase;
+  const double warm = std::max(options.t0 - options.epsilon, origin);
+  const double start = origin + std::ceil((warm - origin) / period - 1e-9) * period;
+  ControllerSchedule schedule(start, options.controller_frequency, options.compute, options.seed);
+  const double end = std::min(options.t1, d.cmd_times.back() + options.epsilon);
+  PlanningFrame view;
+  while (schedule.cycleStart() < end) {
+    const double s = schedule.cycleStart();
+    const int f = cache.frameAt(s);
+    const int o = std::max(0, cache.odomAt(s));
+    const ReplayFrame& frame = cache.frames()[static_cast<std::size_t>(f)];
+    const Pose2D pose{d.poses[3 * o], d.poses[3 * o + 1], d.poses[3 * o + 2]};
+    const Velocity vel{d.velocities[2 * o], d.velocities[2 * o + 1]};
+    PlanResult r;
+    if (frame.has_path) {
+      view.costmap = &frame.costmap;
+      view.maps = &frame.maps;
+      view.path = &frame.path;
+      view.goal = d.goal;
+      r = planner.plan(view, pose, vel);
+    } else {
+      r.reason = "no global path";
+    }
+    result.work.rollouts += r.work.rollouts;
+    result.work.steps += r.work.steps;
+    result.work.footprint_checks += r.work.footprint_checks;
+    result.work.band_iterations += r.work.band_iterations;
+    result.work.bubbles += r.work.bubbles;
+    const double published = schedule.finishCycle(r.work);
+    result.cycle_start.push_back(s);
+    result.publish.push_back(published);
+    result.v.push_back(r.cmd.v);
+    result.omega.push_back(r.cmd.omega);
+  }
+
+  const std::vector<int> match = matchOutputs(result.cmd_time, result.publish, options.epsilon);
+  const std::size_t k0 = static_cast<std::size_t>(first - d.cmd_times.begin());
+  double total = 0.0;
+  result.matched_v.resize(match.size());
+  result.matched_omega.resize(match.size());
+  for (std::size_t i = 0; i < match.size(); ++i) {
+    const double mv = match[i] >= 0 ? result.v[match[i]] : 0.0;
+    const double mw = match[i] >= 0 ? result.omega[match[i]] : 0.0;
+    result.matched_v[i] = mv;
+    result.matched_omega[i] = mw;
+    const double ev = d.commands[2 * (k0 + i)] - mv;
+    const double ew = d.commands[2 * (k0 + i) + 1] - mw;
+    total += options.weight_v * ev * ev + options.weight_omega * ew * ew;
+  }
+  result.loss = total / static_cast<double>(match.size());
+  return result;
+}
+
+}  // namespace appld

@@ -1,0 +1,150 @@
+"""Replay and the behaviour-cloning loss (the paper's Fig. 4) from Python.
+
+`bc_loss(demo, planner, params)` replays the demonstration (or a time slice of it)
+through the C++ planner with parameters θ under the controller schedule and the compute
+model, matches every demonstrated command to the newest output published within the
+last ε seconds (else zero), and returns the mean weighted squared error. The θ-free part
+of the replay (costmaps, distance fields, global paths, path maps) is built once per
+demonstration and planner footprint and shared by every call and thread.
+"""
+
+from __future__ import annotations
+
+import threading
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+
+from appld._native import array_ptr, check, ffi, lib
+from appld.planning import LocalPlanner, param_vector
+
+
+class ReplayCache:
+    """The θ-independent replay inputs of one demonstration for one planner kind."""
+
+    def __init__(self, demo, planner_kind: str):
+        self.demo = demo
+        self.planner_kind = planner_kind
+        keep = []
+
+        def ptr(array, name, dtype=np.float64):
+            array = np.ascontiguousarray(array, dtype=dtype)
+            keep.append(array)
+            return array_ptr(array, name, dtype)
+
+        c = ffi.new("appld_demo *")
+        c.scan_times, c.n_scans = ptr(demo.scan_times, "scan_times"), len(demo.scan_times)
+        c.ranges, c.beams = ptr(demo.ranges, "ranges"), demo.ranges.shape[1]
+        c.angle_min, c.angle_increment = demo.angle_min, demo.angle_increment
+        c.range_min, c.range_max = demo.range_min, demo.range_max
+        c.odom_times, c.n_odom = ptr(demo.odom_times, "odom_times"), len(demo.odom_times)
+        c.poses, c.velocities = ptr(demo.poses, "poses"), ptr(demo.velocities, "velocities")
+        c.cmd_times, c.n_cmds = ptr(demo.cmd_times, "cmd_times"), len(demo.cmd_times)
+        c.commands = ptr(demo.commands, "commands")
+        c.goal3 = ptr(demo.goal, "goal")
+        if demo.static_map is not None:
+            m = demo.static_map
+            c.map = ptr(m.occupancy, "static map", np.uint8)
+            c.map_height, c.map_width = m.occupancy.shape
+            c.map_resolution = m.map_resolution
+            c.map_origin_x, c.map_origin_y = float(m.map_origin[0]), float(m.map_origin[1])
+        out = ffi.new("appld_replay_cache **")
+        check(lib().appld_replay_cache_create(c, planner_kind.encode(), out))
+        self._handle = ffi.gc(out[0], lib().appld_replay_cache_destroy)
+
+    @property
+    def memory_bytes(self) -> int:
+        out = ffi.new("int64_t *")
+        check(lib().appld_replay_cache_memory(self._handle, out))
+        return int(out[0])
+
+
+_caches: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_caches_lock = threading.Lock()
+
+
+def replay_cache(demo, planner_kind: str) -> ReplayCache:
+    """The shared cache of `demo` for `planner_kind` (built on first use)."""
+    with _caches_lock:
+        per_demo = _caches.setdefault(demo, {})
+        cache = per_demo.get(planner_kind)
+        if cache is None:
+            cache = per_demo[planner_kind] = ReplayCache(demo, planner_kind)
+        return cache
+
+
+def _options(segment, epsilon, weights, controller_frequency, jitter, seed):
+    o = ffi.new("appld_replay_options *")
+    lib().appld_replay_options_default(o)
+    if segment is not None:
+        t0, t1 = segment
+        if not (np.isfinite(t0) and np.isfinite(t1)) or t1 <= t0:
+            raise ValueError(f"segment must be (t0, t1) with t0 < t1, got {segment}")
+        o.t0, o.t1 = float(t0), float(t1)
+    if not epsilon > 0:
+        raise ValueError(f"epsilon must be positive, got {epsilon}")
+    w = tuple(float(x) for x in weights)
+    if len(w) != 2 or min(w) < 0:
+        raise ValueError(f"weights must be two numbers >= 0 (H's diagonal for v, ω), got {weights}")
+    o.epsilon, (o.weight_v, o.weight_omega) = float(epsilon), w
+    o.controller_frequency, o.jitter = float(controller_frequency), float(jitter)
+    o.seed = int(seed) & 0xFFFFFFFFFFFFFFFF
+    return o
+
+
+def _planner(planner, params) -> LocalPlanner:
+    if isinstance(planner, str):
+        return LocalPlanner(params, kind=planner)
+    if params is not None:
+        planner.set_params(params)
+    return planner
+
+
+def bc_loss(demo, planner, params=None, segment=None, epsilon: float = 0.25, weights=(1.0, 1.0), *,
+            controller_frequency: float = 20.0, jitter: float = 0.0, seed: int = 0) -> float:
+    """BC loss of `planner` ("dwa", "eband" or a planner object) with `params` on `demo`
+    (restricted to commands in `segment` = (t0, t1) when given)."""
+    p = _planner(planner, params)
+    cache = replay_cache(demo, p.kind)
+    loss = ffi.new("double *")
+    check(lib().appld_bc_loss(cache._handle, p._handle,
+                              _options(segment, epsilon, weights, controller_frequency, jitter, seed),
+                              loss, ffi.NULL))
+    return float(loss[0])
+
+
+@dataclass(frozen=True, eq=False)
+class ReplayOutput:
+    """What a replay produced: per planner cycle (start, publish time, v, ω) and per
+    demonstrated command (time, demonstrated v, ω, matched v, ω), and the loss."""
+
+    loss: float
+    cycles: np.ndarray
+    matched: np.ndarray
+
+
+def replay(demo, planner, params=None, segment=None, epsilon: float = 0.25, weights=(1.0, 1.0), *,
+           controller_frequency: float = 20.0, jitter: float = 0.0, seed: int = 0) -> ReplayOutput:
+    """Like `bc_loss`, returning the planner's timed outputs and the matched commands."""
+    p = _planner(planner, params)
+    cache = replay_cache(demo, p.kind)
+    out = ffi.new("appld_replay_result **")
+    check(lib().appld_replay_run(cache._handle, p._handle,
+                                 _options(segment, epsilon, weights, controller_frequency, jitter, seed),
+                                 out))
+    result = ffi.gc(out[0], lib().appld_replay_result_destroy)
+    loss = ffi.new("double *")
+    check(lib().appld_replay_result_loss(result, loss))
+    tables = []
+    for which, cols in ((0, 4), (1, 3)):
+        rows = ffi.new("int64_t *")
+        check(lib().appld_replay_result_rows(result, which, rows))
+        table = np.empty((rows[0], cols))
+        check(lib().appld_replay_result_copy(result, which, array_ptr(table, "table"), rows[0]))
+        tables.append(table)
+    matched = tables[1]
+    i0 = np.searchsorted(demo.cmd_times, matched[0, 0]) if len(matched) else 0
+    demonstrated = demo.commands[i0:i0 + len(matched)]
+    matched = np.column_stack([matched[:, 0], demonstrated, matched[:, 1:]])
+    return ReplayOutput(float(loss[0]), tables[0], matched)

@@ -1,0 +1,176 @@
+"""The simulator seen from Python: a world with a robot that can be stepped by hand (the
+human-like demonstrator does) or driven by a planner in the C++ closed loop.
+
+A closed-loop run returns everything it recorded; `RunResult.to_demonstration()` makes
+a `Demonstration` of it (the planted demonstrator uses that).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from appld._native import array_ptr, check, ffi, lib
+from appld.demonstration import Demonstration, StaticMap
+from appld.planning import LidarConfig, LocalPlanner, World, _vector, param_vector
+
+OUTCOMES = ("success", "collision", "stuck", "timeout")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Closed-loop settings; `jitter` is the compute model's relative noise."""
+
+    odom_rate: float = 50.0
+    scan_rate: float = 10.0
+    controller_frequency: float = 20.0
+    epsilon: float = 0.25
+    time_limit: float = 60.0
+    goal_tolerance: float = 0.35
+    stuck_window: float = 10.0
+    stuck_distance: float = 0.15
+    jitter: float = 0.0
+    seed: int = 0
+
+    def _c(self):
+        c = ffi.new("appld_run_config *")
+        for name in ("odom_rate", "scan_rate", "controller_frequency", "epsilon", "time_limit",
+                     "goal_tolerance", "stuck_window", "stuck_distance", "jitter"):
+            setattr(c, name, float(getattr(self, name)))
+        c.seed = int(self.seed) & 0xFFFFFFFFFFFFFFFF
+        return c
+
+
+@dataclass(frozen=True, eq=False)
+class RunResult:
+    """A closed-loop run: outcome ("success", "collision", "stuck", "timeout"), end time,
+    and the recorded streams (odometry rows t, x, y, yaw, v, ω; wheel commands per tick
+    t, v, ω; scans; planner cycles start, publish, v, ω, context)."""
+
+    outcome: str
+    time: float
+    odom: np.ndarray
+    commands: np.ndarray
+    scan_times: np.ndarray
+    ranges: np.ndarray
+    cycles: np.ndarray
+    angle_min: float
+    angle_increment: float
+    range_min: float
+    range_max: float
+    goal: tuple
+    static_map: StaticMap | None = None
+
+    @property
+    def success(self) -> bool:
+        return self.outcome == "success"
+
+    def to_demonstration(self, region_labels=None, region_names=None) -> Demonstration:
+        return Demonstration(
+            scan_times=self.scan_times, ranges=self.ranges, angle_min=self.angle_min,
+            angle_increment=self.angle_increment, range_min=self.range_min, range_max=self.range_max,
+            odom_times=self.odom[:, 0], poses=self.odom[:, 1:4], velocities=self.odom[:, 4:6],
+            cmd_times=self.commands[:, 0], commands=self.commands[:, 1:3], goal=self.goal,
+            static_map=self.static_map, region_labels=region_labels, region_names=region_names)
+
+
+class Simulator:
+    """A robot ("jackal" or "bwibot") in a world (an `appld.World` or a
+    `appld.worlds.WorldSpec`)."""
+
+    def __init__(self, world, robot: str | None = None):
+        self.spec = None
+        if not isinstance(world, World):
+            self.spec = world
+            robot = robot or world.robot
+            world = World(world.occupancy, world.resolution, world.origin)
+        self.world = world
+        self.robot = robot or "jackal"
+        out = ffi.new("appld_sim **")
+        check(lib().appld_sim_create(world._handle, self.robot.encode(), out))
+        self._handle = ffi.gc(out[0], lib().appld_sim_destroy)
+        c = ffi.new("appld_lidar_config *")
+        check(lib().appld_sim_lidar(self._handle, c))
+        self.lidar = LidarConfig(c.fov, c.beams, c.range_min, c.range_max, c.noise_std)
+
+    def reset(self, pose) -> None:
+        pose = _vector(pose, 3, "pose")
+        check(lib().appld_sim_reset(self._handle, array_ptr(pose, "pose")))
+
+    def step(self, command, dt: float) -> None:
+        command = _vector(command, 2, "command")
+        check(lib().appld_sim_step(self._handle, array_ptr(command, "command"), float(dt)))
+
+    @property
+    def state(self):
+        """(pose (3,), velocity (2,), collided)."""
+        pose, vel = np.empty(3), np.empty(2)
+        collided = ffi.new("int32_t *")
+        check(lib().appld_sim_state(self._handle, array_ptr(pose, "pose"), array_ptr(vel, "velocity"),
+                                    collided))
+        return pose, vel, bool(collided[0])
+
+    def collides(self, pose) -> bool:
+        pose = _vector(pose, 3, "pose")
+        out = ffi.new("int32_t *")
+        check(lib().appld_sim_collides(self._handle, array_ptr(pose, "pose"), out))
+        return bool(out[0])
+
+    def scan(self, seed: int = 0) -> np.ndarray:
+        ranges = np.empty(self.lidar.beams)
+        check(lib().appld_sim_scan(self._handle, int(seed) & 0xFFFFFFFFFFFFFFFF,
+                                   array_ptr(ranges, "ranges"), ranges.size))
+        return ranges
+
+    def run(self, planner: LocalPlanner, start, goal, config: RunConfig = RunConfig(),
+            region_params=None) -> RunResult:
+        """Drives from `start` to `goal` with `planner`. `region_params`, a list of
+        parameter sets (mappings or vectors) indexed like the world spec's regions, makes
+        every cycle use the set of the region under the robot."""
+        start, goal = _vector(start, 3, "start"), _vector(goal, 3, "goal")
+        region_map = ffi.NULL
+        params_ptr, n_regions = ffi.NULL, 0
+        keep = []
+        if region_params is not None:
+            if self.spec is None:
+                raise ValueError("region_params needs a world spec with regions")
+            if len(region_params) != len(self.spec.regions):
+                raise ValueError(f"region_params has {len(region_params)} sets for "
+                                 f"{len(self.spec.regions)} regions")
+            grid = _region_grid(self.spec)
+            matrix = np.ascontiguousarray(np.stack([param_vector(planner.kind, p) for p in region_params]))
+            keep += [grid, matrix]
+            region_map = array_ptr(grid, "region map", np.int32)
+            params_ptr, n_regions = array_ptr(matrix, "region params"), matrix.shape[0]
+        out = ffi.new("appld_run **")
+        check(lib().appld_sim_run(self._handle, planner._handle, array_ptr(start, "start"),
+                                  array_ptr(goal, "goal"), config._c(), region_map, params_ptr,
+                                  n_regions, out))
+        run = ffi.gc(out[0], lib().appld_run_destroy)
+        outcome, end = ffi.new("int32_t *"), ffi.new("double *")
+        check(lib().appld_run_outcome(run, outcome, end))
+        geometry = [ffi.new("double *") for _ in range(4)]
+        check(lib().appld_run_scan_geometry(run, *geometry))
+        tables = [_table(run, k) for k in range(5)]
+        static_map = self.spec.static_map() if self.spec is not None else None
+        return RunResult(OUTCOMES[outcome[0]], float(end[0]), tables[0], tables[1], tables[2][:, 0],
+                         tables[3], tables[4], *(float(g[0]) for g in geometry),
+                         goal=tuple(goal.tolist()), static_map=static_map)
+
+
+def _table(run, which: int) -> np.ndarray:
+    rows, cols = ffi.new("int64_t *"), ffi.new("int64_t *")
+    check(lib().appld_run_table_shape(run, which, rows, cols))
+    out = np.empty((rows[0], cols[0]))
+    check(lib().appld_run_table_copy(run, which, array_ptr(out, "table"), out.size))
+    return out
+
+
+def _region_grid(spec) -> np.ndarray:
+    """Region index of every world cell's centre (-1 outside all regions)."""
+    h, w = spec.occupancy.shape
+    xs = spec.origin[0] + (np.arange(w) + 0.5) * spec.resolution
+    ys = spec.origin[1] + (np.arange(h) + 0.5) * spec.resolution
+    gx, gy = np.meshgrid(xs, ys)
+    return np.ascontiguousarray(spec.region_at(gx, gy), dtype=np.int32)

@@ -138,7 +138,9 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
         r = planner.plan(view, odom_pose, odom_vel);
       }
       const double published = schedule.finishCycle(r.work);
-      pending.push_back({published, r.cmd});
+      // A command computed from a state older than its own lifetime is stale on
+      // arrival; the base discards it (the same rule as replay's matching).
+      if (published - s < config.epsilon) pending.push_back({published, r.cmd});
       out.cycle_start.push_back(s);
       out.publish.push_back(published);
       out.out_v.push_back(r.cmd.v);

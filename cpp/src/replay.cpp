@@ -136,12 +136,21 @@ std::size_t ReplayCache::memoryBytes() const {
   return bytes;
 }
 
-std::vector<int> matchOutputs(const std::vector<double>& cmd_times, const std::vector<double>& publish,
-                              double epsilon) {
+std::vector<int> matchOutputs(const std::vector<double>& cmd_times, const std::vector<double>& start,
+                              const std::vector<double>& publish, double epsilon) {
+  if (start.size() != publish.size()) throw Error("action matching: start and publish differ in length");
+  std::vector<double> fresh_publish;
+  std::vector<int> fresh_index;
+  for (std::size_t j = 0; j < publish.size(); ++j) {
+    if (publish[j] - start[j] < epsilon) {
+      fresh_publish.push_back(publish[j]);
+      fresh_index.push_back(static_cast<int>(j));
+    }
+  }
   std::vector<int> out(cmd_times.size(), -1);
   for (std::size_t i = 0; i < cmd_times.size(); ++i) {
-    const int j = newestAtOrBefore(publish, cmd_times[i]);
-    if (j >= 0 && publish[j] > cmd_times[i] - epsilon) out[i] = j;
+    const int j = newestAtOrBefore(fresh_publish, cmd_times[i]);
+    if (j >= 0 && fresh_publish[j] > cmd_times[i] - epsilon) out[i] = fresh_index[j];
   }
   return out;
 }
@@ -199,7 +208,7 @@ ReplayResult replay(const ReplayCache& cache, LocalPlanner& planner, const Repla
     result.omega.push_back(r.cmd.omega);
   }
 
-  const std::vector<int> match = matchOutputs(result.cmd_time, result.publish, options.epsilon);
+  const std::vector<int> match = matchOutputs(result.cmd_time, result.cycle_start, result.publish, options.epsilon);
   const std::size_t k0 = static_cast<std::size_t>(first - d.cmd_times.begin());
   double total = 0.0;
   result.matched_v.resize(match.size());

@@ -20,7 +20,7 @@
 namespace appld {
 
 // A demonstration's arrays (row-major, float64), as recorded.
-struct DemonstrationData {
+struct APPLD_API DemonstrationData {
   std::vector<double> scan_times;  // n
   std::vector<double> ranges;      // n x beams
   int beams = 0;
@@ -99,8 +99,11 @@ APPLD_API ReplayResult replay(const ReplayCache& cache, LocalPlanner& planner,
 
 // Action matching: for each command time, the newest output published in
 // (t - epsilon, t], else none (the robot halts): indices into `publish`, -1 for none.
-// `publish` must be sorted.
+// An output whose cycle took epsilon or longer (publish - start >= epsilon) is stale
+// on arrival — the state it was computed from is older than a command's lifetime — and
+// the base discards it, so it never matches. `publish` must be sorted.
 APPLD_API std::vector<int> matchOutputs(const std::vector<double>& cmd_times,
+                                        const std::vector<double>& start,
                                         const std::vector<double>& publish, double epsilon);
 
 }  // namespace appld

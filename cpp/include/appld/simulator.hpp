@@ -20,7 +20,7 @@ struct RobotLimits {
   double acc_omega = 8.0;    // rad/s^2
 };
 
-struct RobotModel {
+struct APPLD_API RobotModel {
   std::string name;
   Footprint footprint;
   RobotLimits limits;

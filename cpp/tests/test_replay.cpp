@@ -1,0 +1,172 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "appld/closed_loop.hpp"
+#include "appld/dwa/dwa_planner.hpp"
+#include "appld/replay.hpp"
+
+namespace {
+
+// A 12 m x 6 m room with a post in the middle; the robot drives from left to right.
+appld::World room() {
+  const int w = 240, h = 120;
+  std::vector<std::uint8_t> cells(w * h, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double cx = (x + 0.5) * 0.05, cy = (y + 0.5) * 0.05;
+      const bool wall = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+      if (wall || std::hypot(cx - 6.0, cy - 3.2) < 0.3) cells[y * w + x] = 1;
+    }
+  return appld::World(cells, w, h, 0.05, {0.0, 0.0});
+}
+
+appld::DemonstrationData fromRun(const appld::ClosedLoopResult& r, const appld::World& world,
+                                 const appld::Pose2D& goal) {
+  appld::DemonstrationData d;
+  d.scan_times = r.scan_times;
+  d.ranges = r.ranges;
+  d.beams = r.beams;
+  d.angle_min = r.scan_geometry.angle_min;
+  d.angle_increment = r.scan_geometry.angle_increment;
+  d.range_min = r.scan_geometry.range_min;
+  d.range_max = r.scan_geometry.range_max;
+  d.odom_times = r.odom_times;
+  d.poses = r.poses;
+  d.velocities = r.velocities;
+  d.cmd_times = r.cmd_times;
+  d.commands = r.commands;
+  d.goal = goal;
+  d.map.assign(world.cells().begin(), world.cells().end());
+  for (auto& c : d.map) c = c ? 100 : 0;
+  d.map_width = world.width();
+  d.map_height = world.height();
+  d.map_resolution = world.resolution();
+  d.map_origin = world.origin();
+  return d;
+}
+
+struct RoomRun {
+  appld::World world = room();
+  appld::Pose2D start{1.0, 3.0, 0.0}, goal{11.0, 3.0, 0.0};
+  appld::ClosedLoopResult result;
+  RoomRun() {
+    appld::Simulator sim(world, appld::RobotModel::byName("jackal"));
+    appld::dwa::DwaPlanner dwa;
+    appld::ClosedLoopConfig config;
+    config.time_limit = 40.0;
+    result = appld::runClosedLoop(sim, dwa, start, goal, config);
+  }
+};
+
+const RoomRun& roomRun() {
+  static const RoomRun run;
+  return run;
+}
+
+}  // namespace
+
+TEST(ActionMatching, HandBuiltTimeline) {
+  // Outputs published at 0.125, 0.25, 0.75 (binary-exact times); epsilon 0.25.
+  const std::vector<double> start = {0.0625, 0.1875, 0.6875};
+  const std::vector<double> publish = {0.125, 0.25, 0.75};
+  const std::vector<double> cmds = {0.0625, 0.125, 0.1875, 0.375, 0.5, 0.75, 0.9375, 1.0};
+  const auto m = appld::matchOutputs(cmds, start, publish, 0.25);
+  EXPECT_EQ(m[0], -1);  // before any output
+  EXPECT_EQ(m[1], 0);   // published exactly at t: included
+  EXPECT_EQ(m[2], 0);
+  EXPECT_EQ(m[3], 1);   // the newest wins
+  EXPECT_EQ(m[4], -1);  // 0.5 - 0.25 = epsilon exactly: too old, the robot has halted
+  EXPECT_EQ(m[5], 2);
+  EXPECT_EQ(m[6], 2);
+  EXPECT_EQ(m[7], -1);
+}
+
+TEST(ActionMatching, StaleOutputsNeverMatch) {
+  // The second cycle took 0.3 s > epsilon: its output is discarded and the first
+  // output stays in force until it expires.
+  const std::vector<double> start = {0.0, 0.05};
+  const std::vector<double> publish = {0.01, 0.35};
+  const auto m = appld::matchOutputs({0.2, 0.3, 0.36}, start, publish, 0.25);
+  EXPECT_EQ(m[0], 0);
+  EXPECT_EQ(m[1], -1);
+  EXPECT_EQ(m[2], -1);
+}
+
+TEST(ClosedLoop, RoomRunReachesTheGoal) {
+  const auto& r = roomRun().result;
+  EXPECT_EQ(r.outcome, appld::Outcome::Success) << appld::outcomeName(r.outcome) << " at " << r.time;
+  EXPECT_GT(r.time, 10.0);  // 10 m at <= 0.5 m/s
+  EXPECT_LT(r.time, 35.0);
+}
+
+TEST(Replay, ClosedLoopRunReplayedWithItsOwnParamsHasZeroLoss) {
+  const RoomRun& run = roomRun();
+  const appld::ReplayCache cache(fromRun(run.result, run.world, run.goal), appld::Footprint::jackal().inscribedRadius());
+  appld::dwa::DwaPlanner dwa;
+  const auto own = appld::replay(cache, dwa, {});
+  EXPECT_LT(own.loss, 1e-12);
+  appld::dwa::DwaParams other;
+  other.max_vel_x = 1.0;
+  other.pdist_scale = 0.2;
+  dwa.setParams(other.toVector());
+  EXPECT_GT(appld::replay(cache, dwa, {}).loss, 0.01);
+}
+
+TEST(Replay, LateOutputsGiveZeroMatchedCommands) {
+  const RoomRun& run = roomRun();
+  const appld::ReplayCache cache(fromRun(run.result, run.world, run.goal), appld::Footprint::jackal().inscribedRadius());
+  appld::dwa::DwaPlanner dwa;
+  appld::ReplayOptions options;
+  options.compute.base = 0.3;  // every cycle takes longer than epsilon
+  const auto r = appld::replay(cache, dwa, options);
+  for (std::size_t i = 0; i < r.cmd_time.size(); ++i) {
+    ASSERT_EQ(r.matched_v[i], 0.0);
+    ASSERT_EQ(r.matched_omega[i], 0.0);
+  }
+}
+
+TEST(Replay, TwoThreadsOnOneCacheMatchOneThread) {
+  const RoomRun& run = roomRun();
+  const appld::ReplayCache cache(fromRun(run.result, run.world, run.goal), appld::Footprint::jackal().inscribedRadius());
+  std::vector<std::vector<double>> thetas;
+  for (int k = 0; k < 4; ++k) {
+    appld::dwa::DwaParams p;
+    p.max_vel_x = 0.3 + 0.3 * k;
+    p.vtheta_samples = 10 + 10 * k;
+    thetas.push_back(p.toVector());
+  }
+  std::vector<double> serial(thetas.size()), parallel(thetas.size());
+  appld::dwa::DwaPlanner one;
+  for (std::size_t k = 0; k < thetas.size(); ++k) {
+    one.setParams(thetas[k]);
+    serial[k] = appld::replay(cache, one, {}).loss;
+  }
+  auto worker = [&](std::size_t first) {
+    appld::dwa::DwaPlanner mine;
+    for (std::size_t k = first; k < thetas.size(); k += 2) {
+      mine.setParams(thetas[k]);
+      parallel[k] = appld::replay(cache, mine, {}).loss;
+    }
+  };
+  std::thread a(worker, 0), b(worker, 1);
+  a.join();
+  b.join();
+  EXPECT_EQ(serial, parallel);
+}
+
+TEST(Replay, BadInput) {
+  appld::DemonstrationData d;
+  EXPECT_THROW(appld::ReplayCache(d, 0.265), appld::Error);
+  const RoomRun& run = roomRun();
+  auto data = fromRun(run.result, run.world, run.goal);
+  data.odom_times[5] = data.odom_times[4];
+  EXPECT_THROW(appld::ReplayCache(data, 0.265), appld::Error);
+  const appld::ReplayCache cache(fromRun(run.result, run.world, run.goal), 0.265);
+  appld::dwa::DwaPlanner dwa;
+  appld::ReplayOptions empty;
+  empty.t0 = 1000.0;
+  empty.t1 = 1001.0;
+  EXPECT_THROW(appld::replay(cache, dwa, empty), appld::Error);
+}

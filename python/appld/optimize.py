@@ -1,0 +1,158 @@
+"""Parameter learning: CMA-ES over a planner's parameter space with the BC loss as
+objective (the paper's Algorithm 1, line 7).
+
+The search runs in the unit box: each parameter is mapped linearly from its bounds
+(read from the C++ spec) to [0, 1], CMA-ES starts at the box's midpoint as the paper
+does with σ0 relative to the box, and integer parameters are rounded to integers before
+evaluation (and marked as integer variables for pycma). Each generation's candidates
+are evaluated in parallel threads, one planner handle per thread over the shared replay
+cache; the loss of a candidate does not depend on which thread evaluates it, so a seed
+gives the same result for any number of workers. Identical rounded candidates are
+evaluated once.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+import cma
+import numpy as np
+
+from appld.planning import LocalPlanner, planner_spec
+from appld.replay import bc_loss, replay_cache
+
+
+@dataclass(frozen=True)
+class OptimizeResult:
+    """Best parameters found (name → value), their loss, and the search's record."""
+
+    params: dict
+    loss: float
+    evaluations: int
+    generations: int
+    history: list = field(default_factory=list)  # best loss after each generation
+    wall_time: float = 0.0
+
+
+def default_workers() -> int:
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
+
+
+class _Objective:
+    """The BC loss of a unit-box point, evaluated on one or more time segments."""
+
+    def __init__(self, demo, kind, segments, epsilon, weights):
+        self.demo, self.kind, self.segments = demo, kind, segments
+        self.epsilon, self.weights = epsilon, weights
+        self.spec = planner_spec(kind)
+        self.lower = np.array([p.lower for p in self.spec])
+        self.upper = np.array([p.upper for p in self.spec])
+        self.integer = np.array([p.integer for p in self.spec])
+        self._local = threading.local()
+        self._memo: dict = {}
+        self._memo_lock = threading.Lock()
+        counts = [np.count_nonzero((demo.cmd_times >= a) & (demo.cmd_times < b)) for a, b in segments]
+        self.counts = np.array(counts, dtype=float)
+        if self.counts.sum() == 0:
+            raise ValueError("the segments hold no demonstrated command")
+        replay_cache(demo, kind)  # build the shared cache once, before the threads start
+
+    def theta(self, z) -> np.ndarray:
+        x = self.lower + np.clip(np.asarray(z, dtype=float), 0.0, 1.0) * (self.upper - self.lower)
+        x[self.integer] = np.round(x[self.integer])
+        return np.clip(x, self.lower, self.upper)
+
+    def unit(self, theta) -> np.ndarray:
+        return (np.asarray(theta, dtype=float) - self.lower) / (self.upper - self.lower)
+
+    def loss_of_theta(self, theta) -> float:
+        key = tuple(float(v) for v in theta)
+        with self._memo_lock:
+            if key in self._memo:
+                return self._memo[key]
+        planner = getattr(self._local, "planner", None)
+        if planner is None:
+            planner = self._local.planner = LocalPlanner(kind=self.kind)
+        planner.set_params(np.array(key))
+        losses = [bc_loss(self.demo, planner, None, seg, self.epsilon, self.weights) if n else 0.0
+                  for seg, n in zip(self.segments, self.counts)]
+        loss = float(np.dot(losses, self.counts) / self.counts.sum())
+        with self._memo_lock:
+            self._memo[key] = loss
+        return loss
+
+    @property
+    def evaluations(self) -> int:
+        return len(self._memo)
+
+
+def _progress(total, desc, enabled):
+    if enabled is None:
+        enabled = sys.stderr.isatty()
+    if not enabled:
+        return None
+    from tqdm import tqdm
+    return tqdm(total=total, desc=desc, unit="eval", leave=False, dynamic_ncols=True)
+
+
+def optimize(demo, planner: str = "dwa", segments=None, *, seed: int = 0, workers: int | None = None,
+             max_evals: int = 200, popsize: int | None = None, sigma0: float = 0.3, tol: float = 1e-4,
+             restarts: int = 0, epsilon: float = 0.25, weights=(1.0, 1.0), progress: bool | None = None,
+             label: str = "") -> OptimizeResult:
+    """CMA-ES for the parameters of `planner` minimising the BC loss on `segments`
+    (a list of (t0, t1); the whole demonstration when None), weighted by each
+    segment's number of demonstrated commands. `max_evals` bounds the distinct
+    evaluations over all restarts; each restart doubles the population (IPOP)."""
+    if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
+        raise ValueError(f"max_evals must be a positive integer, got {max_evals!r}")
+    if restarts < 0:
+        raise ValueError(f"restarts must be >= 0, got {restarts}")
+    if not 0 < sigma0 <= 1:
+        raise ValueError(f"sigma0 is relative to the unit box and must lie in (0, 1], got {sigma0}")
+    if segments is None:
+        segments = [(-math.inf, math.inf)]
+    segments = [(float(a), float(b)) for a, b in segments]
+    objective = _Objective(demo, planner, segments, epsilon, weights)
+    workers = default_workers() if workers is None else int(workers)
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    n = len(objective.spec)
+    started = time.perf_counter()
+    bar = _progress(max_evals, label or "tuning", progress)
+    best_theta, best_loss, history, generations = None, math.inf, [], 0
+    try:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            for restart in range(restarts + 1):
+                if objective.evaluations >= max_evals:
+                    break
+                opts = {"bounds": [0.0, 1.0], "seed": int(seed) * 1009 + restart + 1, "verbose": -9,
+                        "tolfun": tol, "tolx": 1e-6, "integer_variables": list(np.flatnonzero(objective.integer))}
+                if popsize is not None or restart:
+                    opts["popsize"] = int((popsize or 4 + int(3 * math.log(n))) * 2 ** restart)
+                es = cma.CMAEvolutionStrategy(np.full(n, 0.5), sigma0, opts)
+                while not es.stop() and objective.evaluations < max_evals:
+                    zs = es.ask()
+                    thetas = [objective.theta(z) for z in zs]
+                    before = objective.evaluations
+                    losses = list(pool.map(objective.loss_of_theta, thetas))
+                    es.tell(zs, losses)
+                    generations += 1
+                    k = int(np.argmin(losses))
+                    if losses[k] < best_loss:
+                        best_loss, best_theta = losses[k], thetas[k]
+                    history.append(best_loss)
+                    if bar is not None:
+                        bar.update(objective.evaluations - before)
+                        bar.set_postfix(best=f"{best_loss:.4f}")
+    finally:
+        if bar is not None:
+            bar.close()
+    params = {p.name: (int(v) if p.integer else float(v)) for p, v in zip(objective.spec, best_theta)}
+    return OptimizeResult(params, float(best_loss), objective.evaluations, generations, history,
+                          time.perf_counter() - started)

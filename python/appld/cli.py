@@ -1,0 +1,299 @@
+"""The ``appld`` command line (also ``python -m appld``).
+
+Subcommands::
+
+    appld simulate --world jackal_maze --demonstrator human|planted [--seed S] [-o demo.npz]
+    appld simulate --run --world W --planner dwa|eband [--params P.yaml] [--seed S] [--time-limit T]
+    appld import-bag BAG -o demo.npz [--scan /scan --odom /odom --cmd /cmd_vel --goal T --map T
+                                      --joy T --header-stamps]
+
+Adding a subcommand is two functions: ``_add_<name>(subparsers)`` that builds its
+subparser and ends with ``parser.set_defaults(func=_cmd_<name>)``, and ``_cmd_<name>(args)``
+that does the work and returns an exit code; then list ``_add_<name>`` in
+:data:`SUBCOMMANDS`.  Library errors need no handling there: :func:`main` turns a
+``ValueError`` / ``TypeError`` (bad input) into ``appld: error: …`` and exit code 2, and a
+failed run (:class:`~appld.demonstrators.DemonstrationFailed`) into the same message with
+exit code 1.  Heavy modules are imported inside the ``_cmd_`` functions so that ``appld
+--help`` stays quick.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+EXIT_OK = 0
+EXIT_FAILED = 1       # the command ran but its run failed (collision, timeout, stuck)
+EXIT_USAGE = 2        # bad input: arguments, files, parameter names (as argparse uses)
+
+
+class CliError(ValueError):
+    """A user-facing error raised by the CLI itself."""
+
+
+# --------------------------------------------------------------------------------------------
+# Shared helpers
+# --------------------------------------------------------------------------------------------
+
+
+def _world(name: str, world_seed: int):
+    from appld.worlds import make_world
+
+    return make_world(name, world_seed)
+
+
+def _load_yaml_mapping(path, what: str = "parameter file") -> dict:
+    """A YAML mapping from ``path`` (safe_load), with friendly errors."""
+    import yaml
+
+    path = Path(path)
+    if not path.is_file():
+        raise CliError(f"{what} {str(path)!r} does not exist")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as e:
+        raise CliError(f"{what} {str(path)!r} is not valid YAML: {e}".replace("\n", " ")) from e
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise CliError(f"{what} {str(path)!r} must hold a mapping of parameter names to values, "
+                       f"got {type(data).__name__}")
+    return data
+
+
+def _flat_params(data: dict, kind: str, source: str) -> dict:
+    """Checks a flat mapping name → number against planner ``kind``'s spec."""
+    from appld.planning import param_vector
+
+    out = {}
+    for name, value in data.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise CliError(f"{source}: parameter {name!r} must be a number, got {value!r}")
+        out[str(name)] = float(value)
+    param_vector(kind, out)          # unknown names → ValueError listing the known ones
+    return out
+
+
+def _summary(demo, out=None) -> None:
+    """Prints a demonstration's duration, stream counts and rates, and per-region times."""
+    import numpy as np
+
+    out = out or sys.stdout
+
+    def rate(times):
+        return (len(times) - 1) / (times[-1] - times[0]) if len(times) > 1 and times[-1] > times[0] else 0.0
+
+    print(f"duration   {demo.duration:.2f} s", file=out)
+    print(f"scans      {len(demo.scan_times):6d}  ({rate(demo.scan_times):.1f} Hz, "
+          f"{demo.ranges.shape[1]} beams)", file=out)
+    print(f"odometry   {len(demo.odom_times):6d}  ({rate(demo.odom_times):.1f} Hz)", file=out)
+    print(f"commands   {len(demo.cmd_times):6d}  ({rate(demo.cmd_times):.1f} Hz)", file=out)
+    dist = float(np.hypot(*np.diff(demo.poses[:, :2], axis=0).T).sum())
+    print(f"path       {dist:.2f} m, mean speed {demo.velocities[:, 0].mean():.2f} m/s", file=out)
+    print(f"goal       ({demo.goal[0]:.2f}, {demo.goal[1]:.2f}, {demo.goal[2]:.2f})", file=out)
+    if demo.static_map is not None:
+        print(f"map        {demo.static_map!r}", file=out)
+    if demo.region_labels is not None:
+        from appld.demonstrators import region_spans
+
+        print("regions    (ground truth)", file=out)
+        for name, (t0, t1) in region_spans(demo).items():
+            keep = (demo.odom_times >= t0) & (demo.odom_times < t1)
+            v = demo.velocities[keep, 0].mean() if keep.any() else 0.0
+            print(f"  {name:<12s} {t0:7.2f} – {t1:7.2f} s  ({t1 - t0:6.2f} s, mean speed {v:.2f} m/s)",
+                  file=out)
+
+
+# --------------------------------------------------------------------------------------------
+# simulate
+# --------------------------------------------------------------------------------------------
+
+
+def _add_simulate(subparsers) -> None:
+    p = subparsers.add_parser(
+        "simulate", help="record a simulated demonstration, or run a planner in closed loop",
+        description="Record a demonstration in a simulated world (--demonstrator human|planted), "
+                    "or with --run drive the world with a planner and report the outcome.")
+    p.add_argument("--world", default="jackal_maze",
+                   help="world name: jackal_maze, bwi_hallway, barn_<i> (default: jackal_maze)")
+    p.add_argument("--world-seed", type=int, default=0, help="seed of the world's random parts (default 0)")
+    p.add_argument("--seed", type=int, default=0, help="demonstrator / run seed (default 0)")
+    p.add_argument("--demonstrator", choices=("human", "planted"), default="human",
+                   help="who drives the demonstration (default: human)")
+    p.add_argument("--run", action="store_true",
+                   help="closed-loop run of --planner instead of recording a demonstration")
+    p.add_argument("--planner", choices=("dwa", "eband"), default=None,
+                   help="planner for --run and --demonstrator planted "
+                        "(default: eband for the BWIBot worlds, dwa otherwise)")
+    p.add_argument("--params", metavar="P.yaml",
+                   help="planner parameters: a flat YAML mapping name: value; for "
+                        "--demonstrator planted also a mapping region: {name: value}")
+    p.add_argument("--time-limit", type=float, default=None, help="seconds (default: 60 for --run)")
+    p.add_argument("-o", "--output", metavar="demo.npz", help="where to save the demonstration")
+    p.set_defaults(func=_cmd_simulate)
+
+
+def _cmd_simulate(args) -> int:
+    world = _world(args.world, args.world_seed)
+    kind = args.planner or ("eband" if world.robot == "bwibot" else "dwa")
+    if args.time_limit is not None and not args.time_limit > 0:
+        raise CliError(f"--time-limit must be positive, got {args.time_limit}")
+    if args.run:
+        if args.output:
+            raise CliError("--run reports an outcome; it does not write a demonstration (drop -o)")
+        return _simulate_run(args, world, kind)
+    return _simulate_demo(args, world, kind)
+
+
+def _simulate_run(args, world, kind) -> int:
+    from appld.planning import LocalPlanner
+    from appld.simulator import RunConfig, Simulator
+
+    params = _flat_params(_load_yaml_mapping(args.params), kind, args.params) if args.params else None
+    planner = LocalPlanner(params, kind=kind)
+    config = RunConfig(time_limit=args.time_limit or 60.0, seed=args.seed)
+    result = Simulator(world).run(planner, world.start, world.goal, config)
+    x, y = result.odom[-1, 1:3]
+    print(f"world      {world.name} ({world.robot}), planner {kind}"
+          + (f", params from {args.params}" if args.params else ", default params"))
+    print(f"outcome    {result.outcome}")
+    print(f"time       {result.time:.2f} s")
+    print(f"final      ({x:.2f}, {y:.2f}), {((x - world.goal[0])**2 + (y - world.goal[1])**2) ** 0.5:.2f} m "
+          f"from the goal")
+    return EXIT_OK if result.success else EXIT_FAILED
+
+
+def _simulate_demo(args, world, kind) -> int:
+    from appld import demonstrators
+
+    if args.output:
+        parent = Path(args.output).resolve().parent
+        if not parent.is_dir():
+            raise CliError(f"output directory {str(parent)!r} does not exist")
+    if args.demonstrator == "human":
+        if args.params:
+            raise CliError("--params applies to --run and --demonstrator planted, not to the human")
+        demo = demonstrators.human(world, seed=args.seed, time_limit=args.time_limit)
+        who = "human-like teleoperator"
+    else:
+        params = None
+        if args.params:
+            data = _load_yaml_mapping(args.params)
+            names = set(world.region_names())
+            if data and all(isinstance(v, dict) for v in data.values()):
+                unknown = set(data) - names
+                if unknown:
+                    raise CliError(f"{args.params}: unknown regions {sorted(unknown)} "
+                                   f"(regions of {world.name}: {', '.join(world.region_names())})")
+                params = {r: _flat_params(v, kind, f"{args.params} [{r}]") for r, v in data.items()}
+            else:
+                flat = _flat_params(data, kind, args.params)
+                params = {r: flat for r in names}
+        elif kind == "dwa" and world.name == "jackal_maze":
+            params = demonstrators.PLANTED_DWA_PARAMS
+        from appld.simulator import RunConfig
+
+        config = RunConfig(time_limit=args.time_limit or 180.0, seed=args.seed)
+        demo = demonstrators.planted(world, params, planner=kind, seed=args.seed, config=config)
+        who = f"planted {kind}" + (" (PLANTED_DWA_PARAMS)" if params is demonstrators.PLANTED_DWA_PARAMS
+                                   else (f" ({args.params})" if args.params else " (defaults)"))
+    print(f"world      {world.name} ({world.robot}), demonstrator: {who}, seed {args.seed}")
+    _summary(demo)
+    if args.output:
+        demo.save(args.output)
+        print(f"saved      {args.output}")
+    return EXIT_OK
+
+
+# --------------------------------------------------------------------------------------------
+# import-bag
+# --------------------------------------------------------------------------------------------
+
+
+def _add_import_bag(subparsers) -> None:
+    p = subparsers.add_parser(
+        "import-bag", help="convert a ROS bag into a demonstration (.npz)",
+        description="Read a ROS 1 .bag file or a ROS 2 bag directory into a demonstration.")
+    p.add_argument("bag", metavar="BAG", help="ROS 1 .bag file or ROS 2 bag directory")
+    p.add_argument("-o", "--output", metavar="demo.npz", required=True, help="where to save it")
+    p.add_argument("--scan", default="/scan", help="LaserScan topic (default /scan)")
+    p.add_argument("--odom", default="/odom", help="Odometry topic (default /odom)")
+    p.add_argument("--cmd", default="/cmd_vel", help="Twist/TwistStamped command topic (default /cmd_vel)")
+    p.add_argument("--joy", default=None, help="Joy topic to read commands from instead of --cmd")
+    p.add_argument("--goal", default=None, help="PoseStamped goal topic (default: the final pose)")
+    p.add_argument("--map", default=None, help="OccupancyGrid topic for the static map")
+    p.add_argument("--header-stamps", action="store_true",
+                   help="time stamps from header.stamp instead of the receive time")
+    p.set_defaults(func=_cmd_import_bag)
+
+
+def _cmd_import_bag(args) -> int:
+    from appld.io import read_bag
+
+    parent = Path(args.output).resolve().parent
+    if not parent.is_dir():
+        raise CliError(f"output directory {str(parent)!r} does not exist")
+    demo = read_bag(args.bag, scan=args.scan, odom=args.odom, cmd=args.cmd, goal=args.goal, map=args.map,
+                    joy=args.joy, use_header_stamps=args.header_stamps)
+    print(f"bag        {args.bag}")
+    print(f"topics     scan {args.scan}, odom {args.odom}, "
+          + (f"joy {args.joy}" if args.joy else f"cmd {args.cmd}")
+          + f", goal {args.goal or '(final pose)'}, map {args.map or '(none)'}"
+          + (", header stamps" if args.header_stamps else ", receive times"))
+    _summary(demo)
+    demo.save(args.output)
+    print(f"saved      {args.output}")
+    return EXIT_OK
+
+
+# --------------------------------------------------------------------------------------------
+# Parser and entry point
+# --------------------------------------------------------------------------------------------
+
+SUBCOMMANDS = [_add_simulate, _add_import_bag]
+"""Functions that add one subparser each (in --help order); later: tune, evaluate, plot,
+export, demo."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from appld import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="appld", description="APPLD: learn navigation-planner parameters from a demonstration.")
+    parser.add_argument("--version", action="version", version=f"appld {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers.required = True
+    for add in SUBCOMMANDS:
+        add(subparsers)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Runs the command line; returns the exit code (the console script exits with it)."""
+    from appld.demonstrators import DemonstrationFailed
+
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:          # argparse has printed its usage message
+        return int(e.code) if isinstance(e.code, int) else EXIT_USAGE
+    try:
+        return int(args.func(args))
+    except DemonstrationFailed as e:
+        print(f"appld: error: {e}", file=sys.stderr)
+        return EXIT_FAILED
+    except (ValueError, TypeError) as e:
+        print(f"appld: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    except OSError as e:
+        print(f"appld: error: {e.strerror or e}"
+              + (f": {e.filename!r}" if getattr(e, "filename", None) else ""), file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("appld: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -57,7 +57,8 @@ class _Objective:
         self._local = threading.local()
         self._memo: dict = {}
         self._memo_lock = threading.Lock()
-        counts = [np.count_nonzero((demo.cmd_times >= a) & (demo.cmd_times < b)) for a, b in segments]
+        counts = [len(demo.cmd_times) if seg is None else
+                  np.count_nonzero((demo.cmd_times >= seg[0]) & (demo.cmd_times < seg[1])) for seg in segments]
         self.counts = np.array(counts, dtype=float)
         if self.counts.sum() == 0:
             raise ValueError("the segments hold no demonstrated command")
@@ -115,9 +116,7 @@ def optimize(demo, planner: str = "dwa", segments=None, *, seed: int = 0, worker
         raise ValueError(f"restarts must be >= 0, got {restarts}")
     if not 0 < sigma0 <= 1:
         raise ValueError(f"sigma0 is relative to the unit box and must lie in (0, 1], got {sigma0}")
-    if segments is None:
-        segments = [(-math.inf, math.inf)]
-    segments = [(float(a), float(b)) for a, b in segments]
+    segments = [None] if segments is None else [(float(a), float(b)) for a, b in segments]
     objective = _Objective(demo, planner, segments, epsilon, weights)
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:

@@ -13,56 +13,48 @@ namespace {
 
 // Smallest distance on the line of cells from (x0, y0) to (x1, y1), or `nearest` if
 // that is smaller. The cells are costmap_2d's LineIterator (Bresenham with the error
-// term starting at half the major extent), whose k-th cell has the closed form
-// major = k, minor = floor((major_extent / 2 + k * minor_extent) / major_extent); so a
-// range of cells can be judged from its two ends without walking it: cell k of a range
-// [i, j] lies within (k - i) steps of length `step` (plus a cell) of cell i, so no
-// cell in it is nearer than (d(i) + d(j) - (j - i) * step) / 2 - res (the distance
-// field is 1-Lipschitz). Ranges that cannot beat `nearest` or the cost cutoff are
-// dropped; the others are halved.
+// term starting at half the major extent). Every cell lies within half the edge (plus
+// a cell) of one of its ends, so no cell is nearer than (d0 + d1 - length) / 2 - res,
+// with the Manhattan extent as an upper bound on the length
+// (the distance field is 1-Lipschitz): an edge that cannot beat `nearest` or the cost
+// cutoff is not walked.
 float edgeDistance(const Costmap& map, int x0, int y0, float d0, int x1, int y1, float d1,
                    float nearest, float res, float cutoff) {
+  nearest = std::min({nearest, d0, d1});
   const int adx = std::abs(x1 - x0), ady = std::abs(y1 - y0);
-  const int sx = x1 >= x0 ? 1 : -1, sy = y1 >= y0 ? 1 : -1;
+  // The edge is at most this long: the chord of a Chebyshev extent never exceeds the
+  // extent's major axis times sqrt(2), and is at least the major axis.
+  const float length = res * static_cast<float>(adx + ady);
+  const float bound = 0.5f * (d0 + d1 - length) - res;
+  if (bound >= nearest || bound > cutoff) return nearest;
+  const float* field = map.distance().data();
+  const int width = map.width();
   const bool x_major = adx >= ady;
   const int den = x_major ? adx : ady;
   const int numadd = x_major ? ady : adx;
-  const int start = den / 2;
-  const float* field = map.distance().data();
-  const int width = map.width();
-  auto at = [&](int k) {
-    const int minor = (start + k * numadd) / den;
-    const int x = x0 + sx * (x_major ? k : minor);
-    const int y = y0 + sy * (x_major ? minor : k);
-    return field[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x];
-  };
-  nearest = std::min({nearest, d0, d1});
-  if (den <= 1) return nearest;
-  const float ratio = static_cast<float>(numadd) / static_cast<float>(den);
-  const float step = res * std::sqrt(1.0f + ratio * ratio);
-  struct Range {
-    int i, j;
-    float di, dj;
-  };
-  Range stack[64];
-  int top = 0;
-  stack[top++] = {0, den, d0, d1};
-  while (top > 0 && nearest > 0.0f) {
-    const Range r = stack[--top];
-    if (r.j - r.i <= 1) continue;
-    const float bound = 0.5f * (r.di + r.dj - static_cast<float>(r.j - r.i) * step) - res;
-    if (bound >= nearest || bound > cutoff) continue;
-    if (r.j - r.i <= 3 || top >= 62) {
-      for (int k = r.i + 1; k < r.j; ++k) nearest = std::min(nearest, at(k));
-      continue;
+  // Steps in the flat array: along the major axis every cell, along the minor axis
+  // when the error term overflows.
+  const int step_x = x1 >= x0 ? 1 : -1, step_y = y1 >= y0 ? width : -width;
+  const int major_step = x_major ? step_x : step_y;
+  const int minor_step = x_major ? step_y : step_x;
+  int index = y0 * width + x0;
+  int num = den / 2;
+  // Two running minima halve the dependency chain of the loop.
+  float even = nearest, odd = nearest;
+  for (int k = 1; k < den; ++k) {
+    num += numadd;
+    if (num >= den) {
+      num -= den;
+      index += minor_step;
     }
-    const int m = (r.i + r.j) / 2;
-    const float dm = at(m);
-    nearest = std::min(nearest, dm);
-    stack[top++] = {r.i, m, r.di, dm};
-    stack[top++] = {m, r.j, dm, r.dj};
+    index += major_step;
+    if (k & 1) {
+      odd = std::min(odd, field[index]);
+    } else {
+      even = std::min(even, field[index]);
+    }
   }
-  return nearest;
+  return std::min(even, odd);
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 // most outline walks unnecessary without changing the answer: a step whose centre is
 // so far from obstacles that no outline cell can come nearer than the smallest
 // distance already met (the field is 1-Lipschitz), or than the inflation cutoff, is
-// skipped, and so is any stretch of an edge whose end points bound it the same way.
+// skipped, and so is any edge whose end points bound it the same way.
 #pragma once
 
 #include <cmath>

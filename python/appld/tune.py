@@ -1,0 +1,108 @@
+"""`appld.tune`: the whole training half of Algorithm 1 — segment the demonstration
+(CHAMP), learn θ*_k per segment with CMA-ES on the BC loss, learn one θ for the whole
+demonstration (the paper's "APPLD (no context)" baseline), and train the context
+classifier on the scans labelled by segment.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from appld.context import FeatureSpec, train_context_classifier
+from appld.model import Context, Model
+from appld.optimize import optimize
+from appld.planning import planner_spec
+from appld.replay import bc_loss
+from appld.segment import segment as champ_segment
+
+
+def _check_segments(segments, demo):
+    if not isinstance(segments, (list, tuple)) or not segments:
+        raise ValueError("the segmenter returned no segments")
+    out = []
+    for k, s in enumerate(segments):
+        try:
+            a, b = float(s[0]), float(s[1])
+        except (TypeError, ValueError, IndexError):
+            raise ValueError(f"segment {k} is not a (t0, t1) pair: {s!r}") from None
+        if not (math.isfinite(a) and math.isfinite(b)) or b <= a:
+            raise ValueError(f"segment {k} = ({a}, {b}) is empty or not finite")
+        if out and a < out[-1][1] - 1e-9:
+            raise ValueError(f"segment {k} starts before segment {k - 1} ends")
+        if not np.any((demo.cmd_times >= a) & (demo.cmd_times < b)):
+            raise ValueError(f"segment {k} = ({a:.2f}, {b:.2f}) holds no demonstrated command")
+        out.append((a, b))
+    return out
+
+
+def _losses(demo, kind, params, segments, epsilon, weights):
+    counts = np.array([np.count_nonzero((demo.cmd_times >= a) & (demo.cmd_times < b)) for a, b in segments],
+                      dtype=float)
+    losses = [bc_loss(demo, kind, params, seg, epsilon, weights) for seg in segments]
+    return float(np.dot(losses, counts) / counts.sum())
+
+
+def tune(demo, planner: str = "dwa", *, seed: int = 0, workers: int | None = None, max_evals: int = 120,
+         no_context_evals: int | None = None, segmenter=None, feature_spec: FeatureSpec = FeatureSpec(),
+         window: int = 5, epsilon: float = 0.25, weights=(1.0, 1.0), restarts: int = 0, sigma0: float = 0.3,
+         progress: bool | None = None) -> Model:
+    """Tunes `planner` ("dwa", "eband") to the demonstration `demo`.
+
+    `segmenter(demo)` returns the segments as (t0, t1) slices (default: CHAMP through
+    `appld.segment.segment`); each becomes one context. `max_evals` is the CMA-ES budget
+    per context (and for the no-context baseline unless `no_context_evals` is given);
+    `window` is the mode filter's p, in scan frames. The same inputs and seed give the
+    same model for any number of `workers`.
+    """
+    spec = planner_spec(planner)
+    if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
+        raise ValueError(f"max_evals must be a positive integer, got {max_evals!r}")
+    if no_context_evals is None:
+        no_context_evals = max_evals
+    if not isinstance(window, (int, np.integer)) or window < 1:
+        raise ValueError(f"window must be a positive integer, got {window!r}")
+    started = time.perf_counter()
+    segments = _check_segments((segmenter or champ_segment)(demo), demo)
+    k_total = len(segments)
+
+    results = []
+    for k, seg in enumerate(segments):
+        results.append(optimize(demo, planner, [seg], seed=seed + k, workers=workers, max_evals=max_evals,
+                                restarts=restarts, sigma0=sigma0, epsilon=epsilon, weights=weights,
+                                progress=progress, label=f"context {k + 1}/{k_total}"))
+    whole = optimize(demo, planner, None, seed=seed + 1000, workers=workers, max_evals=no_context_evals,
+                     restarts=restarts, sigma0=sigma0, epsilon=epsilon, weights=weights, progress=progress,
+                     label="no context")
+    defaults = {p.name: (int(p.default) if p.integer else p.default) for p in spec}
+    contexts = []
+    for k, (seg, r) in enumerate(zip(segments, results)):
+        contexts.append(Context(f"context {k}", r.params, [seg], r.loss,
+                                _losses(demo, planner, defaults, [seg], epsilon, weights),
+                                _losses(demo, planner, whole.params, [seg], epsilon, weights)))
+
+    classifier, classifier_report = None, None
+    if k_total > 1:
+        classifier, classifier_report = train_context_classifier(demo, segments, feature_spec, seed=seed)
+    report = {
+        "segments": [list(s) for s in segments],
+        "evaluations": [r.evaluations for r in results] + [whole.evaluations],
+        "whole_demo_loss": {"default": _losses(demo, planner, defaults, segments, epsilon, weights),
+                            "no_context": whole.loss,
+                            "appld": float(np.average([c.loss for c in contexts],
+                                                      weights=[_count(demo, s) for s in segments]))},
+        "classifier": classifier_report,
+        "seed": int(seed), "max_evals": int(max_evals), "epsilon": float(epsilon),
+        "weights": [float(w) for w in weights], "wall_time": time.perf_counter() - started,
+    }
+    scan = {"beams": int(demo.ranges.shape[1]), "angle_min": float(demo.angle_min),
+            "angle_increment": float(demo.angle_increment), "range_min": float(demo.range_min),
+            "range_max": float(demo.range_max)}
+    return Model(planner, [p.name for p in spec], defaults, {"params": whole.params, "loss": whole.loss},
+                 contexts, classifier, feature_spec, int(window), scan, report)
+
+
+def _count(demo, seg):
+    return int(np.count_nonzero((demo.cmd_times >= seg[0]) & (demo.cmd_times < seg[1])))

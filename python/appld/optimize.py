@@ -88,6 +88,12 @@ class _Objective:
             self._memo[key] = loss
         return loss
 
+    def unseen(self, thetas) -> int:
+        """How many distinct candidates among `thetas` have not been evaluated yet."""
+        keys = {tuple(float(v) for v in t) for t in thetas}
+        with self._memo_lock:
+            return sum(k not in self._memo for k in keys)
+
     @property
     def evaluations(self) -> int:
         return len(self._memo)
@@ -109,7 +115,8 @@ def optimize(demo, planner: str = "dwa", segments=None, *, seed: int = 0, worker
     """CMA-ES for the parameters of `planner` minimising the BC loss on `segments`
     (a list of (t0, t1); the whole demonstration when None), weighted by each
     segment's number of demonstrated commands. `max_evals` bounds the distinct
-    evaluations over all restarts; each restart doubles the population (IPOP)."""
+    evaluations over all restarts (a generation that would exceed it is not run); each
+    restart doubles the population (IPOP)."""
     if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
         raise ValueError(f"max_evals must be a positive integer, got {max_evals!r}")
     if restarts < 0:
@@ -132,13 +139,16 @@ def optimize(demo, planner: str = "dwa", segments=None, *, seed: int = 0, worker
                     break
                 opts = {"bounds": [0.0, 1.0], "seed": int(seed) * 1009 + restart + 1, "verbose": -9,
                         "tolfun": tol, "tolx": 1e-6, "integer_variables": list(np.flatnonzero(objective.integer))}
-                if popsize is not None or restart:
-                    opts["popsize"] = int((popsize or 4 + int(3 * math.log(n))) * 2 ** restart)
+                pop = int((popsize or 4 + int(3 * math.log(n))) * 2 ** restart)
+                # A budget smaller than one generation shrinks the generation.
+                opts["popsize"] = max(2, min(pop, max_evals - objective.evaluations))
                 es = cma.CMAEvolutionStrategy(np.full(n, 0.5), sigma0, opts)
-                while not es.stop() and objective.evaluations < max_evals:
+                while not es.stop():
                     zs = es.ask()
                     thetas = [objective.theta(z) for z in zs]
                     before = objective.evaluations
+                    if before + objective.unseen(thetas) > max_evals:
+                        break
                     losses = list(pool.map(objective.loss_of_theta, thetas))
                     es.tell(zs, losses)
                     generations += 1
@@ -152,6 +162,8 @@ def optimize(demo, planner: str = "dwa", segments=None, *, seed: int = 0, worker
     finally:
         if bar is not None:
             bar.close()
+    if best_theta is None:
+        raise ValueError(f"max_evals = {max_evals} is too small for one generation")
     params = {p.name: (int(v) if p.integer else float(v)) for p, v in zip(objective.spec, best_theta)}
     return OptimizeResult(params, float(best_loss), objective.evaluations, generations, history,
                           time.perf_counter() - started)

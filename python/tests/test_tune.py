@@ -1,0 +1,98 @@
+import json
+
+import numpy as np
+import pytest
+
+import appld
+from appld.optimize import optimize
+from appld.simulator import RunConfig, Simulator
+from appld.worlds import make_world
+
+THETA = {"max_vel_x": 1.0, "max_vel_theta": 1.2, "vx_samples": 5, "vtheta_samples": 12,
+         "occdist_scale": 0.05, "pdist_scale": 0.9, "gdist_scale": 0.6, "inflation_radius": 0.2}
+
+
+@pytest.fixture(scope="module")
+def demo():
+    """14 s of the DWA driving the maze's curvy pathway with known parameters."""
+    spec = make_world("jackal_maze", 0)
+    curve = spec.regions[0]
+    run = Simulator(spec).run(appld.DwaPlanner(THETA), curve.start, curve.goal, RunConfig(time_limit=14.0))
+    assert run.outcome in ("success", "timeout")
+    return run.to_demonstration()
+
+
+def halves(demo):
+    t0, t1 = demo.scan_times[0], demo.cmd_times[-1] + 0.01
+    mid = 0.5 * (t0 + t1)
+    return [(t0, mid), (mid, t1)]
+
+
+def test_own_parameters_give_zero_loss_and_cmaes_gets_close(demo):
+    assert appld.bc_loss(demo, "dwa", THETA) < 1e-12
+    default = appld.bc_loss(demo, "dwa")
+    result = optimize(demo, "dwa", seed=0, max_evals=40, workers=2)
+    assert result.evaluations <= 40
+    assert result.loss < default  # the search improves on the defaults
+    assert all(isinstance(result.params[n], int) for n in ("vx_samples", "vtheta_samples"))
+    spec = {p.name: p for p in appld.planner_spec("dwa")}
+    for name, value in result.params.items():
+        assert spec[name].lower <= value <= spec[name].upper
+
+
+def test_same_seed_same_model_for_one_and_two_workers(demo):
+    kwargs = dict(max_evals=10, no_context_evals=10, segmenter=halves, seed=3)
+    one = appld.tune(demo, "dwa", workers=1, **kwargs)
+    two = appld.tune(demo, "dwa", workers=2, **kwargs)
+    assert [c.params for c in one.contexts] == [c.params for c in two.contexts]
+    assert one.no_context == two.no_context
+    assert json.dumps(one.classifier.to_dict()) == json.dumps(two.classifier.to_dict())
+
+
+def test_model_round_trip_and_tampering(demo, tmp_path):
+    model = appld.tune(demo, "dwa", max_evals=6, no_context_evals=6, segmenter=halves, seed=1)
+    assert len(model.contexts) == 2
+    for c in model.contexts:
+        assert c.loss <= c.default_loss + 1e-12 or c.loss < 0.2
+        assert set(c.params) == {p.name for p in appld.planner_spec("dwa")}
+    path = tmp_path / "model.json"
+    model.save(path)
+    loaded = appld.load_model(path)
+    assert [c.params for c in loaded.contexts] == [c.params for c in model.contexts]
+    assert np.array_equal(loaded.predict_context(demo.ranges), model.predict_context(demo.ranges))
+    assert loaded.params_for(1) == model.contexts[1].params
+    text = path.read_text()
+    (tmp_path / "truncated.json").write_text(text[: len(text) // 2])
+    with pytest.raises(ValueError, match="not valid JSON"):
+        appld.load_model(tmp_path / "truncated.json")
+    d = json.loads(text)
+    d["contexts"][0]["params"]["max_vel_x"] = 9.0
+    (tmp_path / "bounds.json").write_text(json.dumps(d))
+    with pytest.raises(ValueError, match="max_vel_x"):
+        appld.load_model(tmp_path / "bounds.json")
+    d = json.loads(text)
+    del d["window"]
+    (tmp_path / "missing.json").write_text(json.dumps(d))
+    with pytest.raises(ValueError, match="window"):
+        appld.load_model(tmp_path / "missing.json")
+    d = json.loads(text)
+    d["planner"] = "eband"
+    (tmp_path / "kind.json").write_text(json.dumps(d))
+    with pytest.raises(ValueError, match="param_names"):
+        appld.load_model(tmp_path / "kind.json")
+
+
+def test_bad_input(demo):
+    with pytest.raises(ValueError, match="unknown planner"):
+        appld.tune(demo, "teb")
+    with pytest.raises(ValueError, match="max_evals"):
+        appld.tune(demo, "dwa", max_evals=0)
+    short = demo.slice(demo.scan_times[0], demo.scan_times[0] + 1.0)
+    with pytest.raises(ValueError):
+        appld.tune(short, "dwa", max_evals=2)
+    with pytest.raises(ValueError, match="holds no demonstrated command"):
+        appld.tune(demo, "dwa", max_evals=2, segmenter=lambda d: [(1000.0, 1001.0)])
+    with pytest.raises(ValueError, match="segment"):
+        appld.bc_loss(demo, "dwa", segment=(5.0, 2.0))
+    with pytest.raises(ValueError, match="max_vel_x"):
+        appld.bc_loss(demo, "dwa", {"max_vel_x": 7.0})

@@ -41,6 +41,7 @@ __all__ = [
     "scan_features_for_segmentation",
     "segment",
     "DEFAULT_CLIP_MAX",
+    "SEGMENT_DEFAULTS",
 ]
 
 #: Upper clip for laser ranges used as segmentation features, in metres.
@@ -214,21 +215,23 @@ class _Prefix:
             self.TX = np.vstack([z, np.cumsum(tc[:, None] * x, axis=0)])
 
 
-def _gauss_evidence(P: _Prefix, a: np.ndarray, b: int, var_floor: float) -> np.ndarray:
-    """BIC of a diagonal Gaussian on frames [a, b) for each start in ``a``."""
+def _gauss_evidence(P: _Prefix, a: np.ndarray, b: int, var_floor: float, scale: float) -> np.ndarray:
+    """BIC of a diagonal Gaussian on frames [a, b) for each start in ``a``, counting
+    ``scale`` effective samples per frame."""
     n = (b - a).astype(np.float64)[:, None]
     s1 = P.S1[b] - P.S1[a]
     s2 = P.S2[b] - P.S2[a]
     mu = s1 / n
     vhat = np.maximum(s2 / n - mu * mu, 0.0)       # ML variance
     var = np.maximum(vhat, var_floor)
-    ll = -0.5 * n * (_LOG_2PI + np.log(var) + vhat / var)
+    ll = -0.5 * n * scale * (_LOG_2PI + np.log(var) + vhat / var)
     k = 2 * P.d
-    return ll.sum(axis=1) - 0.5 * k * np.log(n[:, 0])
+    return ll.sum(axis=1) - 0.5 * k * np.log(np.maximum(n[:, 0] * scale, 1.0))
 
 
-def _linear_evidence(P: _Prefix, a: np.ndarray, b: int, var_floor: float) -> np.ndarray:
-    """BIC of x_k = alpha_k + beta_k t + N(0, var_k) on frames [a, b)."""
+def _linear_evidence(P: _Prefix, a: np.ndarray, b: int, var_floor: float, scale: float) -> np.ndarray:
+    """BIC of x_k = alpha_k + beta_k t + N(0, var_k) on frames [a, b), counting
+    ``scale`` effective samples per frame."""
     n = (b - a).astype(np.float64)[:, None]
     s1 = P.S1[b] - P.S1[a]
     s2 = P.S2[b] - P.S2[a]
@@ -242,9 +245,9 @@ def _linear_evidence(P: _Prefix, a: np.ndarray, b: int, var_floor: float) -> np.
         expl = np.where(stt > 1e-300, stx * stx / stt, 0.0)
     vhat = np.maximum(sxx - expl, 0.0) / n
     var = np.maximum(vhat, var_floor)
-    ll = -0.5 * n * (_LOG_2PI + np.log(var) + vhat / var)
+    ll = -0.5 * n * scale * (_LOG_2PI + np.log(var) + vhat / var)
     k = 3 * P.d
-    return ll.sum(axis=1) - 0.5 * k * np.log(n[:, 0])
+    return ll.sum(axis=1) - 0.5 * k * np.log(np.maximum(n[:, 0] * scale, 1.0))
 
 
 _EVIDENCE = {"gauss": _gauss_evidence, "linear": _linear_evidence}
@@ -297,6 +300,11 @@ class Champ:
         likelihood, and limits how much a few transitional frames cost a
         very steady segment (a smaller floor makes such frames split off
         extra ``min_len``-long segments).
+    correlation_time : float
+        Seconds over which neighbouring frames count as one independent sample
+        (default 0: every frame independent, as in CHAMP). The log-likelihood and
+        the BIC sample size are scaled by frame period / correlation_time, so
+        autocorrelated data do not buy an extra segment per few seconds.
 
     Attributes (after :meth:`fit`)
     ------------------------------
@@ -314,13 +322,15 @@ class Champ:
 
     def __init__(self, len_mean: float = 15.0, len_sigma: float = 10.0,
                  min_len: float = 3.0, max_particles: int = 100,
-                 models: Sequence[str] = ("gauss",), var_floor: float = 0.05):
+                 models: Sequence[str] = ("gauss",), var_floor: float = 0.05,
+                 correlation_time: float = 0.0):
         self.len_mean = len_mean
         self.len_sigma = len_sigma
         self.min_len = min_len
         self.max_particles = max_particles
         self.models = models
         self.var_floor = var_floor
+        self.correlation_time = correlation_time
         self._validate_params()
 
     # -- validation --------------------------------------------------------
@@ -329,6 +339,9 @@ class Champ:
         _positive("len_sigma", self.len_sigma)
         _positive("min_len", self.min_len)
         _positive("var_floor", self.var_floor)
+        ct = self.correlation_time
+        if isinstance(ct, bool) or not isinstance(ct, (int, float, np.floating)) or not ct >= 0:
+            raise ValueError(f"correlation_time must be a number of seconds >= 0, got {ct!r}")
         mp = self.max_particles
         if isinstance(mp, bool) or not isinstance(mp, (int, np.integer)) or mp < 1:
             raise ValueError(f"max_particles must be an integer >= 1, got {mp!r}")
@@ -392,6 +405,11 @@ class Champ:
                              f"min_len={prior.min_len:g} s needs")
 
         P = _Prefix(x, t, linear="linear" in models)
+        # Neighbouring frames of a demonstration are strongly correlated; treating them as
+        # independent overstates the evidence for every extra segment. Frames within
+        # correlation_time of each other count as one sample.
+        period = float(np.median(np.diff(t)))
+        scale = min(1.0, period / self.correlation_time) if self.correlation_time > 0 else 1.0
         min_frames = max(_MIN_FRAMES[m] for m in models)
         log_q = -math.log(len(models))
 
@@ -411,7 +429,7 @@ class Champ:
                 active = np.append(active, pending.pop(0))
             if active.size:
                 a = active
-                ev = np.stack([_EVIDENCE[m](P, a, b, self.var_floor) for m in models])
+                ev = np.stack([_EVIDENCE[m](P, a, b, self.var_floor, scale) for m in models])
                 qbest = np.argmax(ev, axis=0)
                 ev = ev[qbest, np.arange(a.size)] + log_q
                 base = ev + pmap[a]
@@ -493,7 +511,17 @@ def _commands_at(scan_times, cmd_times, commands):
     return cmd[idx]
 
 
-def segment(demo, clip_max: float = DEFAULT_CLIP_MAX, **champ_kwargs):
+#: What :func:`segment` passes to :class:`Champ` unless told otherwise. Chosen by a sweep
+#: over (clip_max, correlation_time, len_mean, len_sigma) on the simulated jackal_maze
+#: demonstrations (human seed 0 and planted), where raw CHAMP (correlation_time 0, 10 m
+#: clip) split every region into ~3 s pieces: a demonstration's frames are far from
+#: independent, and distant returns announce the next region seconds before the robot
+#: enters it. Treating 8 s of frames as one sample and looking 2 m around the robot put
+#: CHAMP's changepoints within 1 s of the region boundaries on both.
+SEGMENT_DEFAULTS = {"clip_max": 2.0, "correlation_time": 8.0, "len_mean": 20.0, "len_sigma": 15.0}
+
+
+def segment(demo, clip_max: float = SEGMENT_DEFAULTS["clip_max"], **champ_kwargs):
     """Segment a demonstration into contexts; returns ``[(t0, t1), ...]`` in seconds.
 
     ``demo`` needs (duck typing) ``scan_times`` (n), ``ranges`` (n x beams,
@@ -503,8 +531,9 @@ def segment(demo, clip_max: float = DEFAULT_CLIP_MAX, **champ_kwargs):
     +inf counted at the upper clip) and the latest demonstrated command at or
     before the scan (the first command for scans before it), standardised per
     column (see :func:`scan_features_for_segmentation`).  ``champ_kwargs`` go to
-    :class:`Champ` (defaults: len_mean=15 s, len_sigma=10 s, min_len=3 s,
-    max_particles=100, models=("gauss",)).
+    :class:`Champ`, over :data:`SEGMENT_DEFAULTS` (correlation_time=8 s,
+    len_mean=20 s, len_sigma=15 s; Champ's own min_len=3 s, max_particles=100,
+    models=("gauss",)).
 
     The slices are contiguous and half-open: the first ``t0`` is
     ``scan_times[0]``, each ``t1`` is the next slice's ``t0`` (the time stamp
@@ -521,7 +550,9 @@ def segment(demo, clip_max: float = DEFAULT_CLIP_MAX, **champ_kwargs):
     lo = float(demo.range_min)
     cmds = _commands_at(st, demo.cmd_times, demo.commands)
     feats = scan_features_for_segmentation(demo.ranges, cmds, clip=(lo, hi))
-    champ = Champ(**champ_kwargs).fit(feats, st)
+    options = {k: v for k, v in SEGMENT_DEFAULTS.items() if k != "clip_max"}
+    options.update(champ_kwargs)
+    champ = Champ(**options).fit(feats, st)
     end = float(st[-1]) + float(np.median(np.diff(st)))
     for name in ("cmd_times", "odom_times"):  # odom_times is optional
         other = np.asarray(getattr(demo, name, ()), dtype=np.float64).reshape(-1)

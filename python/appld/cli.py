@@ -6,6 +6,7 @@ Subcommands::
     appld simulate --run --world W --planner dwa|eband [--params P.yaml] [--seed S] [--time-limit T]
     appld import-bag BAG -o demo.npz [--scan /scan --odom /odom --cmd /cmd_vel --goal T --map T
                                       --joy T --header-stamps]
+    appld tune demo.npz --planner dwa -o model.json [--workers N] [--seed S] [--max-evals N]
 
 Adding a subcommand is two functions: ``_add_<name>(subparsers)`` that builds its
 subparser and ends with ``parser.set_defaults(func=_cmd_<name>)``, and ``_cmd_<name>(args)``
@@ -251,7 +252,45 @@ def _cmd_import_bag(args) -> int:
 # Parser and entry point
 # --------------------------------------------------------------------------------------------
 
-SUBCOMMANDS = [_add_simulate, _add_import_bag]
+def _add_tune(subparsers) -> None:
+    p = subparsers.add_parser("tune", help="learn parameters per context from a demonstration",
+                              description="Segment a demonstration (CHAMP), tune the planner per "
+                              "context with CMA-ES on the BC loss, train the context classifier, "
+                              "print the paper's Tables II and III (BC column) and write the model.")
+    p.add_argument("demo", help="demonstration .npz (appld simulate / appld import-bag)")
+    p.add_argument("--planner", default="dwa", help="dwa or eband (default dwa)")
+    p.add_argument("-o", "--output", default="model.json", help="model file to write")
+    p.add_argument("--workers", type=int, default=None, help="threads (default: all cores)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--max-evals", type=int, default=120, help="CMA-ES evaluations per context")
+    p.add_argument("--window", type=int, default=5, help="mode filter window p, in scans")
+    p.set_defaults(func=_cmd_tune)
+
+
+def _cmd_tune(args) -> int:
+    from appld.demonstration import Demonstration
+    from appld.report import loss_table, parameter_table
+    from appld.tune import tune
+
+    demo = Demonstration.load(args.demo)
+    model = tune(demo, args.planner, seed=args.seed, workers=args.workers, max_evals=args.max_evals,
+                 window=args.window)
+    print(f"{len(model.contexts)} context(s) from {demo.duration:.1f} s of demonstration; "
+          f"{sum(model.report['evaluations'])} evaluations in {model.report['wall_time']:.1f} s")
+    print("\nParameters (the paper's Table II)")
+    print(parameter_table(model))
+    print("\nBC loss (the paper's Table III, BC column)")
+    print(loss_table(model))
+    clf = model.report.get("classifier")
+    if clf:
+        print(f"\ncontext classifier: training accuracy {clf['train_accuracy']:.3f}, "
+              f"held-out (time-blocked) {clf['heldout_accuracy']:.3f}")
+    model.save(args.output)
+    print(f"\nmodel written to {args.output}")
+    return EXIT_OK
+
+
+SUBCOMMANDS = [_add_simulate, _add_import_bag, _add_tune]
 """Functions that add one subparser each (in --help order); later: tune, evaluate, plot,
 export, demo."""
 

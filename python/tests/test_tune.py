@@ -96,3 +96,26 @@ def test_bad_input(demo):
         appld.bc_loss(demo, "dwa", segment=(5.0, 2.0))
     with pytest.raises(ValueError, match="max_vel_x"):
         appld.bc_loss(demo, "dwa", {"max_vel_x": 7.0})
+
+
+@pytest.fixture(scope="module")
+def planted_model():
+    from appld.demonstrators import PLANTED_DWA_PARAMS, planted, region_spans
+
+    demo = planted(make_world("jackal_maze", 0), PLANTED_DWA_PARAMS)
+    model = appld.tune(demo, "dwa", max_evals=60, no_context_evals=4, seed=0)
+    return demo, region_spans(demo), model
+
+
+def test_planted_demo_gives_four_contexts_at_the_region_boundaries(planted_model):
+    demo, spans, model = planted_model
+    assert len(model.contexts) == 4
+    found = [c.segments[0][0] for c in model.contexts[1:]]
+    truth = [spans[name][0] for name in ("obstacle", "corridor", "open")]
+    assert np.allclose(found, truth, atol=1.0), (found, truth)
+
+
+def test_planted_contexts_tune_well_below_the_defaults(planted_model):
+    demo, spans, model = planted_model
+    for c in model.contexts:
+        assert c.loss * 5 <= c.default_loss, (c.name, c.loss, c.default_loss)

@@ -1,0 +1,51 @@
+"""Plain-text tables in the paper's layout, from a tuned model."""
+
+from __future__ import annotations
+
+# The paper's one-letter column names (Table II for DWA, Table IV for e-band).
+SHORT_NAMES = {
+    "max_vel_x": "v", "max_vel_theta": "w", "vx_samples": "s", "vtheta_samples": "t",
+    "occdist_scale": "o", "pdist_scale": "p", "gdist_scale": "g", "inflation_radius": "i",
+    "max_vel_lin": "v", "max_vel_th": "w", "eband_internal_force_gain": "i",
+    "eband_external_force_gain": "e", "costmap_weight": "c",
+}
+
+
+def _fmt(value) -> str:
+    return str(int(value)) if float(value).is_integer() and abs(value) >= 1 else f"{value:.2f}"
+
+
+def parameter_table(model, extra_rows=()) -> str:
+    """The paper's Table II/IV: DEFAULT, (extra rows such as EXPERT), no context, then
+    one row per context."""
+    names = model.param_names
+    header = ["", *[SHORT_NAMES.get(n, n) for n in names]]
+    rows = [["DEFAULT", *[_fmt(model.default_params[n]) for n in names]]]
+    for label, params in extra_rows:
+        rows.append([label, *[_fmt(params[n]) for n in names]])
+    rows.append(["NO CONTEXT", *[_fmt(model.no_context["params"][n]) for n in names]])
+    for c in model.contexts:
+        rows.append([c.name, *[_fmt(c.params[n]) for n in names]])
+    legend = ", ".join(f"{SHORT_NAMES.get(n, n)} = {n}" for n in names)
+    return _render(header, rows) + f"\n({legend})"
+
+
+def loss_table(model) -> str:
+    """BC loss per context (Table III's BC column): DEFAULT, no context and APPLD."""
+    header = ["context", "segments (s)", "DEFAULT", "NO CONTEXT", "APPLD"]
+    rows = []
+    for c in model.contexts:
+        spans = ", ".join(f"{a:.1f}-{b:.1f}" for a, b in c.segments)
+        rows.append([c.name, spans, f"{c.default_loss:.4f}", f"{c.no_context_loss:.4f}", f"{c.loss:.4f}"])
+    whole = model.report.get("whole_demo_loss")
+    if whole:
+        rows.append(["whole demo", "", f"{whole['default']:.4f}", f"{whole['no_context']:.4f}",
+                     f"{whole['appld']:.4f}"])
+    return _render(header, rows)
+
+
+def _render(header, rows) -> str:
+    widths = [max(len(str(r[i])) for r in [header, *rows]) for i in range(len(header))]
+    line = lambda r: "  ".join(str(v).ljust(w) if i == 0 else str(v).rjust(w)
+                               for i, (v, w) in enumerate(zip(r, widths)))
+    return "\n".join([line(header), "  ".join("-" * w for w in widths), *map(line, rows)])

@@ -1,4 +1,5 @@
 // The core part of the C ABI: errors, parameter specs, worlds and one-cycle planning.
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <vector>
@@ -62,6 +63,20 @@ int appld_planner_spec_get(const char* kind, int32_t index, appld_param_spec* ou
     out->lower = p.lower;
     out->upper = p.upper;
     out->integer = p.integer ? 1 : 0;
+  });
+}
+
+int appld_planner_preset(const char* kind, const char* preset, double* values_out, int64_t n) {
+  return guarded([&] {
+    requireNonNull(kind, "kind");
+    requireNonNull(preset, "preset");
+    requireNonNull(values_out, "values_out");
+    const std::vector<double> values = appld::plannerPreset(kind, preset);
+    if (n != static_cast<int64_t>(values.size())) {
+      throw appld::Error("values_out has " + std::to_string(n) + " entries, " + kind + " has " +
+                         std::to_string(values.size()) + " parameters");
+    }
+    std::copy(values.begin(), values.end(), values_out);
   });
 }
 

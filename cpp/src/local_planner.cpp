@@ -19,4 +19,12 @@ const std::vector<ParamSpec>& plannerSpec(const std::string& kind) {
 
 std::vector<std::string> plannerKinds() { return {"dwa", "eband"}; }
 
+std::vector<double> plannerPreset(const std::string& kind, const std::string& preset) {
+  if (preset == "default") return defaultParams(plannerSpec(kind));
+  if (kind == "eband" && preset == "expert") return eband::expertParams().toVector();
+  plannerSpec(kind);  // an unknown kind is reported as such
+  throw Error("planner '" + kind + "' has no preset '" + preset + "' (known: default" +
+              (kind == "eband" ? ", expert)" : ")"));
+}
+
 }  // namespace appld

@@ -47,6 +47,14 @@ def planner_spec(kind: str) -> list[ParamSpec]:
     return out
 
 
+def planner_preset(kind: str, preset: str) -> dict:
+    """A named parameter set of planner `kind` ("default"; "expert" for "eband")."""
+    spec = planner_spec(kind)
+    values = np.empty(len(spec))
+    check(lib().appld_planner_preset(kind.encode(), preset.encode(), array_ptr(values, "values"), values.size))
+    return {p.name: (int(v) if p.integer else float(v)) for p, v in zip(spec, values)}
+
+
 def param_vector(kind: str, params) -> np.ndarray:
     """θ as a float64 vector in spec order from a mapping (missing names take their
     defaults) or a full sequence; unknown names are an error."""
@@ -220,5 +228,5 @@ def _vector(value, n: int, name: str) -> np.ndarray:
     return np.ascontiguousarray(array)
 
 
-__all__ = ["ParamSpec", "planner_spec", "planner_kinds", "param_vector", "LidarConfig", "LaserScan",
+__all__ = ["ParamSpec", "planner_spec", "planner_kinds", "planner_preset", "param_vector", "LidarConfig", "LaserScan",
            "World", "LocalPlanner", "DwaPlanner"]

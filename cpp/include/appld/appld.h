@@ -82,6 +82,9 @@ const char* appld_planner_kind_name(int32_t index); /* NULL when out of range */
 int appld_planner_spec_size(const char* kind, int32_t* n_out);
 int appld_planner_spec_get(const char* kind, int32_t index, appld_param_spec* out);
 void appld_lidar_default(appld_lidar_config* out);
+/* A named parameter preset of a planner, in spec order: "default" for every kind,
+ * "expert" for "eband" (the paper's expert-tuned BWIBot values). */
+int appld_planner_preset(const char* kind, const char* preset, double* values_out, int64_t n);
 
 /* Worlds: cells is width*height uint8, row-major, row index = y, non-zero = occupied. */
 int appld_world_create(const uint8_t* cells, int32_t width, int32_t height, double resolution,

@@ -49,5 +49,8 @@ class APPLD_API LocalPlanner {
 APPLD_API std::unique_ptr<LocalPlanner> makePlanner(const std::string& kind);
 APPLD_API const std::vector<ParamSpec>& plannerSpec(const std::string& kind);
 APPLD_API std::vector<std::string> plannerKinds();
+// Named parameter sets: "default" for every kind; "expert" for "eband" (the paper's
+// expert-tuned BWIBot row). Throws appld::Error for an unknown kind or preset.
+APPLD_API std::vector<double> plannerPreset(const std::string& kind, const std::string& preset);
 
 }  // namespace appld

@@ -269,7 +269,7 @@ def _add_tune(subparsers) -> None:
 
 def _cmd_tune(args) -> int:
     from appld.demonstration import Demonstration
-    from appld.report import loss_table, parameter_table
+    from appld.report import loss_table, parameter_table, preset_rows
     from appld.tune import tune
 
     demo = Demonstration.load(args.demo)
@@ -277,10 +277,12 @@ def _cmd_tune(args) -> int:
                  window=args.window)
     print(f"{len(model.contexts)} context(s) from {demo.duration:.1f} s of demonstration; "
           f"{sum(model.report['evaluations'])} evaluations in {model.report['wall_time']:.1f} s")
-    print("\nParameters (the paper's Table II)")
-    print(parameter_table(model))
-    print("\nBC loss (the paper's Table III, BC column)")
-    print(loss_table(model))
+    rows, columns = preset_rows(model, demo)
+    table = "Table IV" if args.planner == "eband" else "Table II"
+    print(f"\nParameters (the paper's {table})")
+    print(parameter_table(model, rows))
+    print("\nBC loss (the paper's Table III, BC column)" if args.planner == "dwa" else "\nBC loss")
+    print(loss_table(model, columns))
     clf = model.report.get("classifier")
     if clf:
         print(f"\ncontext classifier: training accuracy {clf['train_accuracy']:.3f}, "
@@ -290,7 +292,50 @@ def _cmd_tune(args) -> int:
     return EXIT_OK
 
 
-SUBCOMMANDS = [_add_simulate, _add_import_bag, _add_tune]
+# --------------------------------------------------------------------------------------------
+# export
+# --------------------------------------------------------------------------------------------
+
+EXPORT_FORMATS = ("rosparam",)
+
+
+def _add_export(subparsers) -> None:
+    p = subparsers.add_parser(
+        "export", help="write a model's parameters per context for the robot",
+        description="Export a tuned model: --format rosparam writes one YAML per context plus "
+                    "default.yaml, no_context.yaml and index.yaml into DIR, each loadable with "
+                    "`rosparam load FILE /move_base`.")
+    p.add_argument("model", help="model file (appld tune -o model.json)")
+    p.add_argument("--format", default="rosparam",
+                   help=f"export format: {', '.join(EXPORT_FORMATS)} (default rosparam)")
+    p.add_argument("-o", "--output", metavar="DIR", required=True, help="directory to write (created)")
+    p.add_argument("--inflation-layer", action="append", default=None, metavar="NAME",
+                   help="costmap InflationLayer plugin name(s) to write inflation_radius under "
+                        "(repeatable; default: inflation_layer and inflater_layer)")
+    p.set_defaults(func=_cmd_export)
+
+
+def _cmd_export(args) -> int:
+    if args.format not in EXPORT_FORMATS:
+        raise CliError(f"unknown export format {args.format!r} (known: {', '.join(EXPORT_FORMATS)})")
+    if not Path(args.model).is_file():
+        raise CliError(f"model file {args.model!r} does not exist")
+    from appld.io.rosparam import DEFAULT_INFLATION_LAYERS, export_rosparam
+
+    index = export_rosparam(args.model, args.output,
+                            inflation_layers=tuple(args.inflation_layer or DEFAULT_INFLATION_LAYERS))
+    out = Path(args.output)
+    print(f"model      {args.model} ({index['planner']}, sha256 {index['model']['sha256'][:16]})")
+    for c in index["contexts"]:
+        print(f"  {c['name']:<14s} {out / c['file']}  (loss {c['loss']:.4f})")
+    print(f"  {'default':<14s} {out / index['default']['file']}")
+    print(f"  {'no context':<14s} {out / index['no_context']['file']}")
+    print(f"index      {out / 'index.yaml'}  (mode filter window {index['window']} scans)")
+    print(f"load with  rosparam load FILE {index['node']}")
+    return EXIT_OK
+
+
+SUBCOMMANDS = [_add_simulate, _add_import_bag, _add_tune, _add_export]
 """Functions that add one subparser each (in --help order); later: tune, evaluate, plot,
 export, demo."""
 

@@ -30,18 +30,47 @@ def parameter_table(model, extra_rows=()) -> str:
     return _render(header, rows) + f"\n({legend})"
 
 
-def loss_table(model) -> str:
-    """BC loss per context (Table III's BC column): DEFAULT, no context and APPLD."""
-    header = ["context", "segments (s)", "DEFAULT", "NO CONTEXT", "APPLD"]
+def loss_table(model, extra_columns=()) -> str:
+    """BC loss per context (Table III's BC column): DEFAULT, (extra columns given as
+    (label, [loss per context], whole-demo loss)), no context and APPLD."""
+    header = ["context", "segments (s)", "DEFAULT", *[label for label, _, _ in extra_columns],
+              "NO CONTEXT", "APPLD"]
     rows = []
-    for c in model.contexts:
+    for k, c in enumerate(model.contexts):
         spans = ", ".join(f"{a:.1f}-{b:.1f}" for a, b in c.segments)
-        rows.append([c.name, spans, f"{c.default_loss:.4f}", f"{c.no_context_loss:.4f}", f"{c.loss:.4f}"])
+        rows.append([c.name, spans, f"{c.default_loss:.4f}", *[f"{col[k]:.4f}" for _, col, _ in extra_columns],
+                     f"{c.no_context_loss:.4f}", f"{c.loss:.4f}"])
     whole = model.report.get("whole_demo_loss")
     if whole:
-        rows.append(["whole demo", "", f"{whole['default']:.4f}", f"{whole['no_context']:.4f}",
-                     f"{whole['appld']:.4f}"])
+        rows.append(["whole demo", "", f"{whole['default']:.4f}", *[f"{w:.4f}" for _, _, w in extra_columns],
+                     f"{whole['no_context']:.4f}", f"{whole['appld']:.4f}"])
     return _render(header, rows)
+
+
+def preset_rows(model, demo, epsilon=0.25, weights=(1.0, 1.0)):
+    """The planner's named presets other than its defaults (e-band: EXPERT), as extra
+    parameter-table rows and loss-table columns measured on `demo`."""
+    import numpy as np
+
+    from appld.planning import planner_preset
+    from appld.replay import bc_loss
+
+    rows, columns = [], []
+    for name in ("expert",):
+        try:
+            params = planner_preset(model.planner, name)
+        except ValueError:
+            continue
+        per_context, counts = [], []
+        for c in model.contexts:
+            n = [np.count_nonzero((demo.cmd_times >= a) & (demo.cmd_times < b)) for a, b in c.segments]
+            losses = [bc_loss(demo, model.planner, params, seg, epsilon, weights) for seg in c.segments]
+            per_context.append(float(np.dot(losses, n) / sum(n)))
+            counts.append(sum(n))
+        whole = float(np.dot(per_context, counts) / sum(counts))
+        rows.append((name.upper(), params))
+        columns.append((name.upper(), per_context, whole))
+    return rows, columns
 
 
 def _render(header, rows) -> str:

@@ -73,9 +73,13 @@ def tune(demo, planner: str = "dwa", *, seed: int = 0, workers: int | None = Non
         results.append(optimize(demo, planner, [seg], seed=seed + k, workers=workers, max_evals=max_evals,
                                 restarts=restarts, sigma0=sigma0, epsilon=epsilon, weights=weights,
                                 progress=progress, label=f"context {k + 1}/{k_total}"))
-    whole = optimize(demo, planner, None, seed=seed + 1000, workers=workers, max_evals=no_context_evals,
-                     restarts=restarts, sigma0=sigma0, epsilon=epsilon, weights=weights, progress=progress,
-                     label="no context")
+    if k_total == 1:
+        # One context is the no-context problem: the paper reports them as one.
+        whole = results[0]
+    else:
+        whole = optimize(demo, planner, None, seed=seed + 1000, workers=workers, max_evals=no_context_evals,
+                         restarts=restarts, sigma0=sigma0, epsilon=epsilon, weights=weights,
+                         progress=progress, label="no context")
     defaults = {p.name: (int(p.default) if p.integer else p.default) for p in spec}
     contexts = []
     for k, (seg, r) in enumerate(zip(segments, results)):
@@ -88,7 +92,7 @@ def tune(demo, planner: str = "dwa", *, seed: int = 0, workers: int | None = Non
         classifier, classifier_report = train_context_classifier(demo, segments, feature_spec, seed=seed)
     report = {
         "segments": [list(s) for s in segments],
-        "evaluations": [r.evaluations for r in results] + [whole.evaluations],
+        "evaluations": [r.evaluations for r in results] + ([whole.evaluations] if k_total > 1 else []),
         "whole_demo_loss": {"default": _losses(demo, planner, defaults, segments, epsilon, weights),
                             "no_context": whole.loss,
                             "appld": float(np.average([c.loss for c in contexts],

@@ -1,0 +1,44 @@
+"""Benchmark: the whole `appld tune` of a simulated demonstration on this machine — wall
+time, evaluations per second and the losses (targets: the jackal_maze human DWA tune
+<= 120 s with per-context losses below DEFAULT and no context; the bwi_hallway e-band
+tune <= 60 s).
+
+Run: python3 tools/bench/bench_tune.py [--world jackal_maze|bwi_hallway] [--max-evals N]
+"""
+
+import argparse
+import time
+
+import appld
+from appld.demonstrators import human
+from appld.worlds import make_world
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--world", default="jackal_maze")
+    ap.add_argument("--max-evals", type=int, default=60)
+    ap.add_argument("--workers", type=int, default=None)
+    args = ap.parse_args()
+    spec = make_world(args.world, 0)
+    demo = human(spec, seed=0)
+    planner = "eband" if spec.robot == "bwibot" else "dwa"
+    t = time.perf_counter()
+    model = appld.tune(demo, planner, max_evals=args.max_evals, workers=args.workers, seed=0)
+    wall = time.perf_counter() - t
+    evals = sum(model.report["evaluations"])
+    print(f"{args.world} ({planner}), {demo.duration:.1f} s demonstration, {len(model.contexts)} contexts")
+    print(f"tune wall time {wall:.1f} s, {evals} evaluations, {evals / wall:.2f} evaluations/s")
+    ok = True
+    for c in model.contexts:
+        below = c.loss < c.default_loss and (len(model.contexts) == 1 or c.loss < c.no_context_loss)
+        ok &= below
+        print(f"  {c.name}: APPLD {c.loss:.4f}  DEFAULT {c.default_loss:.4f}  NO CONTEXT {c.no_context_loss:.4f}"
+              f"  {'below both' if below else 'NOT below both'}")
+    w = model.report["whole_demo_loss"]
+    print(f"  whole demo: APPLD {w['appld']:.4f}  DEFAULT {w['default']:.4f}  NO CONTEXT {w['no_context']:.4f}")
+    print("every context below DEFAULT and NO CONTEXT" if ok else "some context is not below both")
+
+
+if __name__ == "__main__":
+    main()

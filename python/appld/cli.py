@@ -7,6 +7,10 @@ Subcommands::
     appld import-bag BAG -o demo.npz [--scan /scan --odom /odom --cmd /cmd_vel --goal T --map T
                                       --joy T --header-stamps]
     appld tune demo.npz --planner dwa -o model.json [--workers N] [--seed S] [--max-evals N]
+    appld export model.json --format rosparam -o DIR
+    appld evaluate model.json --world jackal_maze [--demo demo.npz] [--trials N] [-o DIR]
+    appld plot demo.npz model.json -o DIR [--world jackal_maze]
+    appld demo [-o DIR] [--trials N] [--max-evals N]        (the main job: both experiments)
 
 Adding a subcommand is two functions: ``_add_<name>(subparsers)`` that builds its
 subparser and ends with ``parser.set_defaults(func=_cmd_<name>)``, and ``_cmd_<name>(args)``
@@ -335,7 +339,89 @@ def _cmd_export(args) -> int:
     return EXIT_OK
 
 
-SUBCOMMANDS = [_add_simulate, _add_import_bag, _add_tune, _add_export]
+def _add_evaluate(subparsers) -> None:
+    p = subparsers.add_parser("evaluate", help="closed-loop evaluation (the paper's Table III)",
+                              description="Drive DEFAULT, the model's no-context parameters and APPLD "
+                              "(online switching) through every region of a world and the whole course.")
+    p.add_argument("model", help="model file from appld tune")
+    p.add_argument("--world", default="jackal_maze")
+    p.add_argument("--world-seed", type=int, default=0)
+    p.add_argument("--demo", help="the demonstration (adds BC losses and the demonstrator's times)")
+    p.add_argument("--trials", type=int, default=10)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--workers", type=int, default=None)
+    p.add_argument("-o", "--output", default=None, help="folder for evaluation.json / .csv")
+    p.set_defaults(func=_cmd_evaluate)
+
+
+def _cmd_evaluate(args) -> int:
+    from appld.demonstration import Demonstration
+    from appld.evaluate import evaluate
+    from appld.model import load_model
+
+    model = load_model(args.model)
+    demo = Demonstration.load(args.demo) if args.demo else None
+    ev = evaluate(_world(args.world, args.world_seed), ["DEFAULT", "NO CONTEXT", "APPLD"], model=model,
+                  model_path=args.model, demo=demo, trials=args.trials, seed=args.seed, workers=args.workers)
+    print(ev.table())
+    if args.output:
+        for path in ev.write(args.output):
+            print(f"wrote {path}")
+    return EXIT_OK
+
+
+def _add_plot(subparsers) -> None:
+    p = subparsers.add_parser("plot", help="figures: Fig. 3 profiles, loss bars, top view",
+                              description="Write the paper's Fig. 3 for this project (laser heat map with "
+                              "changepoints; v and ω of the demonstration, DEFAULT, no context and APPLD), "
+                              "per-context loss bars and, with --world, a top view of the world.")
+    p.add_argument("demo")
+    p.add_argument("model")
+    p.add_argument("-o", "--output", default="figures")
+    p.add_argument("--world", default=None, help="world for the top view (e.g. jackal_maze)")
+    p.add_argument("--world-seed", type=int, default=0)
+    p.set_defaults(func=_cmd_plot)
+
+
+def _cmd_plot(args) -> int:
+    from appld.demonstration import Demonstration
+    from appld.model import load_model
+    from appld.plots import plot_loss_bars, plot_profiles, plot_top_view
+
+    demo, model = Demonstration.load(args.demo), load_model(args.model)
+    out = Path(args.output)
+    paths = [plot_profiles(demo, model, out / "profiles.png"), plot_loss_bars(model, out / "loss_bars.png")]
+    if args.world:
+        paths.append(plot_top_view(_world(args.world, args.world_seed), out / "top_view.png", demo=demo,
+                                   model=model))
+    for path in paths:
+        print(f"wrote {path}")
+    return EXIT_OK
+
+
+def _add_demo(subparsers) -> None:
+    p = subparsers.add_parser("demo", help="the main job: both experiments end to end",
+                              description="Simulate the jackal_maze human demonstration, tune the DWA, "
+                              "evaluate DEFAULT / no context / APPLD / demonstrator in closed loop, print "
+                              "Tables II and III; then the bwi_hallway e-band experiment (Table IV). "
+                              "Writes tables, figures and models to the output folder.")
+    p.add_argument("-o", "--output", default="appld-output")
+    p.add_argument("--trials", type=int, default=10)
+    p.add_argument("--max-evals", type=int, default=60)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--workers", type=int, default=None)
+    p.set_defaults(func=_cmd_demo)
+
+
+def _cmd_demo(args) -> int:
+    from appld.experiment import run_experiment
+
+    run_experiment(args.output, trials=args.trials, max_evals=args.max_evals, seed=args.seed,
+                   workers=args.workers)
+    return EXIT_OK
+
+
+SUBCOMMANDS = [_add_simulate, _add_import_bag, _add_tune, _add_export, _add_evaluate, _add_plot, _add_demo]
 """Functions that add one subparser each (in --help order); later: tune, evaluate, plot,
 export, demo."""
 

@@ -6,21 +6,13 @@
 #include "c_api_support.hpp"
 #include "c_api_types.hpp"
 
-struct appld_sim {
-  appld::Simulator sim;
-};
-
-struct appld_run {
-  appld::ClosedLoopResult result;
-};
-
 using appld::capi::guarded;
 using appld::capi::readPose;
 using appld::capi::requireNonNull;
 
-namespace {
+namespace appld::capi {
 
-appld::ClosedLoopConfig readConfig(const appld_run_config* c) {
+ClosedLoopConfig readRunConfig(const appld_run_config* c) {
   appld::ClosedLoopConfig out;
   if (c == nullptr) return out;
   out.odom_rate = c->odom_rate;
@@ -37,7 +29,7 @@ appld::ClosedLoopConfig readConfig(const appld_run_config* c) {
   return out;
 }
 
-}  // namespace
+}  // namespace appld::capi
 
 extern "C" {
 
@@ -156,7 +148,7 @@ int appld_sim_run(appld_sim* sim, appld_planner* planner, const double* start3, 
       };
     }
     *out = new appld_run{appld::runClosedLoop(sim->sim, p, readPose(start3, "start"), readPose(goal3, "goal"),
-                                              readConfig(config), policy)};
+                                              appld::capi::readRunConfig(config), policy)};
   });
 }
 

@@ -4,7 +4,9 @@
 #include <memory>
 
 #include "appld/appld.h"
+#include "appld/closed_loop.hpp"
 #include "appld/local_planner.hpp"
+#include "appld/simulator.hpp"
 #include "appld/world.hpp"
 
 struct appld_world {
@@ -15,7 +17,18 @@ struct appld_planner {
   std::unique_ptr<appld::LocalPlanner> planner;
 };
 
+struct appld_sim {
+  appld::Simulator sim;
+};
+
+struct appld_run {
+  appld::ClosedLoopResult result;
+};
+
 namespace appld::capi {
+
+// The closed loop's settings from the C struct (NULL: the defaults); in c_api_sim.cpp.
+ClosedLoopConfig readRunConfig(const appld_run_config* c);
 
 inline LocalPlanner& plannerOf(appld_planner* p) { return *p->planner; }
 

@@ -197,6 +197,52 @@ int appld_run_table_copy(const appld_run* run, int32_t which, double* out, int64
 int appld_run_scan_geometry(const appld_run* run, double* angle_min, double* angle_increment,
                             double* range_min, double* range_max);
 void appld_run_destroy(appld_run* run);
+/* Deployment: the tuned model file (written by Python's Model.save) and the adaptive
+ * planner, which every cycle classifies the scan's context, filters it over the model's
+ * window and plans with theta of the filtered context. An appld_model is immutable once
+ * loaded; several adaptive planners (one per thread) may share it. */
+typedef struct appld_model appld_model;
+typedef struct appld_adaptive appld_adaptive;
+
+int appld_model_load(const char* path, appld_model** out);
+/* The same from the file's text (NUL-terminated JSON). */
+int appld_model_parse(const char* json_text, appld_model** out);
+void appld_model_destroy(appld_model* model);
+/* kind_out points into the model: valid while it lives. */
+int appld_model_planner_kind(const appld_model* model, const char** kind_out);
+int appld_model_context_count(const appld_model* model, int32_t* n_out);
+int appld_model_window(const appld_model* model, int32_t* window_out);
+int appld_model_beams(const appld_model* model, int32_t* beams_out);
+/* The scan geometry the model was trained on (any output may be NULL). */
+int appld_model_scan_geometry(const appld_model* model, double* angle_min, double* angle_increment,
+                              double* range_min, double* range_max);
+/* theta of a context in the planner's spec order; n must be the spec's size. */
+int appld_model_context_params(const appld_model* model, int32_t context, double* values_out,
+                               int64_t n);
+
+int appld_adaptive_create(const appld_model* model, appld_adaptive** out);
+void appld_adaptive_destroy(appld_adaptive* adaptive);
+/* Forgets the filter and the switch count; back to theta of context 0. */
+int appld_adaptive_reset(appld_adaptive* adaptive);
+/* One context step on a scan's ranges (n must be the model's beam count): the raw
+ * classifier prediction and the filtered context (after which theta is that context's).
+ * Either output may be NULL. */
+int appld_adaptive_classify(appld_adaptive* adaptive, const double* ranges, int64_t n,
+                            int32_t* raw_context, int32_t* filtered_context);
+/* context_out: -1 before the first step; switches_out: theta changes so far. */
+int appld_adaptive_state(const appld_adaptive* adaptive, int32_t* context_out,
+                         int64_t* switches_out);
+/* One robot cycle: appld_adaptive_classify on the scan, then the same as
+ * appld_planner_plan_scan with the adaptive planner's current theta. context_out may be NULL. */
+int appld_adaptive_plan_scan(appld_adaptive* adaptive, const appld_scan* scan, const double* pose3,
+                             const double* velocity2, const double* goal3, const double* path_xy,
+                             int64_t n_path, appld_plan_result* out, int32_t* context_out);
+/* Closed loop with a fresh adaptive planner of the model: before every planning cycle the
+ * newest scan, if not yet seen, is classified and filtered, theta switched; the filtered
+ * context is the CYCLES table's context column. The simulator's LiDAR must have the
+ * model's beam count. */
+int appld_sim_run_model(appld_sim* sim, const appld_model* model, const double* start3,
+                        const double* goal3, const appld_run_config* config, appld_run** out);
 /* cdef-end */
 
 #pragma GCC visibility pop

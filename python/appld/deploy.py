@@ -1,0 +1,179 @@
+"""Deployment from Python (paper Algorithm 1, "Deployment"): the C++ adaptive planner.
+
+The robot side of APPLD runs in C++ (``cpp/include/appld/deploy/``): it reads the model
+file written by :meth:`appld.Model.save`, and every cycle computes the scan's features,
+runs the classifier f_φ's forward pass, filters the prediction over the model's window
+(eq. 3) and plans with θ of the filtered context. This module wraps that code, so Python
+can drive exactly what the robot runs and check it against the training side
+(``Model.predict_context``, ``appld.context.mode_filter``, ``LocalPlanner``):
+
+- :class:`AdaptivePlanner` — ``classify(ranges) -> (raw, filtered)`` for one scan,
+  ``plan(scan, pose, velocity, goal, path=None) -> (v, ω)`` for one robot cycle;
+  ``context`` / ``switches`` report the state.
+- :func:`run_model` — a closed-loop simulator run with the adaptive planner switching θ
+  online; the cycles table's context column is the filtered context.
+
+A model is given as a path to its JSON file or as an :class:`appld.Model` (serialised in
+memory, no temporary file). Bad input (a model file with a missing or tampered field, a
+scan with another beam count than the model's) is a ValueError naming the problem.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+
+from appld._native import array_ptr, check, ffi, lib
+from appld.planning import LaserScan, _vector, planner_spec
+from appld.simulator import OUTCOMES, RunConfig, RunResult, Simulator, _table
+
+
+class DeployedModel:
+    """A model file loaded by the C++ deployment code (immutable; may back several
+    planners)."""
+
+    def __init__(self, model_or_path):
+        out = ffi.new("appld_model **")
+        if hasattr(model_or_path, "to_dict"):
+            text = json.dumps(model_or_path.to_dict(), allow_nan=True)
+            check(lib().appld_model_parse(text.encode(), out))
+        else:
+            if not isinstance(model_or_path, (str, os.PathLike)):
+                raise TypeError(f"expected an appld.Model or a path, got {type(model_or_path).__name__}")
+            check(lib().appld_model_load(os.fsencode(model_or_path), out))
+        self._handle = ffi.gc(out[0], lib().appld_model_destroy)
+        kind, n = ffi.new("const char **"), ffi.new("int32_t *")
+        check(lib().appld_model_planner_kind(self._handle, kind))
+        self.kind = ffi.string(kind[0]).decode()
+        check(lib().appld_model_context_count(self._handle, n))
+        self.n_contexts = int(n[0])
+        check(lib().appld_model_window(self._handle, n))
+        self.window = int(n[0])
+        check(lib().appld_model_beams(self._handle, n))
+        self.beams = int(n[0])
+        geometry = [ffi.new("double *") for _ in range(4)]
+        check(lib().appld_model_scan_geometry(self._handle, *geometry))
+        self.scan_geometry = tuple(float(g[0]) for g in geometry)  # angle_min, angle_increment, range_min, range_max
+        self.spec = planner_spec(self.kind)
+
+    def context_params(self, context: int) -> dict:
+        """θ of context index `context`, as the C++ side read it."""
+        values = np.empty(len(self.spec))
+        check(lib().appld_model_context_params(self._handle, int(context), array_ptr(values, "params"),
+                                               values.size))
+        return {p.name: (int(v) if p.integer else float(v)) for p, v in zip(self.spec, values)}
+
+
+def _deployed(model_or_path) -> DeployedModel:
+    return model_or_path if isinstance(model_or_path, DeployedModel) else DeployedModel(model_or_path)
+
+
+class AdaptivePlanner:
+    """The C++ adaptive planner of a model (an :class:`appld.Model`, a path to its file, or
+    a :class:`DeployedModel`). Starts with θ of context 0 and ``context`` -1."""
+
+    def __init__(self, model_or_path):
+        self.model = _deployed(model_or_path)
+        out = ffi.new("appld_adaptive **")
+        check(lib().appld_adaptive_create(self.model._handle, out))
+        self._handle = ffi.gc(out[0], lib().appld_adaptive_destroy)
+        self.kind = self.model.kind
+        self.last_result: dict = {}
+
+    @classmethod
+    def from_model(cls, model) -> "AdaptivePlanner":
+        return cls(model)
+
+    @property
+    def context(self) -> int:
+        """The filtered context (-1 before the first scan)."""
+        return self._state()[0]
+
+    @property
+    def switches(self) -> int:
+        """How many times θ changed since the first scan."""
+        return self._state()[1]
+
+    def _state(self):
+        ctx, switches = ffi.new("int32_t *"), ffi.new("int64_t *")
+        check(lib().appld_adaptive_state(self._handle, ctx, switches))
+        return int(ctx[0]), int(switches[0])
+
+    def reset(self) -> None:
+        check(lib().appld_adaptive_reset(self._handle))
+
+    def classify(self, ranges) -> tuple[int, int]:
+        """One context step on a scan's ranges (the model's beam count): returns the raw
+        prediction and the filtered context, and switches θ like a robot cycle does."""
+        ranges = np.ascontiguousarray(ranges, dtype=np.float64)
+        if ranges.ndim != 1:
+            raise ValueError(f"ranges must be one scan (1-D), got shape {ranges.shape}")
+        raw, filtered = ffi.new("int32_t *"), ffi.new("int32_t *")
+        check(lib().appld_adaptive_classify(self._handle, array_ptr(ranges, "ranges"), ranges.size, raw,
+                                            filtered))
+        return int(raw[0]), int(filtered[0])
+
+    def plan(self, scan, pose, velocity, goal, path=None) -> tuple[float, float]:
+        """One robot cycle: the context step on `scan`, then the planner with θ of the
+        filtered context, as ``LocalPlanner.plan`` (bare ranges take the model's scan
+        geometry). The filtered context is then ``context``."""
+        if not isinstance(scan, LaserScan):
+            ranges = np.ascontiguousarray(scan, dtype=np.float64)
+            if ranges.ndim != 1:
+                raise ValueError(f"scan ranges must be 1-D, got shape {ranges.shape}")
+            scan = None
+        else:
+            ranges = np.ascontiguousarray(scan.ranges, dtype=np.float64)
+        c_scan = ffi.new("appld_scan *")
+        if scan is None:
+            c_scan.angle_min, c_scan.angle_increment, c_scan.range_min, c_scan.range_max = self.model.scan_geometry
+        else:
+            c_scan.angle_min, c_scan.angle_increment = scan.angle_min, scan.angle_increment
+            c_scan.range_min, c_scan.range_max = scan.range_min, scan.range_max
+        c_scan.ranges = array_ptr(ranges, "scan ranges", shape=(None,))
+        c_scan.n_ranges = ranges.size
+        pose = _vector(pose, 3, "pose")
+        velocity = _vector(velocity, 2, "velocity")
+        goal = _vector(goal, 3, "goal")
+        path_ptr, n_path = ffi.NULL, 0
+        if path is not None:
+            path = np.ascontiguousarray(path, dtype=np.float64)
+            path_ptr = array_ptr(path, "path", shape=(None, 2))
+            n_path = path.shape[0]
+        result = ffi.new("appld_plan_result *")
+        ctx = ffi.new("int32_t *")
+        check(lib().appld_adaptive_plan_scan(self._handle, c_scan, array_ptr(pose, "pose"),
+                                             array_ptr(velocity, "velocity"), array_ptr(goal, "goal"),
+                                             path_ptr, n_path, result, ctx))
+        self.last_result = {
+            "valid": bool(result.valid), "goal_reached": bool(result.goal_reached),
+            "reason": ffi.string(result.reason).decode(), "context": int(ctx[0]),
+            "work": {f: getattr(result.work, f) for f in
+                     ("rollouts", "steps", "footprint_checks", "band_iterations", "bubbles")},
+        }
+        return float(result.v), float(result.omega)
+
+
+def run_model(simulator: Simulator, model_or_path, start, goal, config: RunConfig = RunConfig()) -> RunResult:
+    """A closed-loop run of `simulator` from `start` to `goal` with the model's adaptive
+    planner switching θ online (``RunResult.cycles[:, 4]`` is the filtered context)."""
+    model = _deployed(model_or_path)
+    start, goal = _vector(start, 3, "start"), _vector(goal, 3, "goal")
+    out = ffi.new("appld_run **")
+    check(lib().appld_sim_run_model(simulator._handle, model._handle, array_ptr(start, "start"),
+                                    array_ptr(goal, "goal"), config._c(), out))
+    run = ffi.gc(out[0], lib().appld_run_destroy)
+    outcome, end = ffi.new("int32_t *"), ffi.new("double *")
+    check(lib().appld_run_outcome(run, outcome, end))
+    geometry = [ffi.new("double *") for _ in range(4)]
+    check(lib().appld_run_scan_geometry(run, *geometry))
+    tables = [_table(run, k) for k in range(5)]
+    static_map = simulator.spec.static_map() if simulator.spec is not None else None
+    return RunResult(OUTCOMES[outcome[0]], float(end[0]), tables[0], tables[1], tables[2][:, 0],
+                     tables[3], tables[4], *(float(g[0]) for g in geometry),
+                     goal=tuple(goal.tolist()), static_map=static_map)
+
+
+__all__ = ["AdaptivePlanner", "DeployedModel", "run_model"]

@@ -99,7 +99,13 @@ class Model:
         return mode_filter(self.predict_context(scans_or_features), self.window)
 
     def planner_for(self, context: int) -> LocalPlanner:
+        """A plain planner with context `context`'s parameters."""
         return LocalPlanner(self.params_for(context), kind=self.planner)
+
+    def adaptive_planner(self):
+        """The C++ deployment of this model: classify, mode-filter, switch θ, plan."""
+        from appld.deploy import AdaptivePlanner
+        return AdaptivePlanner(self)
 
     def to_dict(self) -> dict:
         return {

@@ -26,8 +26,8 @@ import os
 import numpy as np
 
 from appld._native import array_ptr, check, ffi, lib
-from appld.planning import LaserScan, _vector, planner_spec
-from appld.simulator import OUTCOMES, RunConfig, RunResult, Simulator, _table
+from appld.planning import LaserScan, _vector, plan_result_dict, planner_spec
+from appld.simulator import RunConfig, RunResult, Simulator
 
 
 class DeployedModel:
@@ -147,12 +147,7 @@ class AdaptivePlanner:
         check(lib().appld_adaptive_plan_scan(self._handle, c_scan, array_ptr(pose, "pose"),
                                              array_ptr(velocity, "velocity"), array_ptr(goal, "goal"),
                                              path_ptr, n_path, result, ctx))
-        self.last_result = {
-            "valid": bool(result.valid), "goal_reached": bool(result.goal_reached),
-            "reason": ffi.string(result.reason).decode(), "context": int(ctx[0]),
-            "work": {f: getattr(result.work, f) for f in
-                     ("rollouts", "steps", "footprint_checks", "band_iterations", "bubbles")},
-        }
+        self.last_result = {**plan_result_dict(result), "context": int(ctx[0])}
         return float(result.v), float(result.omega)
 
 
@@ -164,16 +159,7 @@ def run_model(simulator: Simulator, model_or_path, start, goal, config: RunConfi
     out = ffi.new("appld_run **")
     check(lib().appld_sim_run_model(simulator._handle, model._handle, array_ptr(start, "start"),
                                     array_ptr(goal, "goal"), config._c(), out))
-    run = ffi.gc(out[0], lib().appld_run_destroy)
-    outcome, end = ffi.new("int32_t *"), ffi.new("double *")
-    check(lib().appld_run_outcome(run, outcome, end))
-    geometry = [ffi.new("double *") for _ in range(4)]
-    check(lib().appld_run_scan_geometry(run, *geometry))
-    tables = [_table(run, k) for k in range(5)]
-    static_map = simulator.spec.static_map() if simulator.spec is not None else None
-    return RunResult(OUTCOMES[outcome[0]], float(end[0]), tables[0], tables[1], tables[2][:, 0],
-                     tables[3], tables[4], *(float(g[0]) for g in geometry),
-                     goal=tuple(goal.tolist()), static_map=static_map)
+    return simulator._result(out[0], goal)
 
 
 __all__ = ["AdaptivePlanner", "DeployedModel", "run_model"]

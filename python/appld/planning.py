@@ -204,12 +204,7 @@ class LocalPlanner:
         check(lib().appld_planner_plan_scan(self._handle, c_scan, array_ptr(pose, "pose"),
                                             array_ptr(velocity, "velocity"), array_ptr(goal, "goal"),
                                             path_ptr, n_path, result))
-        self.last_result = {
-            "valid": bool(result.valid), "goal_reached": bool(result.goal_reached),
-            "reason": ffi.string(result.reason).decode(),
-            "work": {f: getattr(result.work, f) for f in
-                     ("rollouts", "steps", "footprint_checks", "band_iterations", "bubbles")},
-        }
+        self.last_result = plan_result_dict(result)
         return float(result.v), float(result.omega)
 
 
@@ -217,6 +212,14 @@ class DwaPlanner(LocalPlanner):
     """base_local_planner's TrajectoryPlanner (dwa: true) with the Jackal's settings."""
 
     kind = "dwa"
+
+
+def plan_result_dict(result) -> dict:
+    """A C appld_plan_result as a plain dict (validity, reason, work counters)."""
+    return {"valid": bool(result.valid), "goal_reached": bool(result.goal_reached),
+            "reason": ffi.string(result.reason).decode(),
+            "work": {f: getattr(result.work, f) for f in
+                     ("rollouts", "steps", "footprint_checks", "band_iterations", "bubbles")}}
 
 
 def _vector(value, n: int, name: str) -> np.ndarray:

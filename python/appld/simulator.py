@@ -147,7 +147,11 @@ class Simulator:
         check(lib().appld_sim_run(self._handle, planner._handle, array_ptr(start, "start"),
                                   array_ptr(goal, "goal"), config._c(), region_map, params_ptr,
                                   n_regions, out))
-        run = ffi.gc(out[0], lib().appld_run_destroy)
+        return self._result(out[0], goal)
+
+    def _result(self, handle, goal) -> RunResult:
+        """A RunResult from a C run handle (which it takes ownership of)."""
+        run = ffi.gc(handle, lib().appld_run_destroy)
         outcome, end = ffi.new("int32_t *"), ffi.new("double *")
         check(lib().appld_run_outcome(run, outcome, end))
         geometry = [ffi.new("double *") for _ in range(4)]

@@ -119,3 +119,15 @@ def test_planted_contexts_tune_well_below_the_defaults(planted_model):
     demo, spans, model = planted_model
     for c in model.contexts:
         assert c.loss * 5 <= c.default_loss, (c.name, c.loss, c.default_loss)
+
+
+def test_eband_uses_the_same_learning_code():
+    from appld.demonstrators import human
+
+    hall = human(make_world("bwi_hallway"), seed=0)
+    model = appld.tune(hall, "eband", max_evals=20, seed=0)
+    assert model.planner == "eband"
+    assert len(model.contexts) == 1  # CHAMP sees one uniform hallway, as in the paper
+    c = model.contexts[0]
+    assert set(c.params) == {p.name for p in appld.planner_spec("eband")}
+    assert c.loss < c.default_loss

@@ -77,7 +77,7 @@ def test_features_errors():
 def test_feature_spec_round_trip():
     spec = FeatureSpec(bins=24, clip=3.5)
     assert FeatureSpec.from_dict(json.loads(json.dumps(spec.to_dict()))) == spec
-    assert FeatureSpec() == FeatureSpec(36, 5.0)
+    assert FeatureSpec() == FeatureSpec(36, 2.0)
     with pytest.raises(ValueError, match="clip"):
         FeatureSpec.from_dict({"bins": 3})
     with pytest.raises(ValueError, match="unknown"):
@@ -132,7 +132,7 @@ def test_exported_layout():
     assert set(d) == {"format", "version", "feature_spec", "n_features", "classes", "activation",
                       "output_activation", "scaler_mean", "scaler_scale", "coefs", "intercepts"}
     assert d["format"] == "appld.context_classifier" and d["version"] == 1
-    assert d["feature_spec"] == {"bins": 12, "clip": 5.0} and d["n_features"] == 12
+    assert d["feature_spec"] == {"bins": 12, "clip": 2.0} and d["n_features"] == 12
     assert d["classes"] == [5, 8, 11] and d["activation"] == "relu"
     assert [np.array(w).shape for w in d["coefs"]] == [(12, 20), (20, 10), (10, 3)]
     assert [np.array(b).shape for b in d["intercepts"]] == [(20,), (10,), (3,)]

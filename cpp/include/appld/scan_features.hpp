@@ -14,7 +14,7 @@ namespace appld {
 
 struct ScanFeatureSpec {
   int bins = 36;
-  double clip = 5.0;  // metres
+  double clip = 2.0;  // metres (appld.context.FeatureSpec's default)
 };
 
 // Throws appld::Error when bins < 1, bins exceeds the beam count, or clip <= 0.

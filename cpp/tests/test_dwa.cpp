@@ -43,12 +43,18 @@ TEST(VelocityWindow, JackalWindow) {
   std::vector<appld::dwa::VelocitySample> samples;
   appld::dwa::sampleVelocities(w, DwaParams(), DwaFixedConfig(), samples);
   EXPECT_EQ(samples.size(), 6u * 20u + 20u);
-  // Never the window's maximum rotation among the forward samples.
-  for (const auto& s : samples) {
-    if (!s.in_place) {
-      EXPECT_LT(s.vtheta, 1.0 - 1e-9);
-    }
-  }
+  // Per vx: 0 first, then 19 values spanning the window symmetrically.
+  EXPECT_EQ(samples[0].vtheta, 0.0);
+  EXPECT_NEAR(samples[1].vtheta, -1.0, 1e-12);
+  EXPECT_NEAR(samples[19].vtheta, 1.0, 1e-12);
+  EXPECT_NEAR(samples[10].vtheta, 0.0, 1e-12);
+  // With 3 samples: straight, full left and full right (ROS would offer no left turn).
+  DwaParams coarse;
+  coarse.vtheta_samples = 3;
+  appld::dwa::sampleVelocities(w, coarse, DwaFixedConfig(), samples);
+  EXPECT_EQ(samples[0].vtheta, 0.0);
+  EXPECT_NEAR(samples[1].vtheta, -1.0, 1e-12);
+  EXPECT_NEAR(samples[2].vtheta, 1.0, 1e-12);
 }
 
 TEST(Dwa, OpenSpaceGoesForwardAtTopOfWindow) {

@@ -26,13 +26,14 @@ VelocityWindow computeWindow(const Velocity& current, const DwaParams& params,
 void sampleVelocities(const VelocityWindow& w, const DwaParams& params,
                       const DwaFixedConfig& config, std::vector<VelocitySample>& out) {
   out.clear();
+  const int turns = params.vtheta_samples - 1;
+  const double turn_step = turns > 1 ? (w.max_vtheta - w.min_vtheta) / (turns - 1) : 0.0;
   double vx = w.min_vx;
   for (int i = 0; i < params.vx_samples; ++i) {
     out.push_back({vx, 0.0, false, 0.0});
-    double vth = w.min_vtheta;
-    for (int j = 0; j < params.vtheta_samples - 1; ++j) {
+    for (int j = 0; j < turns; ++j) {
+      const double vth = w.min_vtheta + j * turn_step;
       out.push_back({vx, vth, false, vth});
-      vth += w.dvtheta;
     }
     vx += w.dvx;
   }

@@ -1,7 +1,13 @@
 // The dynamic window: velocities reachable within one control period from the
 // current velocity, clipped to the configured limits, and the samples drawn from it
 // in base_local_planner's order (per vx: v_theta = 0 first, then vtheta_samples - 1
-// values from the window's minimum, never its maximum; then in-place rotations).
+// values across the window; then vtheta_samples in-place rotations). One deliberate
+// difference: TrajectoryPlanner steps its forward v_theta samples by
+// (max - min) / (vtheta_samples - 1) from the minimum and so never reaches the
+// maximum; with few samples that removes every turn to one side (3 samples give only
+// 0 and the window's minimum, a right turn). Here the vtheta_samples - 1 forward
+// values span [min, max], so the window stays symmetric. In-place rotations keep
+// ROS's spacing, which does reach the maximum.
 #pragma once
 
 #include <vector>

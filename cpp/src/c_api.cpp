@@ -19,6 +19,43 @@ thread_local std::string last_error;
 
 void setError(const std::string& message) { last_error = message; }
 
+LaserScan readScan(const appld_scan* scan) {
+  requireNonNull(scan, "scan");
+  if (scan->n_ranges <= 0) throw Error("scan has no ranges");
+  requireNonNull(scan->ranges, "scan ranges");
+  if (!(scan->angle_increment > 0.0) || !std::isfinite(scan->angle_min)) {
+    throw Error("scan angle_min/angle_increment are invalid");
+  }
+  LaserScan s;
+  s.angle_min = scan->angle_min;
+  s.angle_increment = scan->angle_increment;
+  s.range_min = scan->range_min;
+  s.range_max = scan->range_max;
+  s.ranges.assign(scan->ranges, scan->ranges + scan->n_ranges);
+  return s;
+}
+
+std::vector<Point2> readPath(const double* path_xy, int64_t n_path) {
+  std::vector<Point2> path;
+  if (path_xy == nullptr || n_path <= 0) return path;
+  path.reserve(static_cast<std::size_t>(n_path));
+  for (int64_t i = 0; i < n_path; ++i) {
+    const Point2 p{path_xy[2 * i], path_xy[2 * i + 1]};
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw Error("path point is not finite");
+    path.push_back(p);
+  }
+  return path;
+}
+
+void writePlanResult(const PlanResult& r, appld_plan_result* out) {
+  out->v = r.cmd.v;
+  out->omega = r.cmd.omega;
+  out->valid = r.valid ? 1 : 0;
+  out->goal_reached = r.goal_reached ? 1 : 0;
+  out->reason = r.reason;
+  out->work = toC(r.work);
+}
+
 }  // namespace appld::capi
 
 using appld::capi::guarded;
@@ -148,40 +185,15 @@ int appld_planner_plan_scan(appld_planner* planner, const appld_scan* scan, cons
                             int64_t n_path, appld_plan_result* out) {
   return guarded([&] {
     requireNonNull(planner, "planner");
-    requireNonNull(scan, "scan");
     requireNonNull(out, "out");
     requireNonNull(velocity2, "velocity");
-    if (scan->n_ranges <= 0) throw appld::Error("scan has no ranges");
-    requireNonNull(scan->ranges, "scan ranges");
-    if (!(scan->angle_increment > 0.0) || !std::isfinite(scan->angle_min)) {
-      throw appld::Error("scan angle_min/angle_increment are invalid");
-    }
+    const appld::LaserScan s = appld::capi::readScan(scan);
     const appld::Pose2D pose = readPose(pose3, "pose");
     const appld::Pose2D goal = readPose(goal3, "goal");
-    appld::LaserScan s;
-    s.angle_min = scan->angle_min;
-    s.angle_increment = scan->angle_increment;
-    s.range_min = scan->range_min;
-    s.range_max = scan->range_max;
-    s.ranges.assign(scan->ranges, scan->ranges + scan->n_ranges);
-    std::vector<appld::Point2> path;
-    if (path_xy != nullptr && n_path > 0) {
-      path.reserve(n_path);
-      for (int64_t i = 0; i < n_path; ++i) {
-        const appld::Point2 p{path_xy[2 * i], path_xy[2 * i + 1]};
-        if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw appld::Error("path point is not finite");
-        path.push_back(p);
-      }
-    }
-    const appld::PlanResult r = appld::planFromScan(*planner->planner, s, pose,
-                                                    {velocity2[0], velocity2[1]}, goal,
-                                                    path.empty() ? nullptr : &path);
-    out->v = r.cmd.v;
-    out->omega = r.cmd.omega;
-    out->valid = r.valid ? 1 : 0;
-    out->goal_reached = r.goal_reached ? 1 : 0;
-    out->reason = r.reason;
-    out->work = appld::capi::toC(r.work);
+    const std::vector<appld::Point2> path = appld::capi::readPath(path_xy, n_path);
+    appld::capi::writePlanResult(appld::planFromScan(*planner->planner, s, pose, {velocity2[0], velocity2[1]}, goal,
+                                                     path.empty() ? nullptr : &path),
+                                 out);
   });
 }
 

@@ -31,22 +31,6 @@ const appld::Model& modelOf(const appld_model* m) {
   return *m->model;
 }
 
-appld::LaserScan readScan(const appld_scan* scan) {
-  requireNonNull(scan, "scan");
-  if (scan->n_ranges <= 0) throw appld::Error("scan has no ranges");
-  requireNonNull(scan->ranges, "scan ranges");
-  if (!(scan->angle_increment > 0.0) || !std::isfinite(scan->angle_min)) {
-    throw appld::Error("scan angle_min/angle_increment are invalid");
-  }
-  appld::LaserScan s;
-  s.angle_min = scan->angle_min;
-  s.angle_increment = scan->angle_increment;
-  s.range_min = scan->range_min;
-  s.range_max = scan->range_max;
-  s.ranges.assign(scan->ranges, scan->ranges + scan->n_ranges);
-  return s;
-}
-
 int beamCount(int64_t n) {
   if (n <= 0 || n > 1 << 24) throw appld::Error("ranges has " + std::to_string(n) + " entries");
   return static_cast<int>(n);
@@ -173,26 +157,13 @@ int appld_adaptive_plan_scan(appld_adaptive* adaptive, const appld_scan* scan, c
     requireNonNull(adaptive, "adaptive");
     requireNonNull(out, "out");
     requireNonNull(velocity2, "velocity");
-    const appld::LaserScan s = readScan(scan);
+    const appld::LaserScan s = appld::capi::readScan(scan);
     const appld::Pose2D pose = readPose(pose3, "pose");
     const appld::Pose2D goal = readPose(goal3, "goal");
-    std::vector<appld::Point2> path;
-    if (path_xy != nullptr && n_path > 0) {
-      path.reserve(static_cast<std::size_t>(n_path));
-      for (int64_t i = 0; i < n_path; ++i) {
-        const appld::Point2 p{path_xy[2 * i], path_xy[2 * i + 1]};
-        if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw appld::Error("path point is not finite");
-        path.push_back(p);
-      }
-    }
-    const appld::PlanResult r = adaptive->planner.planScan(s, pose, {velocity2[0], velocity2[1]}, goal,
-                                                           path.empty() ? nullptr : &path);
-    out->v = r.cmd.v;
-    out->omega = r.cmd.omega;
-    out->valid = r.valid ? 1 : 0;
-    out->goal_reached = r.goal_reached ? 1 : 0;
-    out->reason = r.reason;
-    out->work = appld::capi::toC(r.work);
+    const std::vector<appld::Point2> path = appld::capi::readPath(path_xy, n_path);
+    appld::capi::writePlanResult(adaptive->planner.planScan(s, pose, {velocity2[0], velocity2[1]}, goal,
+                                                            path.empty() ? nullptr : &path),
+                                 out);
     if (context_out) *context_out = adaptive->planner.context();
   });
 }

@@ -53,7 +53,9 @@ def test_model_round_trip_and_tampering(demo, tmp_path):
     model = appld.tune(demo, "dwa", max_evals=6, no_context_evals=6, segmenter=halves, seed=1)
     assert len(model.contexts) == 2
     for c in model.contexts:
-        assert c.loss <= c.default_loss + 1e-12 or c.loss < 0.2
+        # The reported losses are the BC losses of the reported parameters.
+        assert c.loss == pytest.approx(appld.bc_loss(demo, "dwa", c.params, c.segments[0]), rel=1e-12)
+        assert c.default_loss == pytest.approx(appld.bc_loss(demo, "dwa", None, c.segments[0]), rel=1e-12)
         assert set(c.params) == {p.name for p in appld.planner_spec("dwa")}
     path = tmp_path / "model.json"
     model.save(path)

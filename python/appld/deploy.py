@@ -26,7 +26,7 @@ import os
 import numpy as np
 
 from appld._native import array_ptr, check, ffi, lib
-from appld.planning import LaserScan, _vector, plan_result_dict, planner_spec
+from appld.planning import LaserScan, _vector, cycle_arguments, plan_result_dict, planner_spec
 from appld.simulator import RunConfig, RunResult, Simulator
 
 
@@ -126,27 +126,14 @@ class AdaptivePlanner:
             scan = None
         else:
             ranges = np.ascontiguousarray(scan.ranges, dtype=np.float64)
-        c_scan = ffi.new("appld_scan *")
-        if scan is None:
-            c_scan.angle_min, c_scan.angle_increment, c_scan.range_min, c_scan.range_max = self.model.scan_geometry
-        else:
-            c_scan.angle_min, c_scan.angle_increment = scan.angle_min, scan.angle_increment
-            c_scan.range_min, c_scan.range_max = scan.range_min, scan.range_max
-        c_scan.ranges = array_ptr(ranges, "scan ranges", shape=(None,))
-        c_scan.n_ranges = ranges.size
-        pose = _vector(pose, 3, "pose")
-        velocity = _vector(velocity, 2, "velocity")
-        goal = _vector(goal, 3, "goal")
-        path_ptr, n_path = ffi.NULL, 0
+        geometry = self.model.scan_geometry if scan is None else (
+            scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max)
         if path is not None:
             path = np.ascontiguousarray(path, dtype=np.float64)
-            path_ptr = array_ptr(path, "path", shape=(None, 2))
-            n_path = path.shape[0]
+        args, _keep = cycle_arguments(ranges, geometry, pose, velocity, goal, path)
         result = ffi.new("appld_plan_result *")
         ctx = ffi.new("int32_t *")
-        check(lib().appld_adaptive_plan_scan(self._handle, c_scan, array_ptr(pose, "pose"),
-                                             array_ptr(velocity, "velocity"), array_ptr(goal, "goal"),
-                                             path_ptr, n_path, result, ctx))
+        check(lib().appld_adaptive_plan_scan(self._handle, *args, result, ctx))
         self.last_result = {**plan_result_dict(result), "context": int(ctx[0])}
         return float(result.v), float(result.omega)
 

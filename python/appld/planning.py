@@ -183,27 +183,12 @@ class LocalPlanner:
         the planner's reason for a zero command are left in `last_result`."""
         if not isinstance(scan, LaserScan):
             scan = LaserScan.from_lidar(scan)
-        ranges = scan.ranges
-        if ranges.ndim != 1 or ranges.size == 0:
-            raise ValueError(f"scan ranges must be a non-empty 1-D array, got shape {ranges.shape}")
-        c_scan = ffi.new("appld_scan *")
-        c_scan.angle_min, c_scan.angle_increment = scan.angle_min, scan.angle_increment
-        c_scan.range_min, c_scan.range_max = scan.range_min, scan.range_max
-        c_scan.ranges = array_ptr(ranges, "scan ranges", shape=(None,))
-        c_scan.n_ranges = ranges.size
-        pose = _vector(pose, 3, "pose")
-        velocity = _vector(velocity, 2, "velocity")
-        goal = _vector(goal, 3, "goal")
-        path_ptr, n_path = ffi.NULL, 0
-        if path is not None:
-            if not isinstance(path, np.ndarray):
-                path = np.asarray(path, dtype=np.float64)
-            path_ptr = array_ptr(path, "path", shape=(None, 2))
-            n_path = path.shape[0]
+        if scan.ranges.ndim != 1 or scan.ranges.size == 0:
+            raise ValueError(f"scan ranges must be a non-empty 1-D array, got shape {scan.ranges.shape}")
+        args, _keep = cycle_arguments(scan.ranges, (scan.angle_min, scan.angle_increment, scan.range_min,
+                                                    scan.range_max), pose, velocity, goal, path)
         result = ffi.new("appld_plan_result *")
-        check(lib().appld_planner_plan_scan(self._handle, c_scan, array_ptr(pose, "pose"),
-                                            array_ptr(velocity, "velocity"), array_ptr(goal, "goal"),
-                                            path_ptr, n_path, result))
+        check(lib().appld_planner_plan_scan(self._handle, *args, result))
         self.last_result = plan_result_dict(result)
         return float(result.v), float(result.omega)
 
@@ -212,6 +197,27 @@ class DwaPlanner(LocalPlanner):
     """base_local_planner's TrajectoryPlanner (dwa: true) with the Jackal's settings."""
 
     kind = "dwa"
+
+
+def cycle_arguments(ranges, geometry, pose, velocity, goal, path):
+    """The C arguments of one planning cycle (scan, pose, velocity, goal, path, path
+    length), checked, and the arrays that must outlive the call."""
+    c_scan = ffi.new("appld_scan *")
+    c_scan.angle_min, c_scan.angle_increment, c_scan.range_min, c_scan.range_max = geometry
+    c_scan.ranges = array_ptr(ranges, "scan ranges", shape=(None,))
+    c_scan.n_ranges = ranges.size
+    pose = _vector(pose, 3, "pose")
+    velocity = _vector(velocity, 2, "velocity")
+    goal = _vector(goal, 3, "goal")
+    path_ptr, n_path = ffi.NULL, 0
+    if path is not None:
+        if not isinstance(path, np.ndarray):
+            path = np.asarray(path, dtype=np.float64)
+        path_ptr = array_ptr(path, "path", shape=(None, 2))
+        n_path = path.shape[0]
+    args = (c_scan, array_ptr(pose, "pose"), array_ptr(velocity, "velocity"), array_ptr(goal, "goal"),
+            path_ptr, n_path)
+    return args, (ranges, pose, velocity, goal, path)
 
 
 def plan_result_dict(result) -> dict:

@@ -10,7 +10,6 @@ endif()
 
 option(APPLD_BUILD_TESTS "Build the GoogleTest suite and the consumer test" ON)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(OpenCVImgproc REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
@@ -21,8 +20,11 @@ add_library(appld_planner::appld_planner ALIAS appld_planner)
 target_include_directories(appld_planner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(appld_planner PRIVATE Eigen3::Eigen OpenCVImgproc::OpenCVImgproc nlohmann_json::nlohmann_json)
-target_compile_definitions(appld_planner PRIVATE APPLD_BUILDING_LIBRARY)
+target_link_libraries(appld_planner PRIVATE OpenCVImgproc::OpenCVImgproc nlohmann_json::nlohmann_json)
+# The one version: project(VERSION) reaches appld_version() here and the Python package
+# metadata through scikit-build-core's regex provider (python/pyproject.toml).
+target_compile_definitions(appld_planner PRIVATE APPLD_BUILDING_LIBRARY
+                           APPLD_VERSION_STRING="${PROJECT_VERSION}")
 target_compile_options(appld_planner PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
 set_target_properties(appld_planner PROPERTIES

@@ -66,7 +66,7 @@ extern "C" {
 
 const char* appld_last_error(void) { return appld::capi::last_error.c_str(); }
 
-const char* appld_version(void) { return "0.1.0"; }
+const char* appld_version(void) { return APPLD_VERSION_STRING; }
 
 int32_t appld_planner_kind_count(void) {
   return static_cast<int32_t>(appld::plannerKinds().size());

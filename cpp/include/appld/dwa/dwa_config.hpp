@@ -1,5 +1,7 @@
 // DWA's parameters: the eight the paper tunes (a theta vector ordered like
 // dwaParamSpec()) and the Jackal values that stay fixed (base_local_planner names).
+// The tuned ones are declared once, in dwa_config.cpp's parameter table: name,
+// default, bounds; the spec, the defaults below, fromVector and toVector follow it.
 #pragma once
 
 #include <vector>
@@ -9,14 +11,17 @@
 namespace appld::dwa {
 
 struct APPLD_API DwaParams {
-  double max_vel_x = 0.5;
-  double max_vel_theta = 1.57;
-  int vx_samples = 6;
-  int vtheta_samples = 20;
-  double occdist_scale = 0.1;
-  double pdist_scale = 0.75;
-  double gdist_scale = 1.0;
-  double inflation_radius = 0.30;
+  double max_vel_x;
+  double max_vel_theta;
+  int vx_samples;
+  int vtheta_samples;
+  double occdist_scale;
+  double pdist_scale;
+  double gdist_scale;
+  double inflation_radius;
+
+  // The table's defaults (the Jackal's: the paper's DEFAULT row).
+  DwaParams();
 
   // Throws appld::Error (see validateParams).
   static DwaParams fromVector(const std::vector<double>& values);

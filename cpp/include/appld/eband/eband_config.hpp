@@ -1,7 +1,9 @@
 // E-band's parameters: the five the paper tunes on the BWIBot (a theta vector ordered
 // like ebandParamSpec()) and the eband_local_planner values that stay fixed (ROS
 // names from cfg/EBandPlanner.cfg, defaults from there unless noted). Kept apart from
-// the planner so Python, the C ABI and the tests share one definition of the space.
+// the planner so Python, the C ABI and the tests share one definition of the space:
+// the tuned ones are declared once, in eband_config.cpp's parameter table (name,
+// default, bounds), which the spec, the defaults below, fromVector and toVector follow.
 #pragma once
 
 #include <vector>
@@ -11,11 +13,14 @@
 namespace appld::eband {
 
 struct APPLD_API EbandParams {
-  double max_vel_lin = 0.75;
-  double max_vel_th = 1.0;
-  double eband_internal_force_gain = 1.0;
-  double eband_external_force_gain = 2.0;
-  double costmap_weight = 10.0;
+  double max_vel_lin;
+  double max_vel_th;
+  double eband_internal_force_gain;
+  double eband_external_force_gain;
+  double costmap_weight;
+
+  // The table's defaults (the BWIBot's: the paper's DEFAULT row).
+  EbandParams();
 
   // Throws appld::Error (see validateParams).
   static EbandParams fromVector(const std::vector<double>& values);

@@ -20,10 +20,14 @@ extern "C" {
 #pragma GCC visibility push(default)
 
 /* cdef-begin */
+/* APPLD_ERR_INVALID covers every request these arguments cannot satisfy: a bad argument,
+ * and also one the arguments make impossible (a goal the scan's costmap cannot reach, a
+ * goal inside an obstacle, a model file that cannot be opened), since the caller fixes
+ * both the same way. APPLD_ERR_INTERNAL is out of memory or a bug. 2 stays unassigned
+ * so that codes compiled against earlier headers keep their meaning. */
 enum {
   APPLD_OK = 0,
-  APPLD_ERR_INVALID = 1,  /* bad argument: the message names it */
-  APPLD_ERR_FAILED = 2,   /* the request was valid but could not be met */
+  APPLD_ERR_INVALID = 1,  /* the message names the argument or what it makes impossible */
   APPLD_ERR_INTERNAL = 3
 };
 

@@ -43,7 +43,6 @@ ContextClassifier::ContextClassifier(MlpWeights weights) : w_(std::move(weights)
   }
   if (w_.layers.empty()) throw Error("classifier: coefs must be a non-empty list of layers");
   int width = static_cast<int>(f);
-  int widest = width;
   for (std::size_t i = 0; i < w_.layers.size(); ++i) {
     const MlpLayer& l = w_.layers[i];
     const std::string name = "coefs[" + std::to_string(i) + "]";
@@ -62,39 +61,38 @@ ContextClassifier::ContextClassifier(MlpWeights weights) : w_(std::move(weights)
     requireFinite(l.weights, name);
     requireFinite(l.bias, "intercepts[" + std::to_string(i) + "]");
     width = l.outputs;
-    widest = std::max(widest, width);
   }
   const int out_width = w_.output == MlpOutput::Logistic ? 1 : static_cast<int>(k);
   if (width != out_width) {
     throw Error("classifier: the output layer must have " + std::to_string(out_width) + " columns for " +
                 std::to_string(k) + " classes, got " + std::to_string(width));
   }
-  a_.resize(static_cast<std::size_t>(widest));
-  b_.resize(static_cast<std::size_t>(widest));
 }
 
 const std::vector<double>& ContextClassifier::logits(const double* x) const {
+  // Per thread, so that the planners sharing one model's classifier never race on it.
+  thread_local std::vector<double> a, b;
   const std::size_t f = w_.scaler_mean.size();
-  a_.resize(f);
-  for (std::size_t j = 0; j < f; ++j) a_[j] = (x[j] - w_.scaler_mean[j]) / w_.scaler_scale[j];
+  a.resize(f);
+  for (std::size_t j = 0; j < f; ++j) a[j] = (x[j] - w_.scaler_mean[j]) / w_.scaler_scale[j];
   const std::size_t last = w_.layers.size() - 1;
   for (std::size_t i = 0; i <= last; ++i) {
     const MlpLayer& l = w_.layers[i];
     const auto n_out = static_cast<std::size_t>(l.outputs);
-    b_.assign(n_out, 0.0);
+    b.assign(n_out, 0.0);
     // The same accumulation order as a row-vector times matrix product: row by row.
     for (std::size_t r = 0; r < static_cast<std::size_t>(l.inputs); ++r) {
-      const double ar = a_[r];
+      const double ar = a[r];
       const double* wr = l.weights.data() + r * n_out;
-      for (std::size_t c = 0; c < n_out; ++c) b_[c] += ar * wr[c];
+      for (std::size_t c = 0; c < n_out; ++c) b[c] += ar * wr[c];
     }
     for (std::size_t c = 0; c < n_out; ++c) {
-      b_[c] += l.bias[c];
-      if (i != last) b_[c] = std::max(b_[c], 0.0);
+      b[c] += l.bias[c];
+      if (i != last) b[c] = std::max(b[c], 0.0);
     }
-    std::swap(a_, b_);
+    std::swap(a, b);
   }
-  return a_;
+  return a;
 }
 
 int ContextClassifier::predict(const double* x) const {

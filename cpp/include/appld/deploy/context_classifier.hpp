@@ -30,7 +30,8 @@ struct MlpWeights {
   MlpOutput output = MlpOutput::Softmax;
 };
 
-// Not thread-safe (it keeps its scratch buffers); use one per thread, like a planner.
+// Immutable once built: several threads may classify with one classifier at once (the
+// adaptive planners sharing a model do).
 class APPLD_API ContextClassifier {
  public:
   // Throws appld::Error naming what is inconsistent (layer shapes, class count versus
@@ -40,14 +41,14 @@ class APPLD_API ContextClassifier {
   int features() const { return static_cast<int>(w_.scaler_mean.size()); }
   const MlpWeights& weights() const { return w_; }
 
-  // The output layer's logits for one feature row of features() values.
+  // The output layer's logits for one feature row of features() values; the reference
+  // is valid until this thread's next call.
   const std::vector<double>& logits(const double* x) const;
   // The context of one feature row (an entry of weights().classes).
   int predict(const double* x) const;
 
  private:
   MlpWeights w_;
-  mutable std::vector<double> a_, b_;
 };
 
 }  // namespace appld

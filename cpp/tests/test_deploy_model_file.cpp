@@ -3,8 +3,10 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "appld/deploy/model_file.hpp"
+#include "appld/local_planner.hpp"
 #include "deploy_fixtures.hpp"
 
 namespace {
@@ -45,6 +47,8 @@ TEST(DeployModelFile, ReadsTheModel) {
   EXPECT_EQ(m.window, 3);
   EXPECT_EQ(m.scan.beams, 8);
   EXPECT_DOUBLE_EQ(m.scan.range_max, 30.0);
+  EXPECT_EQ(m.default_params, appld::defaultParams(appld::plannerSpec("dwa")));
+  EXPECT_EQ(m.no_context_params, m.default_params);
 }
 
 TEST(DeployModelFile, MissingFieldsAreNamed) {
@@ -107,16 +111,113 @@ TEST(DeployModelFile, TamperedValuesAreNamed) {
   EXPECT_ERROR_MENTIONS(errorOf(j), "feature_spec");
 }
 
-TEST(DeployModelFile, SingleContextHasNoClassifierAndNanLossesAreFine) {
+TEST(DeployModelFile, SingleContextHasNoClassifierAndNonFiniteLossesAreFine) {
   json j = deploy_test::smallModel();
   j["contexts"].erase(1);
   j["classifier"] = nullptr;
+  j["no_context"]["loss"] = 0.4;
+  j["contexts"][0]["name"] = "NaN -Infinity";  // not a number literal inside a string
   std::string text = j.dump();
-  const std::string key = "\"no_context_loss\":0.3";
-  text.replace(text.find(key), key.size(), "\"no_context_loss\":NaN");  // as Python writes it
+  // As Python's json writes them.
+  for (const auto& [key, literal] : {std::pair<std::string, std::string>{"\"no_context_loss\":0.3", "NaN"},
+                                     {"\"default_loss\":0.2", "Infinity"},
+                                     {"\"loss\":0.4", "-Infinity"}}) {
+    ASSERT_NE(text.find(key), std::string::npos) << key;
+    text.replace(text.find(key), key.size(), key.substr(0, key.find(':') + 1) + literal);
+  }
   const appld::Model m = appld::parseModel(text);
   EXPECT_EQ(m.contexts.size(), 1u);
+  EXPECT_EQ(m.contexts[0].name, "NaN -Infinity");
   EXPECT_FALSE(m.classifier.has_value());
+}
+
+TEST(DeployModelFile, NonFiniteLiteralsAreErrorsOutsideTheLosses) {
+  std::string text = deploy_test::smallModel().dump();
+  const std::string key = "\"window\":3";
+  text.replace(text.find(key), key.size(), "\"window\":NaN");
+  EXPECT_ERROR_MENTIONS(errorOf(text), "window must be an integer");
+  text = deploy_test::smallModel().dump();
+  const std::string clip = "\"clip\":4.0";
+  text.replace(text.rfind(clip), clip.size(), "\"clip\":Infinity");
+  EXPECT_ERROR_MENTIONS(errorOf(text), "feature_spec.clip must be finite");
+  text = deploy_test::smallModel().dump();
+  const std::string name = "\"name\":\"open\"";
+  text.replace(text.find(name), name.size(), "\"name\":NaN");
+  EXPECT_ERROR_MENTIONS(errorOf(text), "contexts[0].name must be a string");
+}
+
+TEST(DeployModelFile, DefaultAndNoContextThetaAreChecked) {
+  for (const char* key : {"default_params", "no_context"}) {
+    json j = deploy_test::smallModel();
+    j.erase(key);
+    EXPECT_ERROR_MENTIONS(errorOf(j), std::string("missing field '") + key + "'");
+  }
+  json j = deploy_test::smallModel();
+  j["default_params"]["max_vel_x"] = 9.0;
+  EXPECT_ERROR_MENTIONS(errorOf(j), "default_params: parameter max_vel_x = 9 is outside its bounds");
+  j = deploy_test::smallModel();
+  j["default_params"]["teb_weight"] = 1.0;
+  EXPECT_ERROR_MENTIONS(errorOf(j), "default_params must hold exactly the parameters max_vel_x, max_vel_theta");
+  j = deploy_test::smallModel();
+  j["no_context"]["params"]["vtheta_samples"] = 20.5;
+  EXPECT_ERROR_MENTIONS(errorOf(j), "no_context.params: parameter vtheta_samples = 20.5 must be an integer");
+  j = deploy_test::smallModel();
+  j["no_context"]["params"]["gdist_scale"] = "one";
+  EXPECT_ERROR_MENTIONS(errorOf(j), "no_context.params.gdist_scale must be a number");
+  j = deploy_test::smallModel();
+  j["no_context"].erase("loss");
+  EXPECT_ERROR_MENTIONS(errorOf(j), "missing field 'no_context.loss'");
+  j = deploy_test::smallModel();
+  j["no_context"]["loss"] = nullptr;
+  EXPECT_ERROR_MENTIONS(errorOf(j), "no_context.loss must be a number");
+  j = deploy_test::smallModel();
+  j["default_params"] = {1, 2};
+  EXPECT_ERROR_MENTIONS(errorOf(j), "default_params must be a mapping");
+}
+
+TEST(DeployModelFile, SegmentsAndLossesAreChecked) {
+  const std::pair<const char*, std::string> cases[] = {
+      {"[]", "contexts[1].segments must be a non-empty list of [t0, t1]"},
+      {"[[1.0]]", "contexts[1].segments[0] must be a [t0, t1] pair"},
+      {"[[0.0, 1.0], [3.0, 2.0]]", "contexts[1].segments[1] must have t0 < t1"},
+      {"[[\"a\", 1.0]]", "contexts[1].segments[0][0] must be a number"},
+  };
+  for (const auto& [segments, message] : cases) {
+    json j = deploy_test::smallModel();
+    j["contexts"][1]["segments"] = json::parse(segments);
+    EXPECT_ERROR_MENTIONS(errorOf(j), message);
+  }
+  for (const char* loss : {"loss", "default_loss", "no_context_loss"}) {
+    json j = deploy_test::smallModel();
+    j["contexts"][1].erase(loss);
+    EXPECT_ERROR_MENTIONS(errorOf(j), std::string("missing field 'contexts[1].") + loss + "'");
+    j = deploy_test::smallModel();
+    j["contexts"][1][loss] = true;
+    EXPECT_ERROR_MENTIONS(errorOf(j), std::string("contexts[1].") + loss + " must be a number");
+  }
+}
+
+TEST(DeployModelFile, UnknownKeysAndNonIntegersAreNamed) {
+  json j = deploy_test::smallModel();
+  j["feature_spec"]["bin"] = 2;
+  EXPECT_ERROR_MENTIONS(errorOf(j), "feature_spec has unknown keys 'bin'");
+  j = deploy_test::smallModel();
+  j["classifier"]["hidden"] = 1;
+  EXPECT_ERROR_MENTIONS(errorOf(j), "classifier has unknown keys 'hidden'");
+  j = deploy_test::smallModel();
+  j["classifier"]["feature_spec"]["scale"] = 1;
+  EXPECT_ERROR_MENTIONS(errorOf(j), "classifier.feature_spec has unknown keys 'scale'");
+  j = deploy_test::smallModel();
+  j["window"] = 3.0;
+  EXPECT_ERROR_MENTIONS(errorOf(j), "window must be an integer");
+  j = deploy_test::smallModel();
+  j["feature_spec"]["bins"] = 2.0;
+  EXPECT_ERROR_MENTIONS(errorOf(j), "feature_spec.bins must be an integer");
+  j = deploy_test::smallModel();
+  j["version"] = 1.0;  // Python's loader compares with ==
+  EXPECT_EQ(errorOf(j), "");
+  j["version"] = 2;
+  EXPECT_ERROR_MENTIONS(errorOf(j), "unsupported model version");
 }
 
 TEST(DeployModelFile, LoadFromDisk) {

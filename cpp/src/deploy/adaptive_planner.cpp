@@ -41,11 +41,7 @@ int AdaptivePlanner::update(const double* ranges, int beams) {
                 std::to_string(m.scan.beams) + "-beam scans");
   }
   if (ranges == nullptr) throw Error("adaptive planner: ranges is NULL");
-  int raw = 0;
-  if (m.classifier) {
-    scanFeatures(ranges, beams, m.scan.range_min, m.scan.range_max, m.feature_spec, features_.data());
-    raw = m.classifier->predict(features_.data());
-  }
+  const int raw = predictScan(m, ranges, features_.data());
   const int before = filter_.active();
   const int now = filter_.update(raw);
   raw_ = raw;

@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -20,10 +22,17 @@ constexpr const char* kFormat = "appld.model";
 constexpr int kVersion = 1;
 constexpr const char* kClassifierFormat = "appld.context_classifier";
 constexpr int kClassifierVersion = 1;
+constexpr long long kIntMin = std::numeric_limits<int>::min();
+constexpr long long kIntMax = std::numeric_limits<int>::max();
 
-// Python's json module writes NaN, Infinity and -Infinity (allow_nan=True), which
-// strict JSON (and nlohmann) rejects; outside strings they become null here.
-std::string nanToNull(const std::string& text) {
+// Python's json module writes NaN, Infinity and -Infinity (allow_nan=True), which strict
+// JSON (and nlohmann) rejects. Outside strings each becomes a string no model field can
+// hold (it starts with a NUL), so the reader tells a non-finite number, which only the
+// losses may be, from a string or a null.
+constexpr const char* kNonFiniteLiterals[] = {"-Infinity", "Infinity", "NaN"};
+const std::string kNonFiniteMark("\0", 1);
+
+std::string markNonFinite(const std::string& text) {
   std::string out;
   out.reserve(text.size());
   bool in_string = false;
@@ -36,20 +45,30 @@ std::string nanToNull(const std::string& text) {
       continue;
     }
     if (c == '"') in_string = true;
-    if (text.compare(i, 3, "NaN") == 0) {
-      out += "null";
-      i += 2;
-    } else if (text.compare(i, 8, "Infinity") == 0) {
-      out += "null";
-      i += 7;
-    } else if (text.compare(i, 9, "-Infinity") == 0) {
-      out += "null";
-      i += 8;
-    } else {
-      out += c;
+    bool literal = false;
+    for (const char* lit : kNonFiniteLiterals) {
+      const std::size_t n = std::char_traits<char>::length(lit);
+      if (text.compare(i, n, lit) == 0) {
+        out += std::string("\"\\u0000") + lit + "\"";
+        i += n - 1;
+        literal = true;
+        break;
+      }
     }
+    if (!literal) out += c;
   }
   return out;
+}
+
+// The value of a marked non-finite literal; false for anything else.
+bool nonFinite(const json& v, double& x) {
+  if (!v.is_string()) return false;
+  const std::string& s = v.get_ref<const std::string&>();
+  if (s.compare(0, 1, kNonFiniteMark) != 0) return false;
+  const std::string lit = s.substr(1);
+  x = lit == "NaN" ? std::numeric_limits<double>::quiet_NaN()
+                   : (lit == "Infinity" ? 1.0 : -1.0) * std::numeric_limits<double>::infinity();
+  return true;
 }
 
 // Field access with the field's dotted name in every error.
@@ -70,30 +89,47 @@ class Reader {
   }
 
   double number(const json& v, const std::string& name) const {
+    double x = 0.0;
+    if (nonFinite(v, x)) fail(name + " must be finite");
     if (!v.is_number()) fail(name + " must be a number");
-    const double x = v.get<double>();
+    x = v.get<double>();
     if (!std::isfinite(x)) fail(name + " must be finite");
     return x;
   }
 
+  // A BC loss: any number, NaN and infinities included (Python's loader accepts them).
+  double loss(const json& v, const std::string& name) const {
+    double x = 0.0;
+    if (nonFinite(v, x)) return x;
+    if (!v.is_number()) fail(name + " must be a number");
+    return v.get<double>();
+  }
+
+  // A JSON integer (Python's loader rejects 5.0 where it needs an int).
   int integer(const json& v, const std::string& name) const {
-    if (v.is_number_integer()) {
-      const auto x = v.get<long long>();
-      if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
-        fail(name + " is out of range");
-      }
-      return static_cast<int>(x);
-    }
-    if (v.is_number_float()) {
-      const double x = v.get<double>();
-      if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 1e9) return static_cast<int>(x);
-    }
-    fail(name + " must be an integer");
+    if (!v.is_number_integer()) fail(name + " must be an integer");
+    const bool fits = v.is_number_unsigned()
+                          ? v.get<unsigned long long>() <= static_cast<unsigned long long>(kIntMax)
+                          : v.get<long long>() >= kIntMin && v.get<long long>() <= kIntMax;
+    if (!fits) fail(name + " is out of range");
+    return v.get<int>();
   }
 
   const std::string& string(const json& v, const std::string& name) const {
-    if (!v.is_string()) fail(name + " must be a string");
+    double x = 0.0;
+    if (!v.is_string() || nonFinite(v, x)) fail(name + " must be a string");
     return v.get_ref<const std::string&>();
+  }
+
+  // An object with no keys but `known` (Python's loader rejects unknown ones).
+  void onlyKeys(const json& obj, std::initializer_list<const char*> known, const std::string& name) const {
+    std::string unknown;
+    for (const auto& item : obj.items()) {
+      bool ok = false;
+      for (const char* k : known) ok = ok || item.key() == k;
+      if (!ok) unknown += (unknown.empty() ? "'" : ", '") + item.key() + "'";
+    }
+    if (!unknown.empty()) fail(name + " has unknown keys " + unknown);
   }
 
   std::vector<double> vector(const json& v, const std::string& name) const {
@@ -127,22 +163,29 @@ ScanFeatureSpec featureSpec(const Reader& rd, const json& v, const std::string& 
   ScanFeatureSpec s;
   s.bins = rd.integer(rd.field(v, "bins", name), name + ".bins");
   s.clip = rd.number(rd.field(v, "clip", name), name + ".clip");
+  rd.onlyKeys(v, {"bins", "clip"}, name);
   if (s.bins < 1) rd.fail(name + ".bins must be at least 1");
   if (!(s.clip > 0.0)) rd.fail(name + ".clip must be positive");
   return s;
 }
 
-std::vector<double> contextParams(const Reader& rd, const json& v, const std::string& name,
-                                  const std::vector<ParamSpec>& spec) {
+// A {name: value} mapping holding exactly the planner's parameters, within their bounds.
+std::vector<double> params(const Reader& rd, const json& v, const std::string& name,
+                           const std::vector<ParamSpec>& spec) {
   if (!v.is_object()) rd.fail(name + " must be a mapping of parameter names to values");
-  if (v.size() != spec.size()) {
-    rd.fail(name + " must hold exactly the " + std::to_string(spec.size()) + " parameters of the planner, got " +
-            std::to_string(v.size()));
+  bool exact = v.size() == spec.size();
+  std::string want;
+  for (const ParamSpec& p : spec) {
+    want += (want.empty() ? "" : ", ") + p.name;
+    exact = exact && v.contains(p.name);
+  }
+  if (!exact) {
+    std::string got;
+    for (const auto& item : v.items()) got += (got.empty() ? "" : ", ") + item.key();
+    rd.fail(name + " must hold exactly the parameters " + want + "; got " + (got.empty() ? "none" : got));
   }
   std::vector<double> out;
-  for (const ParamSpec& p : spec) {
-    out.push_back(rd.number(rd.field(v, p.name, name), name + "." + p.name));
-  }
+  for (const ParamSpec& p : spec) out.push_back(rd.number(v[p.name], name + "." + p.name));
   try {
     validateParams(spec, out);
   } catch (const Error& e) {
@@ -151,10 +194,26 @@ std::vector<double> contextParams(const Reader& rd, const json& v, const std::st
   return out;
 }
 
+// Where a context occurred: a non-empty list of [t0, t1] with t0 < t1.
+void segments(const Reader& rd, const json& v, const std::string& name) {
+  if (!v.is_array() || v.empty()) rd.fail(name + " must be a non-empty list of [t0, t1]");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string where = name + "[" + std::to_string(i) + "]";
+    if (!v[i].is_array() || v[i].size() != 2) rd.fail(where + " must be a [t0, t1] pair");
+    const double t0 = rd.number(v[i][0], where + "[0]");
+    const double t1 = rd.number(v[i][1], where + "[1]");
+    if (!(t0 < t1)) rd.fail(where + " must have t0 < t1");
+  }
+}
+
 ContextClassifier classifier(const Reader& rd, const json& c, std::size_t n_contexts,
                              const ScanFeatureSpec& fspec) {
   const std::string w = "classifier";
   if (!c.is_object()) rd.fail("classifier must be an object (or null for a single context)");
+  rd.onlyKeys(c,
+              {"format", "version", "feature_spec", "n_features", "classes", "activation", "output_activation",
+               "scaler_mean", "scaler_scale", "coefs", "intercepts"},
+              w);
   if (rd.string(rd.field(c, "format", w), "classifier.format") != kClassifierFormat) {
     rd.fail(std::string("classifier.format must be '") + kClassifierFormat + "'");
   }
@@ -227,7 +286,7 @@ Model parseModel(const std::string& json_text, const std::string& source) {
   const Reader rd(source);
   json d;
   try {
-    d = json::parse(nanToNull(json_text));
+    d = json::parse(markNonFinite(json_text));
   } catch (const json::parse_error& e) {
     rd.fail(std::string("is not valid JSON (truncated?): ") + e.what());
   }
@@ -236,7 +295,8 @@ Model parseModel(const std::string& json_text, const std::string& source) {
   if (fmt == d.end() || !fmt->is_string() || fmt->get<std::string>() != kFormat) {
     rd.fail(std::string("not an APPLD model (field 'format' must be '") + kFormat + "')");
   }
-  if (rd.integer(rd.field(d, "version", ""), "version") != kVersion) {
+  const json& version = rd.field(d, "version", "");
+  if (!version.is_number() || version.get<double>() != kVersion) {
     rd.fail("unsupported model version (field 'version' must be " + std::to_string(kVersion) + ")");
   }
   Model m;
@@ -259,13 +319,22 @@ Model parseModel(const std::string& json_text, const std::string& source) {
     for (const ParamSpec& p : *spec) want += (want.empty() ? "" : ", ") + p.name;
     rd.fail("param_names do not match the " + m.planner + " planner's parameters (" + want + ")");
   }
+  m.default_params = params(rd, rd.field(d, "default_params", ""), "default_params", *spec);
+  const json& no_context = rd.field(d, "no_context", "");
+  m.no_context_params = params(rd, rd.field(no_context, "params", "no_context"), "no_context.params", *spec);
+  rd.loss(rd.field(no_context, "loss", "no_context"), "no_context.loss");
   const json& contexts = rd.field(d, "contexts", "");
   if (!contexts.is_array() || contexts.empty()) rd.fail("contexts must be a non-empty list");
   for (std::size_t k = 0; k < contexts.size(); ++k) {
     const std::string where = "contexts[" + std::to_string(k) + "]";
+    const json& ck = contexts[k];
     ModelContext c;
-    c.name = rd.string(rd.field(contexts[k], "name", where), where + ".name");
-    c.params = contextParams(rd, rd.field(contexts[k], "params", where), where + ".params", *spec);
+    c.name = rd.string(rd.field(ck, "name", where), where + ".name");
+    c.params = params(rd, rd.field(ck, "params", where), where + ".params", *spec);
+    segments(rd, rd.field(ck, "segments", where), where + ".segments");
+    for (const char* loss : {"loss", "default_loss", "no_context_loss"}) {
+      rd.loss(rd.field(ck, loss, where), where + "." + loss);
+    }
     m.contexts.push_back(std::move(c));
   }
   m.feature_spec = featureSpec(rd, rd.field(d, "feature_spec", ""), "feature_spec");
@@ -292,6 +361,16 @@ Model loadModel(const std::string& path) {
   std::ostringstream text;
   text << f.rdbuf();
   return parseModel(text.str(), path);
+}
+
+int predictFeatures(const Model& model, const double* features) {
+  return model.classifier ? model.classifier->predict(features) : 0;
+}
+
+int predictScan(const Model& model, const double* ranges, double* features) {
+  if (!model.classifier) return 0;
+  scanFeatures(ranges, model.scan.beams, model.scan.range_min, model.scan.range_max, model.feature_spec, features);
+  return model.classifier->predict(features);
 }
 
 }  // namespace appld

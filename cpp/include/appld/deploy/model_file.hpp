@@ -1,10 +1,13 @@
 // The tuned model as the robot reads it: the JSON file Python's Model.save writes
-// (layout in python/appld/model.py), parsed with nlohmann::json and checked as strictly
-// as Python's load_model checks it, so a truncated, tampered or hand-edited file fails
-// at load time with an appld::Error naming the field instead of misbehaving in the
-// control loop. Only what deployment needs is kept: the planner kind, theta per context
-// (validated against the planner's parameter space), the classifier, the feature
-// definition, the mode filter window and the scan geometry the classifier was trained on.
+// (layout in python/appld/model.py), parsed with nlohmann::json and checked field by
+// field as Python's loader checks it (Python leaves the checking to this parser through
+// the C ABI), so a truncated, tampered or hand-edited file fails at load time with an
+// appld::Error naming the field instead of misbehaving in the control loop. Every field
+// but the free-form `report` is checked; kept is what deployment and Python's model read
+// back: the planner kind, theta per context and the default and no-context theta (all
+// validated against the planner's parameter space), the classifier, the feature
+// definition, the mode filter window and the scan geometry the classifier was trained
+// on. The segments and BC losses are checked, not kept.
 #pragma once
 
 #include <optional>
@@ -32,6 +35,8 @@ struct ModelScan {
 struct Model {
   std::string planner;  // "dwa" | "eband"
   std::vector<std::string> param_names;
+  std::vector<double> default_params;           // in the planner's spec order
+  std::vector<double> no_context_params;        // one theta for the whole demonstration
   std::vector<ModelContext> contexts;           // >= 1
   std::optional<ContextClassifier> classifier;  // empty for a single-context model
   ScanFeatureSpec feature_spec;
@@ -39,12 +44,21 @@ struct Model {
   ModelScan scan;
 };
 
-// Both throw appld::Error: "model file <source>: <field> ..." for a missing or malformed
-// field, a parameter outside its bounds, classes that are not the contexts 0..K-1;
-// "... is not valid JSON (truncated?)" for a parse error. NaN/Infinity literals (which
-// Python's json writes) are read as null, so they are an error only where a number is
-// needed.
+// Both throw appld::Error: "model file <source>: <field> ..." for a missing, malformed
+// or unknown field, a parameter outside its bounds, classes that are not the contexts
+// 0..K-1; "... is not valid JSON (truncated?)" for a parse error. NaN and Infinity
+// literals (which Python's json writes) are accepted where Python's loader accepts
+// them, in the BC losses, and are an error ("must be finite") wherever else a number
+// is needed.
 APPLD_API Model parseModel(const std::string& json_text, const std::string& source = "<string>");
 APPLD_API Model loadModel(const std::string& path);
+
+// f_phi's context (no mode filter) for one row of feature_spec.bins features; 0 for a
+// single-context model, which has no classifier.
+APPLD_API int predictFeatures(const Model& model, const double* features);
+// The same for one scan of scan.beams ranges, its features computed with the model's
+// feature spec and range limits into `features` (feature_spec.bins values of scratch),
+// as the adaptive planner does every cycle.
+APPLD_API int predictScan(const Model& model, const double* ranges, double* features);
 
 }  // namespace appld

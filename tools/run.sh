@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Set-up (tools/setup.sh), then the main job.
+# Set-up (tools/setup.sh), then the main job (both of the paper's experiments; out/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
-python3 -m appld demo -o out
+.venv/bin/python -m appld reproduce -o out

@@ -6,15 +6,20 @@ library libappld_planner; this package orchestrates segmentation, CMA-ES and con
 prediction around it.
 """
 
+from importlib import metadata as _metadata
+
 from appld.demonstration import Demonstration, StaticMap
+from appld.learn.replay import ReplayOutput, bc_loss, replay
 from appld.model import Context, Model, load_model
-from appld.planning import (DwaPlanner, LaserScan, LidarConfig, LocalPlanner, ParamSpec, World,
+from appld.native.planning import (DwaPlanner, LaserScan, LidarConfig, LocalPlanner, ParamSpec, World,
                             planner_kinds, planner_spec)
-from appld.replay import ReplayOutput, bc_loss, replay
 from appld.tune import tune
 
-__version__ = "0.1.0"
+try:
+    __version__ = _metadata.version("appld")
+except _metadata.PackageNotFoundError:  # a source checkout on PYTHONPATH, not installed
+    __version__ = "0+unknown"
 
-__all__ = ["Demonstration", "StaticMap", "Context", "Model", "load_model", "DwaPlanner", "LaserScan",
+__all__ = ["__version__", "Demonstration", "StaticMap", "Context", "Model", "load_model", "DwaPlanner", "LaserScan",
            "LidarConfig", "LocalPlanner", "ParamSpec", "World", "planner_kinds", "planner_spec",
            "ReplayOutput", "bc_loss", "replay", "tune"]

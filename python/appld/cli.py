@@ -10,14 +10,14 @@ Subcommands::
     appld export model.json --format rosparam -o DIR
     appld evaluate model.json --world jackal_maze [--demo demo.npz] [--trials N] [-o DIR]
     appld plot demo.npz model.json -o DIR [--world jackal_maze]
-    appld demo [-o DIR] [--trials N] [--max-evals N]        (the main job: both experiments)
+    appld reproduce [-o DIR] [--trials N] [--max-evals N]   (the main job: both experiments; alias: demo)
 
 Adding a subcommand is two functions: ``_add_<name>(subparsers)`` that builds its
 subparser and ends with ``parser.set_defaults(func=_cmd_<name>)``, and ``_cmd_<name>(args)``
 that does the work and returns an exit code; then list ``_add_<name>`` in
 :data:`SUBCOMMANDS`.  Library errors need no handling there: :func:`main` turns a
 ``ValueError`` / ``TypeError`` (bad input) into ``appld: error: …`` and exit code 2, and a
-failed run (:class:`~appld.demonstrators.DemonstrationFailed`) into the same message with
+failed run (:class:`~appld.sim.DemonstrationFailed`) into the same message with
 exit code 1.  Heavy modules are imported inside the ``_cmd_`` functions so that ``appld
 --help`` stays quick.
 """
@@ -43,7 +43,7 @@ class CliError(ValueError):
 
 
 def _world(name: str, world_seed: int):
-    from appld.worlds import make_world
+    from appld.sim import make_world
 
     return make_world(name, world_seed)
 
@@ -69,7 +69,7 @@ def _load_yaml_mapping(path, what: str = "parameter file") -> dict:
 
 def _flat_params(data: dict, kind: str, source: str) -> dict:
     """Checks a flat mapping name → number against planner ``kind``'s spec."""
-    from appld.planning import param_vector
+    from appld.native.planning import param_vector
 
     out = {}
     for name, value in data.items():
@@ -100,7 +100,7 @@ def _summary(demo, out=None) -> None:
     if demo.static_map is not None:
         print(f"map        {demo.static_map!r}", file=out)
     if demo.region_labels is not None:
-        from appld.demonstrators import region_spans
+        from appld.sim import region_spans
 
         print("regions    (ground truth)", file=out)
         for name, (t0, t1) in region_spans(demo).items():
@@ -152,8 +152,8 @@ def _cmd_simulate(args) -> int:
 
 
 def _simulate_run(args, world, kind) -> int:
-    from appld.planning import LocalPlanner
-    from appld.simulator import RunConfig, Simulator
+    from appld.native.planning import LocalPlanner
+    from appld.native.simulator import RunConfig, Simulator
 
     params = _flat_params(_load_yaml_mapping(args.params), kind, args.params) if args.params else None
     planner = LocalPlanner(params, kind=kind)
@@ -170,7 +170,7 @@ def _simulate_run(args, world, kind) -> int:
 
 
 def _simulate_demo(args, world, kind) -> int:
-    from appld import demonstrators
+    from appld import sim as demonstrators
 
     if args.output:
         parent = Path(args.output).resolve().parent
@@ -197,7 +197,7 @@ def _simulate_demo(args, world, kind) -> int:
                 params = {r: flat for r in names}
         elif kind == "dwa" and world.name == "jackal_maze":
             params = demonstrators.PLANTED_DWA_PARAMS
-        from appld.simulator import RunConfig
+        from appld.native.simulator import RunConfig
 
         config = RunConfig(time_limit=args.time_limit or 180.0, seed=args.seed)
         demo = demonstrators.planted(world, params, planner=kind, seed=args.seed, config=config)
@@ -273,7 +273,7 @@ def _add_tune(subparsers) -> None:
 
 def _cmd_tune(args) -> int:
     from appld.demonstration import Demonstration
-    from appld.report import loss_table, parameter_table, preset_rows
+    from appld.paper.report import loss_table, parameter_table, preset_rows
     from appld.tune import tune
 
     demo = Demonstration.load(args.demo)
@@ -356,7 +356,7 @@ def _add_evaluate(subparsers) -> None:
 
 def _cmd_evaluate(args) -> int:
     from appld.demonstration import Demonstration
-    from appld.evaluate import evaluate
+    from appld.paper.evaluate import evaluate
     from appld.model import load_model
 
     model = load_model(args.model)
@@ -386,7 +386,7 @@ def _add_plot(subparsers) -> None:
 def _cmd_plot(args) -> int:
     from appld.demonstration import Demonstration
     from appld.model import load_model
-    from appld.plots import plot_loss_bars, plot_profiles, plot_top_view
+    from appld.paper.plots import plot_loss_bars, plot_profiles, plot_top_view
 
     demo, model = Demonstration.load(args.demo), load_model(args.model)
     out = Path(args.output)
@@ -399,8 +399,9 @@ def _cmd_plot(args) -> int:
     return EXIT_OK
 
 
-def _add_demo(subparsers) -> None:
-    p = subparsers.add_parser("demo", help="the main job: both experiments end to end",
+def _add_reproduce(subparsers) -> None:
+    p = subparsers.add_parser("reproduce", aliases=["demo"],
+                              help="reproduce the paper: both experiments end to end (the main job)",
                               description="Simulate the jackal_maze human demonstration, tune the DWA, "
                               "evaluate DEFAULT / no context / APPLD / demonstrator in closed loop, print "
                               "Tables II and III; then the bwi_hallway e-band experiment (Table IV). "
@@ -410,20 +411,20 @@ def _add_demo(subparsers) -> None:
     p.add_argument("--max-evals", type=int, default=60)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=None)
-    p.set_defaults(func=_cmd_demo)
+    p.set_defaults(func=_cmd_reproduce)
 
 
-def _cmd_demo(args) -> int:
-    from appld.experiment import run_experiment
+def _cmd_reproduce(args) -> int:
+    from appld.paper.experiment import run_experiment
 
     run_experiment(args.output, trials=args.trials, max_evals=args.max_evals, seed=args.seed,
                    workers=args.workers)
     return EXIT_OK
 
 
-SUBCOMMANDS = [_add_simulate, _add_import_bag, _add_tune, _add_export, _add_evaluate, _add_plot, _add_demo]
-"""Functions that add one subparser each (in --help order); later: tune, evaluate, plot,
-export, demo."""
+SUBCOMMANDS = [_add_simulate, _add_import_bag, _add_tune, _add_export, _add_evaluate, _add_plot,
+               _add_reproduce]
+"""Functions that add one subparser each, in --help order."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -441,7 +442,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     """Runs the command line; returns the exit code (the console script exits with it)."""
-    from appld.demonstrators import DemonstrationFailed
+    from appld.sim import DemonstrationFailed
 
     parser = build_parser()
     try:
@@ -453,7 +454,7 @@ def main(argv=None) -> int:
     except DemonstrationFailed as e:
         print(f"appld: error: {e}", file=sys.stderr)
         return EXIT_FAILED
-    except (ValueError, TypeError) as e:
+    except (ValueError, TypeError, ImportError) as e:
         print(f"appld: error: {e}", file=sys.stderr)
         return EXIT_USAGE
     except OSError as e:

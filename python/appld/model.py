@@ -10,7 +10,7 @@ File layout (``format`` "appld.model", ``version`` 1)::
     no_context       {"params": {name: value}, "loss": float}     one θ for the whole demo
     contexts         [{"name", "params": {name: value}, "segments": [[t0, t1], ...],
                        "loss", "default_loss", "no_context_loss"}]  in order of first appearance
-    classifier       appld.context's exported classifier (its classes are context indices),
+    classifier       appld.learn.classifier's exported classifier (its classes are context indices),
                      or null when there is a single context
     feature_spec     {"bins": int, "clip": float}
     window           p, the mode filter's window (in scan frames)
@@ -27,8 +27,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from appld.context import ContextClassifier, FeatureSpec, mode_filter, scan_features
-from appld.planning import LocalPlanner, planner_spec
+from appld.learn.classifier import ContextClassifier
+from appld.learn.features import FeatureSpec, scan_features
+from appld.learn.mode_filter import mode_filter
+from appld.native.planning import LocalPlanner, planner_spec
 
 FORMAT = "appld.model"
 FORMAT_VERSION = 1
@@ -104,7 +106,7 @@ class Model:
 
     def adaptive_planner(self):
         """The C++ deployment of this model: classify, mode-filter, switch θ, plan."""
-        from appld.deploy import AdaptivePlanner
+        from appld.native.deploy import AdaptivePlanner
         return AdaptivePlanner(self)
 
     def to_dict(self) -> dict:

@@ -11,12 +11,13 @@ import time
 
 import numpy as np
 
-from appld.context import FeatureSpec, train_context_classifier
+from appld.learn.context import train_context_classifier
+from appld.learn.features import FeatureSpec
 from appld.model import Context, Model
-from appld.optimize import optimize
-from appld.planning import planner_spec
-from appld.replay import bc_loss
-from appld.segment import segment as champ_segment
+from appld.learn.optimize import optimize
+from appld.native.planning import planner_spec
+from appld.learn.replay import bc_loss
+from appld.learn.segment import segment as champ_segment
 
 
 def _check_segments(segments, demo):
@@ -52,7 +53,7 @@ def tune(demo, planner: str = "dwa", *, seed: int = 0, workers: int | None = Non
     """Tunes `planner` ("dwa", "eband") to the demonstration `demo`.
 
     `segmenter(demo)` returns the segments as (t0, t1) slices (default: CHAMP through
-    `appld.segment.segment`); each becomes one context. `max_evals` is the CMA-ES budget
+    `appld.learn.segment.segment`); each becomes one context. `max_evals` is the CMA-ES budget
     per context (and for the no-context baseline unless `no_context_evals` is given);
     `window` is the mode filter's p, in scan frames. The same inputs and seed give the
     same model for any number of `workers`.

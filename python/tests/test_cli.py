@@ -22,8 +22,8 @@ def test_simulate_human_writes_a_demo(bwi_npz, capsys):
     demo = Demonstration.load(bwi_npz)
     assert 14 < demo.duration < 21
     assert list(demo.region_names) == ["hallway"]
-    from appld.demonstrators import human
-    from appld.worlds import make_world
+    from appld.sim import human
+    from appld.sim import make_world
     np.testing.assert_array_equal(demo.commands, human(make_world("bwi_hallway"), seed=3).commands)
 
 
@@ -40,7 +40,7 @@ def test_simulate_planted(tmp_path, capsys):
     assert main(["simulate", "--world", "bwi_hallway", "--demonstrator", "planted", "-o", str(out)]) == EXIT_OK
     assert "planted eband" in capsys.readouterr().out
     demo = Demonstration.load(out)
-    from appld.replay import bc_loss
+    from appld.learn.replay import bc_loss
     assert bc_loss(demo, "eband", None) == pytest.approx(0.0, abs=1e-12)
 
 

@@ -6,8 +6,8 @@ import subprocess
 import pytest
 
 import appld
-from appld.simulator import RunConfig, Simulator
-from appld.worlds import make_world
+from appld.native.simulator import RunConfig, Simulator
+from appld.sim import make_world
 
 
 def test_consumer_loads_a_model_and_produces_commands(repo_root, tmp_path):

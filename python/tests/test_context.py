@@ -8,8 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from appld.context import (ContextClassifier, FeatureSpec, ModeFilter, forward, mode_filter,
-                           scan_features, train_context_classifier)
+from appld.learn.classifier import ContextClassifier, forward
+from appld.learn.context import train_context_classifier
+from appld.learn.features import FeatureSpec, scan_features
+from appld.learn.mode_filter import ModeFilter, mode_filter
 from appld.demonstration import Demonstration
 
 # ---------------------------------------------------------------- features

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from appld.demonstrators import (PLANTED_DWA_PARAMS, DemonstrationFailed, human, planted,
+from appld.sim import (PLANTED_DWA_PARAMS, DemonstrationFailed, human, planted,
                                  region_spans)
-from appld.replay import bc_loss
-from appld.worlds import make_world
+from appld.learn.replay import bc_loss
+from appld.sim import make_world
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +37,7 @@ def test_human_completes_the_maze(maze, human_demo):
     assert np.hypot(*(d.poses[-1, :2] - np.asarray(maze.goal[:2]))) < 0.3
     assert abs(d.velocities[-1, 0]) < 0.05
     # every tick collision-free (re-checked on the recorded poses)
-    from appld.simulator import Simulator
+    from appld.native.simulator import Simulator
     sim = Simulator(maze)
     assert not any(sim.collides(p) for p in d.poses[::5])
     # regions visited in order, each once

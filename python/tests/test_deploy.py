@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 import appld
-from appld.context import mode_filter
-from appld.deploy import AdaptivePlanner, DeployedModel, run_model
-from appld.planning import LaserScan, LocalPlanner
-from appld.simulator import RunConfig, Simulator
-from appld.worlds import make_world
+from appld.learn.mode_filter import mode_filter
+from appld.native.deploy import AdaptivePlanner, DeployedModel, run_model
+from appld.native.planning import LaserScan, LocalPlanner
+from appld.native.simulator import RunConfig, Simulator
+from appld.sim import make_world
 
 THETA = {"max_vel_x": 1.0, "max_vel_theta": 1.2, "vx_samples": 5, "vtheta_samples": 12,
          "occdist_scale": 0.05, "pdist_scale": 0.9, "gdist_scale": 0.6, "inflation_radius": 0.2}

@@ -2,9 +2,9 @@ import json
 
 import pytest
 
-from appld.demonstrators import human
-from appld.evaluate import evaluate
-from appld.worlds import make_world
+from appld.sim import human
+from appld.paper.evaluate import evaluate
+from appld.sim import make_world
 
 
 @pytest.fixture(scope="module")

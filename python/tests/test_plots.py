@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 import appld
-from appld import plots
-from appld.simulator import RunConfig, Simulator
-from appld.worlds import make_world
+from appld.paper import plots
+from appld.native.simulator import RunConfig, Simulator
+from appld.sim import make_world
 
 THETA = {"max_vel_x": 1.0, "max_vel_theta": 1.2, "vx_samples": 5, "vtheta_samples": 12,
          "occdist_scale": 0.05, "pdist_scale": 0.9, "gdist_scale": 0.6, "inflation_radius": 0.2}

@@ -9,7 +9,7 @@ import yaml
 
 import appld
 from appld.cli import EXIT_OK, EXIT_USAGE, main
-from appld.context import FeatureSpec
+from appld.learn.features import FeatureSpec
 from appld.io.rosparam import export_rosparam, load_index, reconfigure_servers, ros_params
 from appld.model import Context, Model
 
@@ -56,8 +56,8 @@ def load(path):
 @pytest.fixture(scope="module")
 def eband_model(tmp_path_factory):
     """An e-band model tuned on 4 s of the BWI hallway, two contexts (halves)."""
-    from appld.demonstrators import human
-    from appld.worlds import make_world
+    from appld.sim import human
+    from appld.sim import make_world
 
     demo = human(make_world("bwi_hallway"))
     short = demo.slice(demo.scan_times[0], demo.scan_times[0] + 4.0)

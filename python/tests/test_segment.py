@@ -1,4 +1,4 @@
-"""Tests for appld.segment (CHAMP changepoint detection)."""
+"""Tests for appld.learn.segment (CHAMP changepoint detection)."""
 
 import math
 import types
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.stats import norm
 
-from appld.segment import (
+from appld.learn.segment import (
     Champ,
     LengthPrior,
     scan_features_for_segmentation,
@@ -328,7 +328,7 @@ def test_segment_demo_stationary_single_slice_and_kwargs():
 
 
 def test_segment_demo_command_alignment():
-    from appld.segment import _commands_at
+    from appld.learn.segment import _commands_at
     st = np.array([0.0, 0.1, 0.2, 0.3])
     ct = np.array([0.15, 0.25])
     cmd = np.array([[1.0, 0.1], [2.0, 0.2]])

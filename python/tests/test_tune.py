@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 import appld
-from appld.optimize import optimize
-from appld.simulator import RunConfig, Simulator
-from appld.worlds import make_world
+from appld.learn.optimize import optimize
+from appld.native.simulator import RunConfig, Simulator
+from appld.sim import make_world
 
 THETA = {"max_vel_x": 1.0, "max_vel_theta": 1.2, "vx_samples": 5, "vtheta_samples": 12,
          "occdist_scale": 0.05, "pdist_scale": 0.9, "gdist_scale": 0.6, "inflation_radius": 0.2}
@@ -102,7 +102,7 @@ def test_bad_input(demo):
 
 @pytest.fixture(scope="module")
 def planted_model():
-    from appld.demonstrators import PLANTED_DWA_PARAMS, planted, region_spans
+    from appld.sim import PLANTED_DWA_PARAMS, planted, region_spans
 
     demo = planted(make_world("jackal_maze", 0), PLANTED_DWA_PARAMS)
     model = appld.tune(demo, "dwa", max_evals=60, no_context_evals=4, seed=0)
@@ -124,7 +124,7 @@ def test_planted_contexts_tune_well_below_the_defaults(planted_model):
 
 
 def test_eband_uses_the_same_learning_code():
-    from appld.demonstrators import human
+    from appld.sim import human
 
     hall = human(make_world("bwi_hallway"), seed=0)
     model = appld.tune(hall, "eband", max_evals=20, seed=0)

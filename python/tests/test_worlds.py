@@ -1,4 +1,4 @@
-"""Tests for appld.worlds: built-in simulated worlds."""
+"""Tests for appld.sim: built-in simulated worlds."""
 
 import math
 import os
@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from scipy.ndimage import distance_transform_edt
 
-from appld import worlds
-from appld.worlds import JACKAL_HALF_EXTENTS, WORLD_NAMES, Region, WorldSpec, make_world
+from appld.sim.jackal_maze import jackal_maze
+from appld.sim import JACKAL_HALF_EXTENTS, WORLD_NAMES, Region, WorldSpec, make_world
 
 BARN_PATH = "/work/shared/data/barn/barn.npz"
 
@@ -84,12 +84,12 @@ def test_unknown_world_is_value_error():
 
 
 def test_determinism():
-    a = worlds._jackal_maze(3)   # bypass the cache: built twice from scratch
-    b = worlds._jackal_maze(3)
+    a = jackal_maze.__wrapped__(3)   # bypass the cache: built twice from scratch
+    b = jackal_maze.__wrapped__(3)
     assert np.array_equal(a.occupancy, b.occupancy)
     assert np.array_equal(a.route, b.route)
     assert a.regions[1].start == b.regions[1].start and a.regions[1].goal == b.regions[1].goal
-    c = worlds._jackal_maze(4)
+    c = jackal_maze.__wrapped__(4)
     assert not np.array_equal(a.occupancy, c.occupancy)
     # only the obstacle field differs
     diff_r, diff_c = np.nonzero(a.occupancy != c.occupancy)

@@ -2,7 +2,7 @@
 """Benchmark online context prediction on the Python path; prints µs per frame.
 
 Per frame, as a deployment would run it: scan features of one 720-beam scan through the
-C++ core (appld.context.scan_features), the exported classifier's numpy forward pass
+C++ core (appld.learn.features.scan_features), the exported classifier's numpy forward pass
 (ContextClassifier.from_dict(to_dict()).forward, 36 features → 64 → 64 → 4 classes), and
 one ModeFilter.update.  Also reports the batched offline path (features of all frames at
 once, one forward over the batch, mode_filter) divided by the frame count.  Not a
@@ -19,8 +19,9 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
-from appld.context import (ContextClassifier, FeatureSpec, ModeFilter, forward,  # noqa: E402
-                           mode_filter, scan_features)
+from appld.learn.classifier import ContextClassifier, forward  # noqa: E402
+from appld.learn.features import FeatureSpec, scan_features  # noqa: E402
+from appld.learn.mode_filter import ModeFilter, mode_filter  # noqa: E402
 
 BEAMS = 720
 RANGE_MIN, RANGE_MAX = 0.1, 30.0

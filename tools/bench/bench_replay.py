@@ -14,9 +14,9 @@ from concurrent.futures import ThreadPoolExecutor
 
 import appld
 from appld.demonstration import Demonstration
-from appld.replay import bc_loss, replay_cache
-from appld.simulator import RunConfig, Simulator
-from appld.worlds import make_world
+from appld.learn.replay import bc_loss, replay_cache
+from appld.native.simulator import RunConfig, Simulator
+from appld.sim import make_world
 
 DENSE = {"max_vel_x": 2.0, "vx_samples": 20, "vtheta_samples": 60}
 

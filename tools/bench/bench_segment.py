@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmark CHAMP segmentation (appld.segment.Champ.fit); prints timings.
+"""Benchmark CHAMP segmentation (appld.learn.segment.Champ.fit); prints timings.
 
 Series: piecewise-Gaussian, 4 features at 10 Hz, one regime change every
 ~15 s.  Reports the best and median of several runs for 600 frames (a one
@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
-from appld.segment import Champ  # noqa: E402
+from appld.learn.segment import Champ  # noqa: E402
 
 
 def series(n, dims=4, hz=10.0, seg_s=15.0, seed=0):

@@ -10,8 +10,8 @@ import argparse
 import time
 
 import appld
-from appld.demonstrators import human
-from appld.worlds import make_world
+from appld.sim import human
+from appld.sim import make_world
 
 
 def main():

@@ -6,7 +6,7 @@ Run: python3 tools/experiments/main_job.py [--output out] [--trials 10] [--max-e
 
 import argparse
 
-from appld.experiment import run_experiment
+from appld.paper.experiment import run_experiment
 
 
 def main():

@@ -1,8 +1,15 @@
 """Interoperability with ROS: demonstrations from and to bag files.
 
-Importing this package needs the ``rosbags`` library; ``appld.demonstration`` does not.
+Bags need the ``bags`` extra (rosbags); it is imported on first use of ``read_bag`` or
+``write_bag``, so the rosparam exporter works without it.
 """
 
-from appld.io.bags import read_bag, write_bag
-
 __all__ = ["read_bag", "write_bag"]
+
+
+def __getattr__(name):
+    if name in __all__:
+        from appld.io import bags
+
+        return getattr(bags, name)
+    raise AttributeError(f"module 'appld.io' has no attribute {name!r}")

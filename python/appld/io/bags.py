@@ -29,6 +29,11 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+
+from appld.extras import require
+
+require("rosbags", "bags", "reading and writing ROS bags")
+
 from rosbags.highlevel import AnyReader
 from rosbags.rosbag1 import Writer as Writer1
 from rosbags.rosbag2 import StoragePlugin

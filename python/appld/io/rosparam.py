@@ -123,7 +123,7 @@ _RECONFIGURABLE = {
 def ros_params(planner: str, params: dict, *, inflation_layers=DEFAULT_INFLATION_LAYERS) -> dict:
     """The nested mapping (relative to ``/move_base``) that sets `params` of `planner` on
     the real ROS planner; `params` must hold exactly the planner's tuned parameters."""
-    from appld.planning import planner_spec
+    from appld.native.planning import planner_spec
 
     spec = planner_spec(planner)
     names = [p.name for p in spec]
@@ -168,7 +168,7 @@ def reconfigure_servers(planner: str, *, inflation_layers=DEFAULT_INFLATION_LAYE
     old ``pdist_scale`` / ``gdist_scale`` but not ``path_distance_bias`` /
     ``goal_distance_bias`` or ``meter_scoring`` (those are read at start-up), and the
     legacy flat ``<costmap>/inflation_radius`` has no server either."""
-    from appld.planning import planner_spec
+    from appld.native.planning import planner_spec
 
     params = {p.name: (int(p.default) if p.integer else p.default) for p in planner_spec(planner)}
     tree = ros_params(planner, params, inflation_layers=inflation_layers)

@@ -13,7 +13,9 @@ import os
 
 import numpy as np
 
-from appld.replay import replay
+from appld.extras import require
+
+from appld.learn.replay import replay
 
 DPI = 150
 RANGE_CLIP = 10.0  # m; the heat map's colour scale tops out here (no return = top colour)
@@ -26,9 +28,8 @@ OUTCOME_COLOURS = {"collision": "red", "stuck": "magenta", "timeout": "darkviole
 
 
 def _figure(**kwargs):
-    from matplotlib.figure import Figure
-
-    return Figure(**kwargs)
+    figure = require("matplotlib.figure", "plots", "drawing figures")
+    return figure.Figure(**kwargs)
 
 
 def _save(fig, path) -> str:

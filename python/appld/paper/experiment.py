@@ -17,11 +17,11 @@ import json
 import os
 import time
 
-from appld.demonstrators import human
-from appld.evaluate import evaluate
-from appld.report import loss_table, parameter_table, preset_rows
+from appld.sim import human
+from appld.paper.evaluate import evaluate
+from appld.paper.report import loss_table, parameter_table, preset_rows
 from appld.tune import tune
-from appld.worlds import make_world
+from appld.sim import make_world
 
 
 def _say(out, text=""):
@@ -94,15 +94,15 @@ def run_experiment(output_dir: str = "appld-output", *, trials: int = 10, max_ev
 
 
 def _figures(output_dir, name, spec, demo, model, model_path, seed, runs=True):
-    from appld.plots import plot_profiles, plot_top_view
+    from appld.paper.plots import plot_profiles, plot_top_view
 
     paths = [plot_profiles(demo, model, os.path.join(output_dir, f"{name}_profiles.png"),
                            title=f"{name}: demonstration, DEFAULT, no context and APPLD")]
     closed = None
     if runs:
-        from appld.deploy import run_model
-        from appld.planning import LocalPlanner
-        from appld.simulator import RunConfig, Simulator
+        from appld.native.deploy import run_model
+        from appld.native.planning import LocalPlanner
+        from appld.native.simulator import RunConfig, Simulator
 
         config = RunConfig(time_limit=180.0, seed=seed)
         closed = {

@@ -5,7 +5,7 @@ file written by :meth:`appld.Model.save`, and every cycle computes the scan's fe
 runs the classifier f_φ's forward pass, filters the prediction over the model's window
 (eq. 3) and plans with θ of the filtered context. This module wraps that code, so Python
 can drive exactly what the robot runs and check it against the training side
-(``Model.predict_context``, ``appld.context.mode_filter``, ``LocalPlanner``):
+(``Model.predict_context``, ``appld.learn.mode_filter``, ``LocalPlanner``):
 
 - :class:`AdaptivePlanner` — ``classify(ranges) -> (raw, filtered)`` for one scan,
   ``plan(scan, pose, velocity, goal, path=None) -> (v, ω)`` for one robot cycle;
@@ -25,9 +25,9 @@ import os
 
 import numpy as np
 
-from appld._native import array_ptr, check, ffi, lib
-from appld.planning import LaserScan, _vector, cycle_arguments, plan_result_dict, planner_spec
-from appld.simulator import RunConfig, RunResult, Simulator
+from appld.native.binding import array_ptr, check, ffi, lib
+from appld.native.planning import LaserScan, _vector, cycle_arguments, plan_result_dict, planner_spec
+from appld.native.simulator import RunConfig, RunResult, Simulator
 
 
 class DeployedModel:

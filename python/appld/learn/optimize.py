@@ -24,8 +24,8 @@ from dataclasses import dataclass, field
 import cma
 import numpy as np
 
-from appld.planning import LocalPlanner, planner_spec
-from appld.replay import bc_loss, replay_cache
+from appld.native.planning import LocalPlanner, planner_spec
+from appld.learn.replay import bc_loss, replay_cache
 
 
 @dataclass(frozen=True)

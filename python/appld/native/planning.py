@@ -12,7 +12,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from appld._native import array_ptr, check, ffi, lib
+from appld.native.binding import array_ptr, check, ffi, lib
 
 
 @dataclass(frozen=True)

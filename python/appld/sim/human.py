@@ -1,40 +1,28 @@
-"""Demonstrators: where demonstrations come from when there is no robot at hand.
+"""The human-like demonstrator: a teleoperator that is *not* any of the project's planners,
+so that learning from it is a real imitation problem (no θ reproduces it exactly).
 
-Two kinds, for two purposes:
-
-:func:`human`
-    A human-like teleoperator that is *not* any of the project's planners, so that learning
-    from it is a real imitation problem (no θ reproduces it exactly).  It follows the world's
-    route by pure pursuit with a speed chosen the way a person with a joystick chooses it:
-    from how much room there is (clearance to the nearest wall or post, along the route
-    ahead and at the robot) and how curvy the route ahead is, braking ahead of tight spots.
-    It reacts late (the command at t is computed from the state ~0.2 s earlier), its hand
-    shakes a little (smoothed, seeded joystick noise) and it now and then hesitates (a brief
-    slow-down).  Everything is seeded: the same (world, seed, style) gives identical arrays.
-
-:func:`planted`
-    The project's own planner driving the closed loop with a *known* θ per ground-truth
-    region.  Replaying that demonstration with its own θ reproduces its commands, so it is
-    the "known answer" for testing segmentation and parameter learning.
-    :data:`PLANTED_DWA_PARAMS` is a deliberately distinct θ per ``jackal_maze`` region.
-
-Both return a :class:`~appld.demonstration.Demonstration` with odometry and commands at
-50 Hz, scans at 10 Hz on odometry ticks, the world's goal and static map, and the region of
-the robot at every scan as evaluation-only ground truth.
+It follows the world's route by pure pursuit with a speed chosen the way a person with a
+joystick chooses it: from how much room there is (clearance to the nearest wall or post,
+along the route ahead and at the robot) and how curvy the route ahead is, braking ahead of
+tight spots. It reacts late (the command at t is computed from the state ~0.2 s earlier),
+its hand shakes a little (smoothed, seeded joystick noise) and it now and then hesitates (a
+brief slow-down). Everything is seeded: the same (world, seed, style) gives identical
+arrays. The demonstration has odometry and commands at 50 Hz, scans at 10 Hz on odometry
+ticks, the world's goal and static map, and the region at every scan as evaluation-only
+ground truth.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Mapping, Sequence
 
 import numpy as np
 from scipy.ndimage import distance_transform_edt, uniform_filter1d
 
 from appld.demonstration import Demonstration
-from appld.planning import LocalPlanner, param_vector
-from appld.simulator import RunConfig, Simulator
+from appld.sim.demonstrator import DemonstrationFailed, labels_along
+from appld.native.simulator import Simulator
 
 JOYSTICK_RATE = 50.0
 """Joystick and odometry rate of the human demonstrator (Hz)."""
@@ -45,13 +33,7 @@ SCAN_EVERY = 5
 _MASK64 = 0xFFFFFFFFFFFFFFFF
 
 
-class DemonstrationFailed(RuntimeError):
-    """A demonstrator collided or did not reach the goal within its time limit."""
 
-
-# --------------------------------------------------------------------------------------------
-# Human-like teleoperator
-# --------------------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -192,7 +174,7 @@ class _RouteModel:
 def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit: float | None = None,
           **overrides) -> Demonstration:
     """A human-like teleoperated demonstration of ``world_spec`` (a
-    :class:`~appld.worlds.WorldSpec`), driven by hand at the 50 Hz joystick rate.
+    :class:`~appld.sim.WorldSpec`), driven by hand at the 50 Hz joystick rate.
 
     ``style`` defaults to :data:`HUMAN_STYLES` for the world's robot; keyword ``overrides``
     replace single :class:`HumanStyle` fields (e.g. ``max_speed=1.5``).  Raises
@@ -200,7 +182,7 @@ def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit
     the time limit (``time_limit`` or the style's).
     """
     if not hasattr(world_spec, "route") or not hasattr(world_spec, "occupancy"):
-        raise TypeError(f"human() needs a WorldSpec (appld.worlds.make_world), got {type(world_spec).__name__}")
+        raise TypeError(f"human() needs a WorldSpec (appld.sim.make_world), got {type(world_spec).__name__}")
     style = style or HUMAN_STYLES.get(world_spec.robot, HumanStyle())
     if overrides:
         style = replace(style, **overrides)
@@ -306,7 +288,7 @@ def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit
     scan_times = np.array(scan_times)
     lidar = sim.lidar
     scan_idx = np.searchsorted(odom[:, 0], scan_times)
-    labels = _labels(world_spec, odom[scan_idx, 1], odom[scan_idx, 2])
+    labels = labels_along(world_spec, odom[scan_idx, 1], odom[scan_idx, 2])
     return Demonstration(
         scan_times=scan_times, ranges=np.array(scan_rows), angle_min=lidar.angle_min,
         angle_increment=lidar.angle_increment, range_min=lidar.range_min, range_max=lidar.range_max,
@@ -327,109 +309,3 @@ def _labels(spec, x, y) -> np.ndarray:
     idx[idx < 0] = first
     return labels[idx]
 
-
-# --------------------------------------------------------------------------------------------
-# Planted demonstrator
-# --------------------------------------------------------------------------------------------
-
-
-PLANTED_DWA_PARAMS = {
-    # Curve: fast and glued to the global path (high pdist, lower gdist), little obstacle
-    # weight, so the robot does not weave between the sinusoidal walls.
-    "curve": {"max_vel_x": 1.2, "max_vel_theta": 1.57, "vx_samples": 6, "vtheta_samples": 20,
-              "occdist_scale": 0.05, "pdist_scale": 1.0, "gdist_scale": 0.8, "inflation_radius": 0.3},
-    # Obstacle field: dense sampling (10 × 32 = 320 rollouts against the default 120), more
-    # obstacle weight than the default, a thin inflation so the gaps between posts stay open,
-    # moderate speed.  (13 × 41 also completes the maze, but its cycles overrun the 50 ms
-    # period under the compute model, which shifts the controller's phase for the rest of
-    # the run, and a replay of a later segment, which starts on the unshifted grid, then no
-    # longer reproduces it exactly.)
-    "obstacle": {"max_vel_x": 0.86, "max_vel_theta": 1.96, "vx_samples": 10, "vtheta_samples": 32,
-                 "occdist_scale": 0.15, "pdist_scale": 0.84, "gdist_scale": 0.35,
-                 "inflation_radius": 0.13},
-    # Corridor: slow (0.3 m/s) with many angular samples (46) to find the narrow way through.
-    "corridor": {"max_vel_x": 0.3, "max_vel_theta": 0.81, "vx_samples": 4, "vtheta_samples": 46,
-                 "occdist_scale": 0.54, "pdist_scale": 0.36, "gdist_scale": 0.41,
-                 "inflation_radius": 0.29},
-    # Open: fast (1.5 m/s), defaults otherwise.
-    "open": {"max_vel_x": 1.5, "max_vel_theta": 1.57, "vx_samples": 6, "vtheta_samples": 20,
-             "occdist_scale": 0.1, "pdist_scale": 0.5, "gdist_scale": 1.0, "inflation_radius": 0.3},
-}
-"""A known, deliberately distinct DWA θ per ``jackal_maze`` region (every parameter given,
-so the table is the whole answer).  With these the planted run completes the maze (seed-0
-world, about 76 s) and every cycle fits in the controller period, so replaying a region's
-span with its own θ reproduces the run's commands.  (The DWA defaults get stuck in the
-obstacle field of that world.)"""
-
-
-def planted(world_spec, params_by_region=None, planner="dwa", seed: int = 0,
-            config: RunConfig | None = None) -> Demonstration:
-    """The project's planner driving ``world_spec`` with a known θ per region.
-
-    ``params_by_region`` is a mapping region name → θ (a mapping of parameter names, or a
-    full vector), or a sequence indexed like ``world_spec.regions``; ``None`` uses the
-    planner's defaults everywhere (pass :data:`PLANTED_DWA_PARAMS` explicitly for the
-    maze's planted answer).  Regions missing from a mapping use the defaults.  ``planner`` is ``"dwa"``, ``"eband"`` or a
-    :class:`~appld.planning.LocalPlanner`.  ``config`` is the closed loop's
-    :class:`~appld.simulator.RunConfig` (default: 50 Hz odometry, 10 Hz scans, 20 Hz
-    controller, a time limit of 180 s, ``seed``).  Raises :class:`DemonstrationFailed` if
-    the run does not succeed.
-    """
-    if not hasattr(world_spec, "regions"):
-        raise TypeError(f"planted() needs a WorldSpec (appld.worlds.make_world), got {type(world_spec).__name__}")
-    if isinstance(planner, str):
-        planner = LocalPlanner(kind=planner)
-    elif not isinstance(planner, LocalPlanner):
-        raise TypeError(f"planner must be 'dwa', 'eband' or a LocalPlanner, got {type(planner).__name__}")
-    names = world_spec.region_names()
-    if params_by_region is None:
-        region_params = [None] * len(names)
-    elif isinstance(params_by_region, Mapping):
-        unknown = set(params_by_region) - set(names)
-        if unknown:
-            raise ValueError(f"params_by_region names unknown regions {sorted(unknown)} "
-                             f"(regions of {world_spec.name!r}: {', '.join(names)})")
-        region_params = [params_by_region.get(n) for n in names]
-    elif isinstance(params_by_region, Sequence):
-        region_params = list(params_by_region)
-        if len(region_params) != len(names):
-            raise ValueError(f"params_by_region has {len(region_params)} sets for {len(names)} regions")
-    else:
-        raise TypeError("params_by_region must be a mapping region name → θ, a sequence, or None")
-    region_params = [param_vector(planner.kind, p) for p in region_params]
-    if config is None:
-        config = RunConfig(time_limit=180.0, seed=int(seed))
-    sim = Simulator(world_spec)
-    result = sim.run(planner, world_spec.start, world_spec.goal, config, region_params=region_params)
-    if not result.success:
-        x, y = result.odom[-1, 1:3]
-        raise DemonstrationFailed(f"planted {planner.kind} run in {world_spec.name!r} ended with "
-                                  f"'{result.outcome}' at t={result.time:.2f} s, ({x:.2f}, {y:.2f})")
-    scan_idx = np.clip(np.searchsorted(result.odom[:, 0], result.scan_times - 1e-9), 0, len(result.odom) - 1)
-    labels = _labels(world_spec, result.odom[scan_idx, 1], result.odom[scan_idx, 2])
-    return result.to_demonstration(region_labels=labels, region_names=names)
-
-
-def region_spans(demo: Demonstration) -> dict:
-    """(t0, t1) per region name of a demonstration with ground-truth labels: from the
-    region's first scan to the next region's first scan (the last one to the end)."""
-    if demo.region_labels is None:
-        raise ValueError("the demonstration has no region labels")
-    labels = demo.region_labels
-    names = demo.region_names or [str(c) for c in range(int(labels.max()) + 1)]
-    end = float(max(demo.scan_times[-1], demo.cmd_times[-1], demo.odom_times[-1])) + 1e-6
-    spans = {}
-    change = np.flatnonzero(np.diff(labels)) + 1
-    starts = np.concatenate([[0], change])
-    for i, s in enumerate(starts):
-        t0 = float(demo.scan_times[s])
-        t1 = float(demo.scan_times[starts[i + 1]]) if i + 1 < len(starts) else end
-        name = names[labels[s]]
-        if name in spans:       # a region entered twice: keep the whole extent
-            t0 = spans[name][0]
-        spans[name] = (t0, t1)
-    return spans
-
-
-__all__ = ["HumanStyle", "HUMAN_STYLES", "PLANTED_DWA_PARAMS", "DemonstrationFailed", "human", "planted",
-           "region_spans"]

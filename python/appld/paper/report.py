@@ -52,8 +52,8 @@ def preset_rows(model, demo, epsilon=0.25, weights=(1.0, 1.0)):
     parameter-table rows and loss-table columns measured on `demo`."""
     import numpy as np
 
-    from appld.planning import planner_preset
-    from appld.replay import bc_loss
+    from appld.native.planning import planner_preset
+    from appld.learn.replay import bc_loss
 
     rows, columns = [], []
     for name in ("expert",):

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from appld._native import array_ptr, check, ffi, lib
-from appld.planning import LocalPlanner, param_vector
+from appld.native.binding import array_ptr, check, ffi, lib
+from appld.native.planning import LocalPlanner, param_vector
 
 
 class ReplayCache:

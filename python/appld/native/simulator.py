@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from appld._native import array_ptr, check, ffi, lib
+from appld.native.binding import array_ptr, check, ffi, lib
 from appld.demonstration import Demonstration, StaticMap
-from appld.planning import LidarConfig, LocalPlanner, World, _vector, param_vector
+from appld.native.planning import LidarConfig, LocalPlanner, World, _vector, param_vector
 
 OUTCOMES = ("success", "collision", "stuck", "timeout")
 
@@ -77,7 +77,7 @@ class RunResult:
 
 class Simulator:
     """A robot ("jackal" or "bwibot") in a world (an `appld.World` or a
-    `appld.worlds.WorldSpec`)."""
+    `appld.sim.WorldSpec`)."""
 
     def __init__(self, world, robot: str | None = None):
         self.spec = None

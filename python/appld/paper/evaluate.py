@@ -22,9 +22,9 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from appld.planning import LocalPlanner, planner_spec
-from appld.replay import bc_loss
-from appld.simulator import RunConfig, Simulator
+from appld.native.planning import LocalPlanner, planner_spec
+from appld.learn.replay import bc_loss
+from appld.native.simulator import RunConfig, Simulator
 
 PENALTY = 60.0
 
@@ -145,7 +145,7 @@ def evaluate(world_spec, policies, *, model=None, model_path=None, demo=None, tr
     `model`, and APPLD its file `model_path` for the C++ deployment) or (label, θ)
     pairs. With `demo` (a demonstration with region labels) the report adds BC losses
     and the demonstrator's times."""
-    from appld.demonstrators import region_spans
+    from appld.sim import region_spans
 
     if not isinstance(trials, int) or trials < 1:
         raise ValueError(f"trials must be a positive integer, got {trials!r}")
@@ -171,7 +171,7 @@ def evaluate(world_spec, policies, *, model=None, model_path=None, demo=None, tr
         sim = Simulator(world_spec)
         config = RunConfig(time_limit=limit, jitter=jitter, seed=seed * 1000 + t)
         if pkind == "model":
-            from appld.deploy import run_model
+            from appld.native.deploy import run_model
             result = run_model(sim, model_path, start, goal, config)
         else:
             result = sim.run(LocalPlanner(params, kind=kind), start, goal, config)

@@ -9,15 +9,11 @@
 #include "c_api_support.hpp"
 #include "c_api_types.hpp"
 
-
-
 namespace appld::capi {
 
 namespace {
-thread_local std::string last_error;
-}
 
-void setError(const std::string& message) { last_error = message; }
+thread_local std::string last_error;
 
 LaserScan readScan(const appld_scan* scan) {
   requireNonNull(scan, "scan");
@@ -45,6 +41,22 @@ std::vector<Point2> readPath(const double* path_xy, int64_t n_path) {
     path.push_back(p);
   }
   return path;
+}
+
+}  // namespace
+
+void setError(const std::string& message) { last_error = message; }
+
+CycleArgs readCycle(const appld_scan* scan, const double* pose3, const double* velocity2, const double* goal3,
+                    const double* path_xy, int64_t n_path) {
+  requireNonNull(velocity2, "velocity");
+  CycleArgs a;
+  a.scan = readScan(scan);
+  a.pose = readPose(pose3, "pose");
+  a.velocity = {velocity2[0], velocity2[1]};
+  a.goal = readPose(goal3, "goal");
+  a.path = readPath(path_xy, n_path);
+  return a;
 }
 
 void writePlanResult(const PlanResult& r, appld_plan_result* out) {
@@ -120,11 +132,17 @@ int appld_planner_preset(const char* kind, const char* preset, double* values_ou
 void appld_lidar_default(appld_lidar_config* out) {
   if (out == nullptr) return;
   const appld::LidarConfig c;
-  out->fov = c.fov;
-  out->beams = c.beams;
-  out->range_min = c.range_min;
-  out->range_max = c.range_max;
-  out->noise_std = c.noise_std;
+  appld::capi::lidarFields(*out, c, appld::capi::copyToC);
+}
+
+int appld_lidar_geometry(const appld_lidar_config* lidar, double* angle_min_out, double* angle_increment_out) {
+  return guarded([&] {
+    requireNonNull(lidar, "lidar");
+    appld::LidarConfig c;
+    appld::capi::lidarFields(*lidar, c, appld::capi::copyFromC);
+    if (angle_min_out) *angle_min_out = c.angleMin();
+    if (angle_increment_out) *angle_increment_out = c.angleIncrement();
+  });
 }
 
 int appld_world_create(const uint8_t* cells, int32_t width, int32_t height, double resolution,
@@ -148,11 +166,7 @@ int appld_world_scan(const appld_world* world, const double* pose3, const appld_
     requireNonNull(ranges_out, "ranges_out");
     const appld::Pose2D pose = readPose(pose3, "pose");
     appld::LidarConfig config;
-    config.fov = lidar->fov;
-    config.beams = lidar->beams;
-    config.range_min = lidar->range_min;
-    config.range_max = lidar->range_max;
-    config.noise_std = lidar->noise_std;
+    appld::capi::lidarFields(*lidar, config, appld::capi::copyFromC);
     if (n_ranges != config.beams) {
       throw appld::Error("ranges_out has " + std::to_string(n_ranges) + " entries, the lidar has " +
                          std::to_string(config.beams) + " beams");
@@ -186,14 +200,9 @@ int appld_planner_plan_scan(appld_planner* planner, const appld_scan* scan, cons
   return guarded([&] {
     requireNonNull(planner, "planner");
     requireNonNull(out, "out");
-    requireNonNull(velocity2, "velocity");
-    const appld::LaserScan s = appld::capi::readScan(scan);
-    const appld::Pose2D pose = readPose(pose3, "pose");
-    const appld::Pose2D goal = readPose(goal3, "goal");
-    const std::vector<appld::Point2> path = appld::capi::readPath(path_xy, n_path);
-    appld::capi::writePlanResult(appld::planFromScan(*planner->planner, s, pose, {velocity2[0], velocity2[1]}, goal,
-                                                     path.empty() ? nullptr : &path),
-                                 out);
+    const appld::capi::CycleArgs a = appld::capi::readCycle(scan, pose3, velocity2, goal3, path_xy, n_path);
+    appld::capi::writePlanResult(
+        appld::planFromScan(*planner->planner, a.scan, a.pose, a.velocity, a.goal, a.givenPath()), out);
   });
 }
 

@@ -3,11 +3,13 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "appld/closed_loop.hpp"
 #include "appld/cycle.hpp"
 #include "appld/deploy/adaptive_planner.hpp"
+#include "appld/deploy/mode_filter.hpp"
 #include "appld/deploy/model_file.hpp"
 #include "c_api_support.hpp"
 #include "c_api_types.hpp"
@@ -34,6 +36,30 @@ const appld::Model& modelOf(const appld_model* m) {
 int beamCount(int64_t n) {
   if (n <= 0 || n > 1 << 24) throw appld::Error("ranges has " + std::to_string(n) + " entries");
   return static_cast<int>(n);
+}
+
+// The number of rows of a batch (0 allowed) as an index type.
+std::size_t rowCount(int64_t n, const char* what) {
+  if (n < 0) throw appld::Error(std::string(what) + " is negative: " + std::to_string(n));
+  return static_cast<std::size_t>(n);
+}
+
+const appld::ModelContext& contextOf(const appld::Model& m, int32_t context) {
+  if (context < 0 || static_cast<std::size_t>(context) >= m.contexts.size()) {
+    throw appld::Error("context " + std::to_string(context) + " is not in 0.." +
+                       std::to_string(m.contexts.size() - 1));
+  }
+  return m.contexts[static_cast<std::size_t>(context)];
+}
+
+// One of the model's theta (spec order) into the caller's n values.
+void copyParams(const appld::Model& m, const std::vector<double>& p, double* values_out, int64_t n) {
+  requireNonNull(values_out, "values_out");
+  if (n != static_cast<int64_t>(p.size())) {
+    throw appld::Error("values_out has " + std::to_string(n) + " entries, the " + m.planner + " planner has " +
+                       std::to_string(p.size()) + " parameters");
+  }
+  std::memcpy(values_out, p.data(), sizeof(double) * p.size());
 }
 
 }  // namespace
@@ -100,17 +126,103 @@ int appld_model_scan_geometry(const appld_model* model, double* angle_min, doubl
 int appld_model_context_params(const appld_model* model, int32_t context, double* values_out, int64_t n) {
   return guarded([&] {
     const appld::Model& m = modelOf(model);
-    requireNonNull(values_out, "values_out");
-    if (context < 0 || static_cast<std::size_t>(context) >= m.contexts.size()) {
-      throw appld::Error("context " + std::to_string(context) + " is not in 0.." +
-                         std::to_string(m.contexts.size() - 1));
+    copyParams(m, contextOf(m, context).params, values_out, n);
+  });
+}
+
+int appld_model_default_params(const appld_model* model, double* values_out, int64_t n) {
+  return guarded([&] {
+    const appld::Model& m = modelOf(model);
+    copyParams(m, m.default_params, values_out, n);
+  });
+}
+
+int appld_model_no_context_params(const appld_model* model, double* values_out, int64_t n) {
+  return guarded([&] {
+    const appld::Model& m = modelOf(model);
+    copyParams(m, m.no_context_params, values_out, n);
+  });
+}
+
+int appld_model_context_name(const appld_model* model, int32_t context, const char** name_out) {
+  return guarded([&] {
+    requireNonNull(name_out, "name_out");
+    *name_out = contextOf(modelOf(model), context).name.c_str();
+  });
+}
+
+int appld_model_feature_spec(const appld_model* model, int32_t* bins_out, double* clip_out) {
+  return guarded([&] {
+    const appld::ScanFeatureSpec& f = modelOf(model).feature_spec;
+    if (bins_out) *bins_out = f.bins;
+    if (clip_out) *clip_out = f.clip;
+  });
+}
+
+int appld_model_predict_scans(const appld_model* model, const double* ranges, int64_t n_scans, int32_t beams,
+                              int32_t* contexts_out) {
+  return guarded([&] {
+    const appld::Model& m = modelOf(model);
+    if (beams != m.scan.beams) {
+      throw appld::Error("the scans have " + std::to_string(beams) + " beams, the model was trained on " +
+                         std::to_string(m.scan.beams) + "-beam scans");
     }
-    const std::vector<double>& p = m.contexts[static_cast<std::size_t>(context)].params;
-    if (n != static_cast<int64_t>(p.size())) {
-      throw appld::Error("values_out has " + std::to_string(n) + " entries, the " + m.planner + " planner has " +
-                         std::to_string(p.size()) + " parameters");
+    const std::size_t n = rowCount(n_scans, "n_scans");
+    if (n == 0) return;
+    requireNonNull(ranges, "ranges");
+    requireNonNull(contexts_out, "contexts_out");
+    std::vector<double> features(static_cast<std::size_t>(m.feature_spec.bins));
+    for (std::size_t i = 0; i < n; ++i) {
+      contexts_out[i] = appld::predictScan(m, ranges + i * static_cast<std::size_t>(beams), features.data());
     }
-    std::memcpy(values_out, p.data(), sizeof(double) * p.size());
+  });
+}
+
+int appld_model_predict_features(const appld_model* model, const double* features, int64_t n, int32_t bins,
+                                 int32_t* contexts_out) {
+  return guarded([&] {
+    const appld::Model& m = modelOf(model);
+    if (bins != m.feature_spec.bins) {
+      throw appld::Error("the features have " + std::to_string(bins) + " bins, the model's feature spec has " +
+                         std::to_string(m.feature_spec.bins));
+    }
+    const std::size_t rows = rowCount(n, "n");
+    if (rows == 0) return;
+    requireNonNull(features, "features");
+    requireNonNull(contexts_out, "contexts_out");
+    const std::size_t cols = static_cast<std::size_t>(bins);
+    for (std::size_t i = 0; i < rows * cols; ++i) {
+      if (!std::isfinite(features[i])) {
+        throw appld::Error("features[" + std::to_string(i / cols) + "][" + std::to_string(i % cols) +
+                           "] is not finite");
+      }
+    }
+    for (std::size_t i = 0; i < rows; ++i) contexts_out[i] = appld::predictFeatures(m, features + i * cols);
+  });
+}
+
+int appld_mode_filter(const int32_t* predictions, int64_t n, int32_t window, int32_t* out) {
+  return guarded([&] {
+    appld::ModeFilter filter(window);
+    const std::size_t count = rowCount(n, "n");
+    if (count == 0) return;
+    requireNonNull(predictions, "predictions");
+    requireNonNull(out, "out");
+    // The filter only compares predictions, so it runs on dense codes (in order of first
+    // appearance): a large context index then costs no memory.
+    std::unordered_map<int32_t, int> code_of;
+    std::vector<int32_t> value_of;
+    std::vector<int> codes(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      if (predictions[i] < 0) {
+        throw appld::Error("predictions[" + std::to_string(i) + "] is " + std::to_string(predictions[i]) +
+                           ": a prediction must be a context index >= 0");
+      }
+      const auto [it, added] = code_of.emplace(predictions[i], static_cast<int>(value_of.size()));
+      if (added) value_of.push_back(predictions[i]);
+      codes[i] = it->second;
+    }
+    for (std::size_t i = 0; i < count; ++i) out[i] = value_of[static_cast<std::size_t>(filter.update(codes[i]))];
   });
 }
 
@@ -156,14 +268,8 @@ int appld_adaptive_plan_scan(appld_adaptive* adaptive, const appld_scan* scan, c
   return guarded([&] {
     requireNonNull(adaptive, "adaptive");
     requireNonNull(out, "out");
-    requireNonNull(velocity2, "velocity");
-    const appld::LaserScan s = appld::capi::readScan(scan);
-    const appld::Pose2D pose = readPose(pose3, "pose");
-    const appld::Pose2D goal = readPose(goal3, "goal");
-    const std::vector<appld::Point2> path = appld::capi::readPath(path_xy, n_path);
-    appld::capi::writePlanResult(adaptive->planner.planScan(s, pose, {velocity2[0], velocity2[1]}, goal,
-                                                            path.empty() ? nullptr : &path),
-                                 out);
+    const appld::capi::CycleArgs a = appld::capi::readCycle(scan, pose3, velocity2, goal3, path_xy, n_path);
+    appld::capi::writePlanResult(adaptive->planner.planScan(a.scan, a.pose, a.velocity, a.goal, a.givenPath()), out);
     if (context_out) *context_out = adaptive->planner.context();
   });
 }

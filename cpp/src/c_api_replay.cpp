@@ -55,17 +55,22 @@ appld::DemonstrationData readDemo(const appld_demo& d) {
   return out;
 }
 
+template <typename C, typename Cpp, typename Copy>
+void replayOptionFields(C& c, Cpp& cpp, Copy copy) {
+  copy(c.t0, cpp.t0);
+  copy(c.t1, cpp.t1);
+  copy(c.epsilon, cpp.epsilon);
+  copy(c.weight_v, cpp.weight_v);
+  copy(c.weight_omega, cpp.weight_omega);
+  copy(c.controller_frequency, cpp.controller_frequency);
+  copy(c.jitter, cpp.compute.jitter);
+  copy(c.seed, cpp.seed);
+}
+
 appld::ReplayOptions readOptions(const appld_replay_options* o) {
   appld::ReplayOptions out;
   if (o == nullptr) return out;
-  out.t0 = o->t0;
-  out.t1 = o->t1;
-  out.epsilon = o->epsilon;
-  out.weight_v = o->weight_v;
-  out.weight_omega = o->weight_omega;
-  out.controller_frequency = o->controller_frequency;
-  out.compute.jitter = o->jitter;
-  out.seed = o->seed;
+  replayOptionFields(*o, out, appld::capi::copyFromC);
   if (!(out.weight_v >= 0.0) || !(out.weight_omega >= 0.0)) throw appld::Error("replay: weights must be >= 0");
   if (!(out.controller_frequency > 0.0)) throw appld::Error("replay: controller_frequency must be positive");
   if (!(out.compute.jitter >= 0.0)) throw appld::Error("replay: jitter must be >= 0");
@@ -79,14 +84,7 @@ extern "C" {
 void appld_replay_options_default(appld_replay_options* out) {
   if (out == nullptr) return;
   const appld::ReplayOptions d;
-  out->t0 = d.t0;
-  out->t1 = d.t1;
-  out->epsilon = d.epsilon;
-  out->weight_v = d.weight_v;
-  out->weight_omega = d.weight_omega;
-  out->controller_frequency = d.controller_frequency;
-  out->jitter = d.compute.jitter;
-  out->seed = d.seed;
+  replayOptionFields(*out, d, appld::capi::copyToC);
 }
 
 int appld_replay_cache_create(const appld_demo* demo, const char* planner_kind, appld_replay_cache** out) {
@@ -188,6 +186,12 @@ int appld_scan_features(const double* ranges, int32_t beams, double range_min, d
     requireNonNull(out, "out");
     appld::scanFeatures(ranges, beams, range_min, range_max, {bins, clip}, out);
   });
+}
+
+void appld_feature_spec_default(int32_t* bins_out, double* clip_out) {
+  const appld::ScanFeatureSpec d;
+  if (bins_out) *bins_out = d.bins;
+  if (clip_out) *clip_out = d.clip;
 }
 
 }  // extern "C"

@@ -10,21 +10,36 @@ using appld::capi::guarded;
 using appld::capi::readPose;
 using appld::capi::requireNonNull;
 
+static_assert(APPLD_OUTCOME_SUCCESS == static_cast<int>(appld::Outcome::Success) &&
+                  APPLD_OUTCOME_COLLISION == static_cast<int>(appld::Outcome::Collision) &&
+                  APPLD_OUTCOME_STUCK == static_cast<int>(appld::Outcome::Stuck) &&
+                  APPLD_OUTCOME_TIMEOUT == static_cast<int>(appld::Outcome::Timeout),
+              "appld_run_outcome reports appld::Outcome's values");
+
 namespace appld::capi {
+
+namespace {
+
+template <typename C, typename Cpp, typename Copy>
+void runConfigFields(C& c, Cpp& cpp, Copy copy) {
+  copy(c.odom_rate, cpp.odom_rate);
+  copy(c.scan_rate, cpp.scan_rate);
+  copy(c.controller_frequency, cpp.controller_frequency);
+  copy(c.epsilon, cpp.epsilon);
+  copy(c.time_limit, cpp.time_limit);
+  copy(c.goal_tolerance, cpp.goal_tolerance);
+  copy(c.stuck_window, cpp.stuck_window);
+  copy(c.stuck_distance, cpp.stuck_distance);
+  copy(c.jitter, cpp.compute.jitter);
+  copy(c.seed, cpp.seed);
+}
+
+}  // namespace
 
 ClosedLoopConfig readRunConfig(const appld_run_config* c) {
   appld::ClosedLoopConfig out;
   if (c == nullptr) return out;
-  out.odom_rate = c->odom_rate;
-  out.scan_rate = c->scan_rate;
-  out.controller_frequency = c->controller_frequency;
-  out.epsilon = c->epsilon;
-  out.time_limit = c->time_limit;
-  out.goal_tolerance = c->goal_tolerance;
-  out.stuck_window = c->stuck_window;
-  out.stuck_distance = c->stuck_distance;
-  out.compute.jitter = c->jitter;
-  out.seed = c->seed;
+  runConfigFields(*c, out, copyFromC);
   if (!(out.compute.jitter >= 0.0)) throw appld::Error("run config: jitter must be >= 0");
   return out;
 }
@@ -81,12 +96,7 @@ int appld_sim_lidar(const appld_sim* sim, appld_lidar_config* out) {
   return guarded([&] {
     requireNonNull(sim, "sim");
     requireNonNull(out, "out");
-    const appld::LidarConfig& c = sim->sim.robot().lidar;
-    out->fov = c.fov;
-    out->beams = c.beams;
-    out->range_min = c.range_min;
-    out->range_max = c.range_max;
-    out->noise_std = c.noise_std;
+    appld::capi::lidarFields(*out, sim->sim.robot().lidar, appld::capi::copyToC);
   });
 }
 
@@ -103,19 +113,15 @@ int appld_sim_scan(const appld_sim* sim, uint64_t seed, double* ranges_out, int6
   });
 }
 
+const char* appld_outcome_name(int32_t outcome) {
+  if (outcome < APPLD_OUTCOME_SUCCESS || outcome > APPLD_OUTCOME_TIMEOUT) return nullptr;
+  return appld::outcomeName(static_cast<appld::Outcome>(outcome));
+}
+
 void appld_run_config_default(appld_run_config* out) {
   if (out == nullptr) return;
   const appld::ClosedLoopConfig d;
-  out->odom_rate = d.odom_rate;
-  out->scan_rate = d.scan_rate;
-  out->controller_frequency = d.controller_frequency;
-  out->epsilon = d.epsilon;
-  out->time_limit = d.time_limit;
-  out->goal_tolerance = d.goal_tolerance;
-  out->stuck_window = d.stuck_window;
-  out->stuck_distance = d.stuck_distance;
-  out->jitter = d.compute.jitter;
-  out->seed = d.seed;
+  appld::capi::runConfigFields(*out, d, appld::capi::copyToC);
 }
 
 int appld_sim_run(appld_sim* sim, appld_planner* planner, const double* start3, const double* goal3,

@@ -5,6 +5,9 @@
 #include <vector>
 
 #include "appld/appld.h"
+#include "appld/closed_loop.hpp"
+#include "appld/replay.hpp"
+#include "appld/scan_features.hpp"
 
 TEST(CApi, SpecOfDwa) {
   int32_t n = 0;
@@ -74,5 +77,93 @@ TEST(CApi, UnreachableGoalIsInvalidNamingTheProblem) {
   EXPECT_EQ(appld_planner_plan_scan(p, &scan, pose, vel, goal, nullptr, 0, &r), APPLD_ERR_INVALID);
   EXPECT_NE(std::string(appld_last_error()).find("unreachable"), std::string::npos) << appld_last_error();
   appld_planner_destroy(p);
+  appld_world_destroy(world);
+}
+
+TEST(CApi, OutcomeNames) {
+  EXPECT_EQ(APPLD_OUTCOME_SUCCESS, static_cast<int>(appld::Outcome::Success));
+  EXPECT_EQ(APPLD_OUTCOME_TIMEOUT, static_cast<int>(appld::Outcome::Timeout));
+  const char* names[] = {"success", "collision", "stuck", "timeout"};
+  for (int32_t i = 0; i < 4; ++i) EXPECT_STREQ(appld_outcome_name(i), names[i]);
+  EXPECT_EQ(appld_outcome_name(-1), nullptr);
+  EXPECT_EQ(appld_outcome_name(APPLD_OUTCOME_TIMEOUT + 1), nullptr);
+}
+
+TEST(CApi, DefaultsAreTheCppOnes) {
+  int32_t bins = 0;
+  double clip = 0.0;
+  appld_feature_spec_default(&bins, &clip);
+  EXPECT_EQ(bins, appld::ScanFeatureSpec().bins);
+  EXPECT_EQ(clip, appld::ScanFeatureSpec().clip);
+  EXPECT_EQ(bins, 36);
+  EXPECT_EQ(clip, 2.0);
+  appld_feature_spec_default(nullptr, nullptr);
+
+  appld_lidar_config lidar;
+  appld_lidar_default(&lidar);
+  EXPECT_EQ(lidar.beams, 720);
+  EXPECT_EQ(lidar.range_max, 30.0);
+  double angle_min = 0.0, angle_increment = 0.0;
+  ASSERT_EQ(appld_lidar_geometry(&lidar, &angle_min, &angle_increment), APPLD_OK);
+  EXPECT_EQ(angle_min, -0.5 * lidar.fov);
+  EXPECT_EQ(angle_increment, lidar.fov / 719);
+  lidar.beams = 1;
+  ASSERT_EQ(appld_lidar_geometry(&lidar, nullptr, &angle_increment), APPLD_OK);
+  EXPECT_EQ(angle_increment, 0.0);
+  EXPECT_EQ(appld_lidar_geometry(nullptr, &angle_min, &angle_increment), APPLD_ERR_INVALID);
+
+  appld_run_config run;
+  appld_run_config_default(&run);
+  const appld::ClosedLoopConfig loop;
+  EXPECT_EQ(run.odom_rate, loop.odom_rate);
+  EXPECT_EQ(run.scan_rate, 10.0);
+  EXPECT_EQ(run.controller_frequency, 20.0);
+  EXPECT_EQ(run.epsilon, 0.25);
+  EXPECT_EQ(run.time_limit, 60.0);
+  EXPECT_EQ(run.goal_tolerance, 0.35);
+  EXPECT_EQ(run.stuck_window, 10.0);
+  EXPECT_EQ(run.stuck_distance, 0.15);
+  EXPECT_EQ(run.jitter, 0.0);
+  EXPECT_EQ(run.seed, 0u);
+
+  appld_replay_options replay;
+  appld_replay_options_default(&replay);
+  const appld::ReplayOptions r;
+  EXPECT_EQ(replay.t0, r.t0);
+  EXPECT_EQ(replay.t1, r.t1);
+  EXPECT_EQ(replay.epsilon, 0.25);
+  EXPECT_EQ(replay.weight_v, 1.0);
+  EXPECT_EQ(replay.weight_omega, 1.0);
+  EXPECT_EQ(replay.controller_frequency, 20.0);
+  EXPECT_EQ(replay.jitter, 0.0);
+  EXPECT_EQ(replay.seed, 0u);
+}
+
+TEST(CApi, RunConfigIsReadFieldByField) {
+  const int n = 100;
+  std::vector<uint8_t> cells(n * n, 0);
+  appld_world* world = nullptr;
+  ASSERT_EQ(appld_world_create(cells.data(), n, n, 0.05, 0.0, 0.0, &world), APPLD_OK);
+  appld_sim* sim = nullptr;
+  ASSERT_EQ(appld_sim_create(world, "jackal", &sim), APPLD_OK);
+  appld_planner* p = nullptr;
+  ASSERT_EQ(appld_planner_create("dwa", &p), APPLD_OK);
+  appld_run_config c;
+  appld_run_config_default(&c);
+  c.time_limit = 0.5;
+  const double start[3] = {1, 2.5, 0}, goal[3] = {4, 2.5, 0};
+  appld_run* run = nullptr;
+  ASSERT_EQ(appld_sim_run(sim, p, start, goal, &c, nullptr, nullptr, 0, &run), APPLD_OK) << appld_last_error();
+  int32_t outcome = -1;
+  double t = 0.0;
+  ASSERT_EQ(appld_run_outcome(run, &outcome, &t), APPLD_OK);
+  EXPECT_EQ(outcome, APPLD_OUTCOME_TIMEOUT);
+  EXPECT_NEAR(t, 0.5, 0.021);  // the time limit, on a 50 Hz odometry tick
+  appld_run_destroy(run);
+  c.jitter = -1.0;
+  EXPECT_EQ(appld_sim_run(sim, p, start, goal, &c, nullptr, nullptr, 0, &run), APPLD_ERR_INVALID);
+  EXPECT_NE(std::string(appld_last_error()).find("jitter"), std::string::npos);
+  appld_planner_destroy(p);
+  appld_sim_destroy(sim);
   appld_world_destroy(world);
 }

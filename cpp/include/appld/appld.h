@@ -86,6 +86,9 @@ const char* appld_planner_kind_name(int32_t index); /* NULL when out of range */
 int appld_planner_spec_size(const char* kind, int32_t* n_out);
 int appld_planner_spec_get(const char* kind, int32_t index, appld_param_spec* out);
 void appld_lidar_default(appld_lidar_config* out);
+/* The angles a LiDAR's scans carry: the first beam's and the step between beams. */
+int appld_lidar_geometry(const appld_lidar_config* lidar, double* angle_min_out,
+                         double* angle_increment_out);
 /* A named parameter preset of a planner, in spec order: "default" for every kind,
  * "expert" for "eband" (the paper's expert-tuned BWIBot values). */
 int appld_planner_preset(const char* kind, const char* preset, double* values_out, int64_t n);
@@ -158,6 +161,8 @@ void appld_replay_result_destroy(appld_replay_result* result);
 /* Scan features for context prediction (see scan_features.hpp). */
 int appld_scan_features(const double* ranges, int32_t beams, double range_min, double range_max,
                         int32_t bins, double clip, double* out);
+/* The default feature spec: sectors, and the clip distance in metres (either may be NULL). */
+void appld_feature_spec_default(int32_t* bins_out, double* clip_out);
 /* The simulator: robot is "jackal" or "bwibot". */
 typedef struct appld_sim appld_sim;
 typedef struct appld_run appld_run;
@@ -186,6 +191,16 @@ int appld_sim_state(const appld_sim* sim, double* pose3_out, double* velocity2_o
 int appld_sim_collides(const appld_sim* sim, const double* pose3, int32_t* collides_out);
 int appld_sim_lidar(const appld_sim* sim, appld_lidar_config* out);
 int appld_sim_scan(const appld_sim* sim, uint64_t seed, double* ranges_out, int64_t n_ranges);
+
+/* What appld_run_outcome reports. */
+enum {
+  APPLD_OUTCOME_SUCCESS = 0,
+  APPLD_OUTCOME_COLLISION = 1,
+  APPLD_OUTCOME_STUCK = 2,
+  APPLD_OUTCOME_TIMEOUT = 3
+};
+/* "success", "collision", "stuck", "timeout"; NULL for another value. */
+const char* appld_outcome_name(int32_t outcome);
 
 void appld_run_config_default(appld_run_config* out);
 /* Closed loop from start to goal. With region_map (world-sized int32 grid: region index
@@ -223,6 +238,25 @@ int appld_model_scan_geometry(const appld_model* model, double* angle_min, doubl
 /* theta of a context in the planner's spec order; n must be the spec's size. */
 int appld_model_context_params(const appld_model* model, int32_t context, double* values_out,
                                int64_t n);
+/* The default theta and the no-context theta (one for the whole demonstration), likewise. */
+int appld_model_default_params(const appld_model* model, double* values_out, int64_t n);
+int appld_model_no_context_params(const appld_model* model, double* values_out, int64_t n);
+/* name_out points into the model: valid while it lives. */
+int appld_model_context_name(const appld_model* model, int32_t context, const char** name_out);
+/* The classifier's scan features (either output may be NULL). */
+int appld_model_feature_spec(const appld_model* model, int32_t* bins_out, double* clip_out);
+/* The classifier's context for each of n_scans scans (n_scans x beams ranges, beams the
+ * model's), with no mode filter: features from the model's feature spec and range limits,
+ * then the forward pass, as the adaptive planner classifies every cycle. A
+ * single-context model predicts 0. */
+int appld_model_predict_scans(const appld_model* model, const double* ranges, int64_t n_scans,
+                              int32_t beams, int32_t* contexts_out);
+/* The same from n rows of finite features (n x bins, bins the model's feature spec's). */
+int appld_model_predict_features(const appld_model* model, const double* features, int64_t n,
+                                 int32_t bins, int32_t* contexts_out);
+/* The mode filter over a sequence of predictions (context indices >= 0): out[i] is what a
+ * fresh filter with this window (>= 1) reports after predictions[0..i]. */
+int appld_mode_filter(const int32_t* predictions, int64_t n, int32_t window, int32_t* out);
 
 int appld_adaptive_create(const appld_model* model, appld_adaptive** out);
 void appld_adaptive_destroy(appld_adaptive* adaptive);

@@ -32,7 +32,7 @@ set_target_properties(appld_planner PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR})
-# Python finds the C declarations it binds next to the library (see appld/_native.py).
+# The Python binding reads the C declarations it binds from next to the library.
 configure_file(cpp/include/appld/appld.h ${CMAKE_CURRENT_BINARY_DIR}/appld.h COPYONLY)
 set_target_properties(appld_planner PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 

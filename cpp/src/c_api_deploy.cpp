@@ -33,8 +33,11 @@ const appld::Model& modelOf(const appld_model* m) {
   return *m->model;
 }
 
+// Far more than any LiDAR has; it keeps a bad length from reaching the int beam count.
+constexpr int64_t kMaxBeams = 1 << 24;
+
 int beamCount(int64_t n) {
-  if (n <= 0 || n > 1 << 24) throw appld::Error("ranges has " + std::to_string(n) + " entries");
+  if (n <= 0 || n > kMaxBeams) throw appld::Error("ranges has " + std::to_string(n) + " entries");
   return static_cast<int>(n);
 }
 

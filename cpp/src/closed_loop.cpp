@@ -22,6 +22,13 @@ const char* outcomeName(Outcome outcome) {
 
 namespace {
 
+// The compute jitter draws from the run's seed as the scan noise does; the salt keeps
+// the two streams apart.
+constexpr std::uint64_t kJitterSeedSalt = 0xA5A5A5A5ull;
+// Scan k's noise seed is seed * stride + tick: a prime stride above a run's tick count
+// (5.5 h at 50 Hz) gives every (seed, tick) its own noise.
+constexpr std::uint64_t kScanSeedStride = 1000003ull;
+
 struct Frame {
   Costmap costmap;
   PathDistanceMaps maps;
@@ -43,17 +50,14 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
   const World& world = sim.world();
   const Costmap world_map(world.cells(), world.width(), world.height(), world.resolution(), world.origin());
   const double r_in = planner.footprint().inscribedRadius();
-  GlobalPlannerConfig gconf;
-  gconf.inflation.inscribed_radius = r_in;
-  gconf.inflation.inflation_radius = r_in + 0.25;
-  const NavigationFunction nav(world_map, {goal.x, goal.y}, gconf);
+  const NavigationFunction nav(world_map, {goal.x, goal.y}, globalPlannerFor(r_in));
 
   ClosedLoopResult out;
   sim.reset(start);
   planner.reset();
   RollingCostmap rolling(config.costmap);
   ControllerSchedule schedule(kControllerPhase, config.controller_frequency, config.compute,
-                              config.seed ^ 0xA5A5A5A5ull);
+                              config.seed ^ kJitterSeedSalt);
   std::unique_ptr<Frame> frame;
   LaserScan latest_scan;
   Pose2D odom_pose = start;
@@ -96,7 +100,7 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
       out.cmd_times.push_back(tick_time);
       out.commands.insert(out.commands.end(), {wheels.v, wheels.omega});
       if (tick % ticks_per_scan == 0) {
-        latest_scan = sim.scan(config.seed * 1000003ull + static_cast<std::uint64_t>(tick));
+        latest_scan = sim.scan(config.seed * kScanSeedStride + static_cast<std::uint64_t>(tick));
         out.scan_times.push_back(tick_time);
         out.ranges.insert(out.ranges.end(), latest_scan.ranges.begin(), latest_scan.ranges.end());
         out.beams = static_cast<int>(latest_scan.ranges.size());

@@ -16,6 +16,10 @@ std::uint64_t nextRandom(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
+// A jittered cycle takes at least this fraction of its priced time: never <= 0.
+constexpr double kMinJitterFactor = 0.05;
+
+// Box-Muller on two uniforms in (0, 1) made of 53 random bits each (never 0: log is finite).
 double standardNormal(std::uint64_t& state) {
   const double u1 = (static_cast<double>(nextRandom(state) >> 11) + 0.5) * 0x1.0p-53;
   const double u2 = (static_cast<double>(nextRandom(state) >> 11) + 0.5) * 0x1.0p-53;
@@ -33,7 +37,7 @@ ControllerSchedule::ControllerSchedule(double start, double frequency, const Com
 
 double ControllerSchedule::finishCycle(const PlannerWork& work) {
   double c = model_.seconds(work);
-  if (model_.jitter > 0.0) c *= std::max(0.05, 1.0 + model_.jitter * standardNormal(rng_state_));
+  if (model_.jitter > 0.0) c *= std::max(kMinJitterFactor, 1.0 + model_.jitter * standardNormal(rng_state_));
   const double publish = start_ + c;
   start_ = std::max(start_ + period_, publish);
   return publish;

@@ -109,6 +109,14 @@ std::vector<Point2> NavigationFunction::pathFrom(const Point2& start) const {
   return path;
 }
 
+GlobalPlannerConfig globalPlannerFor(double inscribed_radius) {
+  constexpr double kClearance = 0.25;
+  GlobalPlannerConfig c;
+  c.inflation.inscribed_radius = inscribed_radius;
+  c.inflation.inflation_radius = inscribed_radius + kClearance;
+  return c;
+}
+
 std::vector<Point2> planGlobalPath(const Costmap& map, const Point2& start, const Point2& goal,
                                    const GlobalPlannerConfig& config) {
   return NavigationFunction(map, goal, config).pathFrom(start);

@@ -9,6 +9,11 @@ namespace appld {
 
 namespace {
 
+// A static map's cells are an OccupancyGrid's: occupied from map_server's default
+// occupied_thresh (0.65 on the 0..100 scale); 255 is its -1 (unknown) read as uint8.
+constexpr std::uint8_t kOccupiedCell = 65;
+constexpr std::uint8_t kUnknownCell = 255;
+
 void require(bool ok, const std::string& message) {
   if (!ok) throw Error("demonstration: " + message);
 }
@@ -31,9 +36,11 @@ int newestAtOrBefore(const std::vector<double>& times, double t) {
 Costmap globalMap(const DemonstrationData& d, const std::vector<Pose2D>& scan_poses) {
   if (!d.map.empty()) {
     std::vector<std::uint8_t> lethal(d.map.size());
-    for (std::size_t i = 0; i < d.map.size(); ++i) lethal[i] = d.map[i] >= 65 && d.map[i] != 255;
+    for (std::size_t i = 0; i < d.map.size(); ++i) lethal[i] = d.map[i] >= kOccupiedCell && d.map[i] != kUnknownCell;
     return Costmap(std::move(lethal), d.map_width, d.map_height, d.map_resolution, d.map_origin);
   }
+  // costmap_2d's default resolution. The grid reaches `margin` past every pose and the
+  // goal and marks no return farther than that from its scan, so all of them land on it.
   const double res = 0.05, margin = 6.0;
   double x0 = d.goal.x, x1 = d.goal.x, y0 = d.goal.y, y1 = d.goal.y;
   for (const Pose2D& p : scan_poses) {
@@ -94,10 +101,7 @@ ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius, const 
     scan_poses[f] = {data_.poses[3 * o], data_.poses[3 * o + 1], data_.poses[3 * o + 2]};
   }
   const Costmap global = globalMap(data_, scan_poses);
-  GlobalPlannerConfig gconf;
-  gconf.inflation.inscribed_radius = inscribed_radius;
-  gconf.inflation.inflation_radius = inscribed_radius + 0.25;
-  const NavigationFunction nav(global, {data_.goal.x, data_.goal.y}, gconf);
+  const NavigationFunction nav(global, {data_.goal.x, data_.goal.y}, globalPlannerFor(inscribed_radius));
 
   RollingCostmap rolling(config);
   LaserScan scan;

@@ -44,7 +44,7 @@ constexpr double kControllerPhase = 1e-3;
 
 // The controller's timing: cycle k starts at s_k with the newest sensor frame at or
 // before s_k, publishes at s_k + c_k, and the next cycle starts at
-// max(s_k + 1/f, s_k + c_k). Jitter multiplies c_k by (1 + jitter * N(0, 1)), clipped
+// max(s_k + 1/f, s_k + c_k). Jitter multiplies c_k by (1 + jitter * N(0, 1)), at least 0.05,
 // to stay positive, from its own seeded generator.
 class APPLD_API ControllerSchedule {
  public:

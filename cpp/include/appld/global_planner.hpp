@@ -43,6 +43,11 @@ class APPLD_API NavigationFunction {
   int goal_index_ = -1;
 };
 
+// Replay's and the closed loop's global planner for a robot of this inscribed radius
+// (one definition, so a replayed run plans the paths the run planned): the map inflated
+// to 0.25 m past the inscribed radius, so paths keep that clearance where there is room.
+APPLD_API GlobalPlannerConfig globalPlannerFor(double inscribed_radius);
+
 // One-shot form: the path from `start` to `goal`.
 APPLD_API std::vector<Point2> planGlobalPath(const Costmap& costmap, const Point2& start,
                                              const Point2& goal,

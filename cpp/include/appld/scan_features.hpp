@@ -14,7 +14,7 @@ namespace appld {
 
 struct ScanFeatureSpec {
   int bins = 36;
-  double clip = 2.0;  // metres (appld.context.FeatureSpec's default)
+  double clip = 2.0;  // metres; these defaults reach Python through appld_feature_spec_default
 };
 
 // Throws appld::Error when bins < 1, bins exceeds the beam count, or clip <= 0.

@@ -9,6 +9,9 @@ namespace appld::dwa {
 
 namespace {
 
+// plan() prices each frame at its own resolution; until then, costmap_2d's default.
+constexpr double kInitialResolution = 0.05;
+
 InflationModel inflationFor(const Footprint& fp, const DwaParams& p, const DwaFixedConfig& c,
                             double resolution) {
   return InflationModel({fp.inscribedRadius(), p.inflation_radius, c.cost_scaling_factor},
@@ -22,7 +25,7 @@ DwaPlanner::DwaPlanner(const DwaFixedConfig& config, const Footprint& footprint)
       generator_(config),
       params_(),
       values_(params_.toVector()),
-      obstacle_(footprint, inflationFor(footprint, params_, config, 0.05)) {}
+      obstacle_(footprint, inflationFor(footprint, params_, config, kInitialResolution)) {}
 
 void DwaPlanner::setParams(const std::vector<double>& values) {
   params_ = DwaParams::fromVector(values);

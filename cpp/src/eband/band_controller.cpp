@@ -7,6 +7,12 @@ namespace appld::eband {
 
 namespace {
 
+// eband's own factors: the part of a bubble's expansion it steers and paces by, and how
+// much closer than xy_goal_tolerance it gets before the final turn (which may move the
+// robot slightly out of position).
+constexpr double kBubbleRadiusFraction = 0.7;
+constexpr double kFinalTurnFraction = 0.6;
+
 double signOf(double x) { return x < 0.0 ? -1.0 : 1.0; }
 
 // `to - from` expressed in the frame of a robot heading `yaw`.
@@ -28,7 +34,7 @@ double bandLength(const std::vector<Bubble>& band) {
 
 double DiffDriveController::inPlaceThreshold(const std::vector<Bubble>& band) const {
   const double d = std::hypot(band[1].center.x - band[0].center.x, band[1].center.y - band[0].center.y);
-  return config_.rotation_threshold_multiplier * std::fabs(std::atan2(0.7 * band[1].expansion, d));
+  return config_.rotation_threshold_multiplier * std::fabs(std::atan2(kBubbleRadiusFraction * band[1].expansion, d));
 }
 
 ControlOutput DiffDriveController::compute(const std::vector<Bubble>& band, double robot_yaw,
@@ -43,7 +49,8 @@ ControlOutput DiffDriveController::compute(const std::vector<Bubble>& band, doub
   if (!config_.disallow_hysteresis && (std::fabs(to_end.x) > tol || std::fabs(to_end.y) > tol)) {
     in_final_goal_turn_ = false;
   }
-  if ((std::fabs(to_end.x) <= 0.6 * tol && std::fabs(to_end.y) <= 0.6 * tol) || in_final_goal_turn_) {
+  if ((std::fabs(to_end.x) <= kFinalTurnFraction * tol && std::fabs(to_end.y) <= kFinalTurnFraction * tol) ||
+      in_final_goal_turn_) {
     const double yaw_error = normalizeAngle(goal_yaw - robot_yaw);
     if (std::fabs(yaw_error) > config_.yaw_goal_tolerance) {
       in_final_goal_turn_ = true;
@@ -75,7 +82,8 @@ ControlOutput DiffDriveController::compute(const std::vector<Bubble>& band, doub
 
   // (3) Drive toward bubble 1, faster in bigger bubbles, slower while turning.
   const double forward = signOf(to_next.x);
-  double v = config_.bubble_velocity_multiplier * 0.7 * band[0].expansion * max_vel_lin * std::cos(error);
+  double v = config_.bubble_velocity_multiplier * kBubbleRadiusFraction * band[0].expansion * max_vel_lin *
+             std::cos(error);
   if (std::fabs(v) > max_vel_lin) {
     v = forward * max_vel_lin;
   } else if (std::fabs(v) < config_.min_vel_lin) {

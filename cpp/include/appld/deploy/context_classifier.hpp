@@ -1,6 +1,6 @@
 // The context classifier f_phi at deployment: the forward pass of the scikit-learn MLP
-// that Python trains and exports (python/appld/context.py documents the layout), so the
-// robot recognises contexts without Python. Standardise the features, apply the ReLU
+// that Python trains and exports (its ContextClassifier.to_dict documents the layout),
+// so the robot recognises contexts without Python. Standardise the features, apply the ReLU
 // hidden layers, then the output layer; the decision is taken on the logits (softmax:
 // the first maximum; logistic: class 1 when z > 0), which is the decision
 // scikit-learn's predict makes except for logits that agree to within rounding.

@@ -1,9 +1,10 @@
 // B_phi (the paper's eq. 3): the context reported at time t is the mode of the last p
 // raw predictions, so a single misclassified scan does not swap the planner's
-// parameters. The tie rule is Python's appld.context.ModeFilter, so both sides switch on
-// the same frames: among the contexts tied for the highest count keep the active one
-// (the previous output) if it is tied, else take the tied one seen most recently in the
-// window. Until p predictions have arrived the mode is over those seen.
+// parameters. The tie rule is the one Python's ModeFilter documents, so both sides
+// switch on the same frames (appld_mode_filter runs this filter for Python): among the
+// contexts tied for the highest count keep the active one (the previous output) if it
+// is tied, else take the tied one seen most recently in the window. Until p
+// predictions have arrived the mode is over those seen.
 #pragma once
 
 #include <vector>

@@ -1,5 +1,5 @@
 // The tuned model as the robot reads it: the JSON file Python's Model.save writes
-// (layout in python/appld/model.py), parsed with nlohmann::json and checked field by
+// (Python's model module documents the layout), parsed with nlohmann::json and checked field by
 // field as Python's loader checks it (Python leaves the checking to this parser through
 // the C ABI), so a truncated, tampered or hand-edited file fails at load time with an
 // appld::Error naming the field instead of misbehaving in the control loop. Every field

@@ -54,6 +54,15 @@ void assignFields(P& p, const ParamField<P> (&fields)[N], const double* values) 
   }
 }
 
+// `values` checked against `spec` (the table's), as a P.
+template <typename P, std::size_t N>
+P fromValues(const ParamField<P> (&fields)[N], const std::vector<ParamSpec>& spec, const std::vector<double>& values) {
+  validateParams(spec, values);
+  P p;
+  assignFields(p, fields, values.data());
+  return p;
+}
+
 template <typename P, std::size_t N>
 void assignDefaults(P& p, const ParamField<P> (&fields)[N]) {
   double values[N];

@@ -112,30 +112,19 @@ TEST(CApi, DefaultsAreTheCppOnes) {
   EXPECT_EQ(angle_increment, 0.0);
   EXPECT_EQ(appld_lidar_geometry(nullptr, &angle_min, &angle_increment), APPLD_ERR_INVALID);
 
+  // Field by field, so a field list that pairs the wrong members shows.
   appld_run_config run;
   appld_run_config_default(&run);
-  const appld::ClosedLoopConfig loop;
-  EXPECT_EQ(run.odom_rate, loop.odom_rate);
-  EXPECT_EQ(run.scan_rate, 10.0);
-  EXPECT_EQ(run.controller_frequency, 20.0);
-  EXPECT_EQ(run.epsilon, 0.25);
-  EXPECT_EQ(run.time_limit, 60.0);
-  EXPECT_EQ(run.goal_tolerance, 0.35);
-  EXPECT_EQ(run.stuck_window, 10.0);
-  EXPECT_EQ(run.stuck_distance, 0.15);
-  EXPECT_EQ(run.jitter, 0.0);
+  EXPECT_EQ((std::vector<double>{run.odom_rate, run.scan_rate, run.controller_frequency, run.epsilon, run.time_limit,
+                                 run.goal_tolerance, run.stuck_window, run.stuck_distance, run.jitter}),
+            (std::vector<double>{50.0, 10.0, 20.0, 0.25, 60.0, 0.35, 10.0, 0.15, 0.0}));
   EXPECT_EQ(run.seed, 0u);
-
   appld_replay_options replay;
   appld_replay_options_default(&replay);
   const appld::ReplayOptions r;
-  EXPECT_EQ(replay.t0, r.t0);
-  EXPECT_EQ(replay.t1, r.t1);
-  EXPECT_EQ(replay.epsilon, 0.25);
-  EXPECT_EQ(replay.weight_v, 1.0);
-  EXPECT_EQ(replay.weight_omega, 1.0);
-  EXPECT_EQ(replay.controller_frequency, 20.0);
-  EXPECT_EQ(replay.jitter, 0.0);
+  EXPECT_EQ((std::vector<double>{replay.t0, replay.t1, replay.epsilon, replay.weight_v, replay.weight_omega,
+                                 replay.controller_frequency, replay.jitter}),
+            (std::vector<double>{r.t0, r.t1, 0.25, 1.0, 1.0, 20.0, 0.0}));
   EXPECT_EQ(replay.seed, 0u);
 }
 

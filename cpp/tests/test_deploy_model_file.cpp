@@ -25,6 +25,20 @@ std::string errorOf(const std::string& text) {
 
 std::string errorOf(const json& j) { return errorOf(j.dump()); }
 
+// The error of the small model with the value at a JSON pointer replaced, or removed.
+std::string errorWith(const char* pointer, const json& value) {
+  json j = deploy_test::smallModel();
+  j[json::json_pointer(pointer)] = value;
+  return errorOf(j);
+}
+
+std::string errorWithout(const std::string& pointer) {
+  json j = deploy_test::smallModel();
+  const json::json_pointer p(pointer);
+  j[p.parent_pointer()].erase(p.back());
+  return errorOf(j);
+}
+
 #define EXPECT_ERROR_MENTIONS(expr, word)                                   \
   do {                                                                      \
     const std::string msg_ = (expr);                                        \
@@ -147,77 +161,44 @@ TEST(DeployModelFile, NonFiniteLiteralsAreErrorsOutsideTheLosses) {
 }
 
 TEST(DeployModelFile, DefaultAndNoContextThetaAreChecked) {
-  for (const char* key : {"default_params", "no_context"}) {
-    json j = deploy_test::smallModel();
-    j.erase(key);
-    EXPECT_ERROR_MENTIONS(errorOf(j), std::string("missing field '") + key + "'");
-  }
-  json j = deploy_test::smallModel();
-  j["default_params"]["max_vel_x"] = 9.0;
-  EXPECT_ERROR_MENTIONS(errorOf(j), "default_params: parameter max_vel_x = 9 is outside its bounds");
-  j = deploy_test::smallModel();
-  j["default_params"]["teb_weight"] = 1.0;
-  EXPECT_ERROR_MENTIONS(errorOf(j), "default_params must hold exactly the parameters max_vel_x, max_vel_theta");
-  j = deploy_test::smallModel();
-  j["no_context"]["params"]["vtheta_samples"] = 20.5;
-  EXPECT_ERROR_MENTIONS(errorOf(j), "no_context.params: parameter vtheta_samples = 20.5 must be an integer");
-  j = deploy_test::smallModel();
-  j["no_context"]["params"]["gdist_scale"] = "one";
-  EXPECT_ERROR_MENTIONS(errorOf(j), "no_context.params.gdist_scale must be a number");
-  j = deploy_test::smallModel();
-  j["no_context"].erase("loss");
-  EXPECT_ERROR_MENTIONS(errorOf(j), "missing field 'no_context.loss'");
-  j = deploy_test::smallModel();
-  j["no_context"]["loss"] = nullptr;
-  EXPECT_ERROR_MENTIONS(errorOf(j), "no_context.loss must be a number");
-  j = deploy_test::smallModel();
-  j["default_params"] = {1, 2};
-  EXPECT_ERROR_MENTIONS(errorOf(j), "default_params must be a mapping");
+  EXPECT_ERROR_MENTIONS(errorWithout("/default_params"), "missing field 'default_params'");
+  EXPECT_ERROR_MENTIONS(errorWithout("/no_context"), "missing field 'no_context'");
+  EXPECT_ERROR_MENTIONS(errorWithout("/no_context/loss"), "missing field 'no_context.loss'");
+  EXPECT_ERROR_MENTIONS(errorWith("/default_params/max_vel_x", 9.0),
+                        "default_params: parameter max_vel_x = 9 is outside its bounds");
+  EXPECT_ERROR_MENTIONS(errorWith("/default_params/teb_weight", 1.0),
+                        "default_params must hold exactly the parameters max_vel_x, max_vel_theta");
+  EXPECT_ERROR_MENTIONS(errorWith("/default_params", {1, 2}), "default_params must be a mapping");
+  EXPECT_ERROR_MENTIONS(errorWith("/no_context/params/vtheta_samples", 20.5),
+                        "no_context.params: parameter vtheta_samples = 20.5 must be an integer");
+  EXPECT_ERROR_MENTIONS(errorWith("/no_context/params/gdist_scale", "one"),
+                        "no_context.params.gdist_scale must be a number");
+  EXPECT_ERROR_MENTIONS(errorWith("/no_context/loss", nullptr), "no_context.loss must be a number");
 }
 
 TEST(DeployModelFile, SegmentsAndLossesAreChecked) {
-  const std::pair<const char*, std::string> cases[] = {
-      {"[]", "contexts[1].segments must be a non-empty list of [t0, t1]"},
-      {"[[1.0]]", "contexts[1].segments[0] must be a [t0, t1] pair"},
-      {"[[0.0, 1.0], [3.0, 2.0]]", "contexts[1].segments[1] must have t0 < t1"},
-      {"[[\"a\", 1.0]]", "contexts[1].segments[0][0] must be a number"},
-  };
-  for (const auto& [segments, message] : cases) {
-    json j = deploy_test::smallModel();
-    j["contexts"][1]["segments"] = json::parse(segments);
-    EXPECT_ERROR_MENTIONS(errorOf(j), message);
-  }
-  for (const char* loss : {"loss", "default_loss", "no_context_loss"}) {
-    json j = deploy_test::smallModel();
-    j["contexts"][1].erase(loss);
-    EXPECT_ERROR_MENTIONS(errorOf(j), std::string("missing field 'contexts[1].") + loss + "'");
-    j = deploy_test::smallModel();
-    j["contexts"][1][loss] = true;
-    EXPECT_ERROR_MENTIONS(errorOf(j), std::string("contexts[1].") + loss + " must be a number");
+  const char* segments = "/contexts/1/segments";
+  const std::string where = "contexts[1].segments";
+  EXPECT_ERROR_MENTIONS(errorWith(segments, json::array()), where + " must be a non-empty list of [t0, t1]");
+  EXPECT_ERROR_MENTIONS(errorWith(segments, json::parse("[[1.0]]")), where + "[0] must be a [t0, t1] pair");
+  EXPECT_ERROR_MENTIONS(errorWith(segments, json::parse("[[0, 1], [3, 2]]")), where + "[1] must have t0 < t1");
+  EXPECT_ERROR_MENTIONS(errorWith(segments, json::parse(R"([["a", 1]])")), where + "[0][0] must be a number");
+  for (const std::string loss : {"loss", "default_loss", "no_context_loss"}) {
+    const std::string pointer = "/contexts/1/" + loss;
+    EXPECT_ERROR_MENTIONS(errorWithout(pointer), "missing field 'contexts[1]." + loss + "'");
+    EXPECT_ERROR_MENTIONS(errorWith(pointer.c_str(), true), "contexts[1]." + loss + " must be a number");
   }
 }
 
 TEST(DeployModelFile, UnknownKeysAndNonIntegersAreNamed) {
-  json j = deploy_test::smallModel();
-  j["feature_spec"]["bin"] = 2;
-  EXPECT_ERROR_MENTIONS(errorOf(j), "feature_spec has unknown keys 'bin'");
-  j = deploy_test::smallModel();
-  j["classifier"]["hidden"] = 1;
-  EXPECT_ERROR_MENTIONS(errorOf(j), "classifier has unknown keys 'hidden'");
-  j = deploy_test::smallModel();
-  j["classifier"]["feature_spec"]["scale"] = 1;
-  EXPECT_ERROR_MENTIONS(errorOf(j), "classifier.feature_spec has unknown keys 'scale'");
-  j = deploy_test::smallModel();
-  j["window"] = 3.0;
-  EXPECT_ERROR_MENTIONS(errorOf(j), "window must be an integer");
-  j = deploy_test::smallModel();
-  j["feature_spec"]["bins"] = 2.0;
-  EXPECT_ERROR_MENTIONS(errorOf(j), "feature_spec.bins must be an integer");
-  j = deploy_test::smallModel();
-  j["version"] = 1.0;  // Python's loader compares with ==
-  EXPECT_EQ(errorOf(j), "");
-  j["version"] = 2;
-  EXPECT_ERROR_MENTIONS(errorOf(j), "unsupported model version");
+  EXPECT_ERROR_MENTIONS(errorWith("/feature_spec/bin", 2), "feature_spec has unknown keys 'bin'");
+  EXPECT_ERROR_MENTIONS(errorWith("/classifier/hidden", 1), "classifier has unknown keys 'hidden'");
+  EXPECT_ERROR_MENTIONS(errorWith("/classifier/feature_spec/scale", 1),
+                        "classifier.feature_spec has unknown keys 'scale'");
+  EXPECT_ERROR_MENTIONS(errorWith("/window", 3.0), "window must be an integer");
+  EXPECT_ERROR_MENTIONS(errorWith("/feature_spec/bins", 2.0), "feature_spec.bins must be an integer");
+  EXPECT_EQ(errorWith("/version", 1.0), "");  // Python's loader compares with ==
+  EXPECT_ERROR_MENTIONS(errorWith("/version", 2), "unsupported model version");
 }
 
 TEST(DeployModelFile, LoadFromDisk) {

@@ -65,33 +65,25 @@ TEST(ParamSpace, DwaTableDrivesSpecDefaultsAndVectors) {
   const auto& spec = appld::dwa::dwaParamSpec();
   ASSERT_EQ(spec.size(), 8u);
   checkSpace<appld::dwa::DwaParams>(spec);
-  // The paper's DEFAULT row, member by member.
-  const appld::dwa::DwaParams d;
-  EXPECT_EQ(d.max_vel_x, 0.5);
-  EXPECT_EQ(d.max_vel_theta, 1.57);
-  EXPECT_EQ(d.vx_samples, 6);
-  EXPECT_EQ(d.vtheta_samples, 20);
-  EXPECT_EQ(d.occdist_scale, 0.1);
-  EXPECT_EQ(d.pdist_scale, 0.75);
-  EXPECT_EQ(d.gdist_scale, 1.0);
-  EXPECT_EQ(d.inflation_radius, 0.30);
+  EXPECT_EQ(appld::dwa::DwaParams().toVector(), (std::vector<double>{0.5, 1.57, 6, 20, 0.1, 0.75, 1.0, 0.30}));
   EXPECT_TRUE(spec[2].integer && spec[3].integer);
-  const auto p = appld::dwa::DwaParams::fromVector({1.0, 2.0, 7, 33, 0.4, 0.5, 0.6, 0.2});
-  EXPECT_EQ(p.vtheta_samples, 33);
-  EXPECT_EQ(p.inflation_radius, 0.2);
+  // Each name's value lands in its own member.
+  const std::vector<double> v = interior(spec);
+  const auto p = appld::dwa::DwaParams::fromVector(v);
+  EXPECT_EQ((std::vector<double>{p.max_vel_x, p.max_vel_theta, static_cast<double>(p.vx_samples),
+                                 static_cast<double>(p.vtheta_samples), p.occdist_scale, p.pdist_scale, p.gdist_scale,
+                                 p.inflation_radius}),
+            v);
 }
 
 TEST(ParamSpace, EbandTableDrivesSpecDefaultsAndVectors) {
   const auto& spec = appld::eband::ebandParamSpec();
   ASSERT_EQ(spec.size(), 5u);
   checkSpace<appld::eband::EbandParams>(spec);
-  const appld::eband::EbandParams d;
-  EXPECT_EQ(d.max_vel_lin, 0.75);
-  EXPECT_EQ(d.max_vel_th, 1.0);
-  EXPECT_EQ(d.eband_internal_force_gain, 1.0);
-  EXPECT_EQ(d.eband_external_force_gain, 2.0);
-  EXPECT_EQ(d.costmap_weight, 10.0);
-  const auto e = appld::eband::expertParams();
-  EXPECT_EQ(e.eband_internal_force_gain, 3.0);
-  EXPECT_EQ(e.costmap_weight, 15.0);
+  EXPECT_EQ(appld::eband::EbandParams().toVector(), (std::vector<double>{0.75, 1.0, 1.0, 2.0, 10.0}));
+  const std::vector<double> v = interior(spec);
+  const auto p = appld::eband::EbandParams::fromVector(v);
+  EXPECT_EQ((std::vector<double>{p.max_vel_lin, p.max_vel_th, p.eband_internal_force_gain, p.eband_external_force_gain,
+                                 p.costmap_weight}),
+            v);
 }

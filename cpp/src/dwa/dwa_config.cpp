@@ -28,10 +28,7 @@ const std::vector<ParamSpec>& dwaParamSpec() {
 }
 
 DwaParams DwaParams::fromVector(const std::vector<double>& values) {
-  validateParams(dwaParamSpec(), values);
-  DwaParams p;
-  assignFields(p, kFields, values.data());
-  return p;
+  return fromValues(kFields, dwaParamSpec(), values);
 }
 
 std::vector<double> DwaParams::toVector() const { return fieldValues(*this, kFields); }

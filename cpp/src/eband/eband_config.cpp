@@ -25,10 +25,7 @@ const std::vector<ParamSpec>& ebandParamSpec() {
 }
 
 EbandParams EbandParams::fromVector(const std::vector<double>& values) {
-  validateParams(ebandParamSpec(), values);
-  EbandParams p;
-  assignFields(p, kFields, values.data());
-  return p;
+  return fromValues(kFields, ebandParamSpec(), values);
 }
 
 std::vector<double> EbandParams::toVector() const { return fieldValues(*this, kFields); }

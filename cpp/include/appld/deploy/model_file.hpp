@@ -1,13 +1,13 @@
 // The tuned model as the robot reads it: the JSON file Python's Model.save writes
-// (Python's model module documents the layout), parsed with nlohmann::json and checked field by
-// field as Python's loader checks it (Python leaves the checking to this parser through
-// the C ABI), so a truncated, tampered or hand-edited file fails at load time with an
-// appld::Error naming the field instead of misbehaving in the control loop. Every field
-// but the free-form `report` is checked; kept is what deployment and Python's model read
-// back: the planner kind, theta per context and the default and no-context theta (all
-// validated against the planner's parameter space), the classifier, the feature
-// definition, the mode filter window and the scan geometry the classifier was trained
-// on. The segments and BC losses are checked, not kept.
+// (Python's model module documents the layout), parsed with nlohmann::json and checked
+// field by field as Python's loader checks it (so that Python can leave the checking to
+// this parser, through the C ABI): a truncated, tampered or hand-edited file fails at
+// load time with an appld::Error naming the field instead of misbehaving in the control
+// loop. Every field but the free-form `report` is checked. Kept is what deployment and
+// Python read back: the planner kind, theta per context and the default and no-context
+// theta (all validated against the planner's parameter space), the classifier, the
+// feature definition, the mode filter window and the scan geometry the classifier was
+// trained on; the segments and BC losses are checked, not kept.
 #pragma once
 
 #include <optional>

@@ -11,8 +11,16 @@ from importlib import metadata as _metadata
 from appld.demonstration import Demonstration, StaticMap
 from appld.learn.replay import ReplayOutput, bc_loss, replay
 from appld.model import Context, Model, load_model
-from appld.native.planning import (DwaPlanner, LaserScan, LidarConfig, LocalPlanner, ParamSpec, World,
-                            planner_kinds, planner_spec)
+from appld.native.planning import (
+    DwaPlanner,
+    LaserScan,
+    LidarConfig,
+    LocalPlanner,
+    ParamSpec,
+    World,
+    planner_kinds,
+    planner_spec,
+)
 from appld.tune import tune
 
 try:
@@ -20,6 +28,23 @@ try:
 except _metadata.PackageNotFoundError:  # a source checkout on PYTHONPATH, not installed
     __version__ = "0+unknown"
 
-__all__ = ["__version__", "Demonstration", "StaticMap", "Context", "Model", "load_model", "DwaPlanner", "LaserScan",
-           "LidarConfig", "LocalPlanner", "ParamSpec", "World", "planner_kinds", "planner_spec",
-           "ReplayOutput", "bc_loss", "replay", "tune"]
+__all__ = [
+    "Context",
+    "Demonstration",
+    "DwaPlanner",
+    "LaserScan",
+    "LidarConfig",
+    "LocalPlanner",
+    "Model",
+    "ParamSpec",
+    "ReplayOutput",
+    "StaticMap",
+    "World",
+    "__version__",
+    "bc_loss",
+    "load_model",
+    "planner_kinds",
+    "planner_spec",
+    "replay",
+    "tune",
+]

@@ -25,12 +25,13 @@ exit code 1.  Heavy modules are imported inside the ``_cmd_`` functions so that 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
 EXIT_OK = 0
-EXIT_FAILED = 1       # the command ran but its run failed (collision, timeout, stuck)
-EXIT_USAGE = 2        # bad input: arguments, files, parameter names (as argparse uses)
+EXIT_FAILED = 1  # the command ran but its run failed (collision, timeout, stuck)
+EXIT_USAGE = 2  # bad input: arguments, files, parameter names (as argparse uses)
 
 
 class CliError(ValueError):
@@ -62,8 +63,10 @@ def _load_yaml_mapping(path, what: str = "parameter file") -> dict:
     if data is None:
         data = {}
     if not isinstance(data, dict):
-        raise CliError(f"{what} {str(path)!r} must hold a mapping of parameter names to values, "
-                       f"got {type(data).__name__}")
+        raise CliError(
+            f"{what} {str(path)!r} must hold a mapping of parameter names to values, "
+            f"got {type(data).__name__}"
+        )
     return data
 
 
@@ -76,7 +79,7 @@ def _flat_params(data: dict, kind: str, source: str) -> dict:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise CliError(f"{source}: parameter {name!r} must be a number, got {value!r}")
         out[str(name)] = float(value)
-    param_vector(kind, out)          # unknown names → ValueError listing the known ones
+    param_vector(kind, out)  # unknown names → ValueError listing the known ones
     return out
 
 
@@ -90,8 +93,11 @@ def _summary(demo, out=None) -> None:
         return (len(times) - 1) / (times[-1] - times[0]) if len(times) > 1 and times[-1] > times[0] else 0.0
 
     print(f"duration   {demo.duration:.2f} s", file=out)
-    print(f"scans      {len(demo.scan_times):6d}  ({rate(demo.scan_times):.1f} Hz, "
-          f"{demo.ranges.shape[1]} beams)", file=out)
+    print(
+        f"scans      {len(demo.scan_times):6d}  ({rate(demo.scan_times):.1f} Hz, "
+        f"{demo.ranges.shape[1]} beams)",
+        file=out,
+    )
     print(f"odometry   {len(demo.odom_times):6d}  ({rate(demo.odom_times):.1f} Hz)", file=out)
     print(f"commands   {len(demo.cmd_times):6d}  ({rate(demo.cmd_times):.1f} Hz)", file=out)
     dist = float(np.hypot(*np.diff(demo.poses[:, :2], axis=0).T).sum())
@@ -106,8 +112,9 @@ def _summary(demo, out=None) -> None:
         for name, (t0, t1) in region_spans(demo).items():
             keep = (demo.odom_times >= t0) & (demo.odom_times < t1)
             v = demo.velocities[keep, 0].mean() if keep.any() else 0.0
-            print(f"  {name:<12s} {t0:7.2f} – {t1:7.2f} s  ({t1 - t0:6.2f} s, mean speed {v:.2f} m/s)",
-                  file=out)
+            print(
+                f"  {name:<12s} {t0:7.2f} – {t1:7.2f} s  ({t1 - t0:6.2f} s, mean speed {v:.2f} m/s)", file=out
+            )
 
 
 # --------------------------------------------------------------------------------------------
@@ -117,23 +124,40 @@ def _summary(demo, out=None) -> None:
 
 def _add_simulate(subparsers) -> None:
     p = subparsers.add_parser(
-        "simulate", help="record a simulated demonstration, or run a planner in closed loop",
+        "simulate",
+        help="record a simulated demonstration, or run a planner in closed loop",
         description="Record a demonstration in a simulated world (--demonstrator human|planted), "
-                    "or with --run drive the world with a planner and report the outcome.")
-    p.add_argument("--world", default="jackal_maze",
-                   help="world name: jackal_maze, bwi_hallway, barn_<i> (default: jackal_maze)")
+        "or with --run drive the world with a planner and report the outcome.",
+    )
+    p.add_argument(
+        "--world",
+        default="jackal_maze",
+        help="world name: jackal_maze, bwi_hallway, barn_<i> (default: jackal_maze)",
+    )
     p.add_argument("--world-seed", type=int, default=0, help="seed of the world's random parts (default 0)")
     p.add_argument("--seed", type=int, default=0, help="demonstrator / run seed (default 0)")
-    p.add_argument("--demonstrator", choices=("human", "planted"), default="human",
-                   help="who drives the demonstration (default: human)")
-    p.add_argument("--run", action="store_true",
-                   help="closed-loop run of --planner instead of recording a demonstration")
-    p.add_argument("--planner", choices=("dwa", "eband"), default=None,
-                   help="planner for --run and --demonstrator planted "
-                        "(default: eband for the BWIBot worlds, dwa otherwise)")
-    p.add_argument("--params", metavar="P.yaml",
-                   help="planner parameters: a flat YAML mapping name: value; for "
-                        "--demonstrator planted also a mapping region: {name: value}")
+    p.add_argument(
+        "--demonstrator",
+        choices=("human", "planted"),
+        default="human",
+        help="who drives the demonstration (default: human)",
+    )
+    p.add_argument(
+        "--run", action="store_true", help="closed-loop run of --planner instead of recording a demonstration"
+    )
+    p.add_argument(
+        "--planner",
+        choices=("dwa", "eband"),
+        default=None,
+        help="planner for --run and --demonstrator planted "
+        "(default: eband for the BWIBot worlds, dwa otherwise)",
+    )
+    p.add_argument(
+        "--params",
+        metavar="P.yaml",
+        help="planner parameters: a flat YAML mapping name: value; for "
+        "--demonstrator planted also a mapping region: {name: value}",
+    )
     p.add_argument("--time-limit", type=float, default=None, help="seconds (default: 60 for --run)")
     p.add_argument("-o", "--output", metavar="demo.npz", help="where to save the demonstration")
     p.set_defaults(func=_cmd_simulate)
@@ -160,12 +184,14 @@ def _simulate_run(args, world, kind) -> int:
     config = RunConfig(time_limit=args.time_limit or 60.0, seed=args.seed)
     result = Simulator(world).run(planner, world.start, world.goal, config)
     x, y = result.odom[-1, 1:3]
-    print(f"world      {world.name} ({world.robot}), planner {kind}"
-          + (f", params from {args.params}" if args.params else ", default params"))
+    print(
+        f"world      {world.name} ({world.robot}), planner {kind}"
+        + (f", params from {args.params}" if args.params else ", default params")
+    )
     print(f"outcome    {result.outcome}")
     print(f"time       {result.time:.2f} s")
-    print(f"final      ({x:.2f}, {y:.2f}), {((x - world.goal[0])**2 + (y - world.goal[1])**2) ** 0.5:.2f} m "
-          f"from the goal")
+    miss = math.hypot(x - world.goal[0], y - world.goal[1])
+    print(f"final      ({x:.2f}, {y:.2f}), {miss:.2f} m from the goal")
     return EXIT_OK if result.success else EXIT_FAILED
 
 
@@ -189,20 +215,25 @@ def _simulate_demo(args, world, kind) -> int:
             if data and all(isinstance(v, dict) for v in data.values()):
                 unknown = set(data) - names
                 if unknown:
-                    raise CliError(f"{args.params}: unknown regions {sorted(unknown)} "
-                                   f"(regions of {world.name}: {', '.join(world.region_names())})")
+                    raise CliError(
+                        f"{args.params}: unknown regions {sorted(unknown)} "
+                        f"(regions of {world.name}: {', '.join(world.region_names())})"
+                    )
                 params = {r: _flat_params(v, kind, f"{args.params} [{r}]") for r, v in data.items()}
             else:
                 flat = _flat_params(data, kind, args.params)
-                params = {r: flat for r in names}
+                params = dict.fromkeys(names, flat)
         elif kind == "dwa" and world.name == "jackal_maze":
             params = demonstrators.PLANTED_DWA_PARAMS
         from appld.native.simulator import RunConfig
 
         config = RunConfig(time_limit=args.time_limit or 180.0, seed=args.seed)
         demo = demonstrators.planted(world, params, planner=kind, seed=args.seed, config=config)
-        who = f"planted {kind}" + (" (PLANTED_DWA_PARAMS)" if params is demonstrators.PLANTED_DWA_PARAMS
-                                   else (f" ({args.params})" if args.params else " (defaults)"))
+        who = f"planted {kind}" + (
+            " (PLANTED_DWA_PARAMS)"
+            if params is demonstrators.PLANTED_DWA_PARAMS
+            else (f" ({args.params})" if args.params else " (defaults)")
+        )
     print(f"world      {world.name} ({world.robot}), demonstrator: {who}, seed {args.seed}")
     _summary(demo)
     if args.output:
@@ -218,8 +249,10 @@ def _simulate_demo(args, world, kind) -> int:
 
 def _add_import_bag(subparsers) -> None:
     p = subparsers.add_parser(
-        "import-bag", help="convert a ROS bag into a demonstration (.npz)",
-        description="Read a ROS 1 .bag file or a ROS 2 bag directory into a demonstration.")
+        "import-bag",
+        help="convert a ROS bag into a demonstration (.npz)",
+        description="Read a ROS 1 .bag file or a ROS 2 bag directory into a demonstration.",
+    )
     p.add_argument("bag", metavar="BAG", help="ROS 1 .bag file or ROS 2 bag directory")
     p.add_argument("-o", "--output", metavar="demo.npz", required=True, help="where to save it")
     p.add_argument("--scan", default="/scan", help="LaserScan topic (default /scan)")
@@ -228,8 +261,11 @@ def _add_import_bag(subparsers) -> None:
     p.add_argument("--joy", default=None, help="Joy topic to read commands from instead of --cmd")
     p.add_argument("--goal", default=None, help="PoseStamped goal topic (default: the final pose)")
     p.add_argument("--map", default=None, help="OccupancyGrid topic for the static map")
-    p.add_argument("--header-stamps", action="store_true",
-                   help="time stamps from header.stamp instead of the receive time")
+    p.add_argument(
+        "--header-stamps",
+        action="store_true",
+        help="time stamps from header.stamp instead of the receive time",
+    )
     p.set_defaults(func=_cmd_import_bag)
 
 
@@ -239,13 +275,23 @@ def _cmd_import_bag(args) -> int:
     parent = Path(args.output).resolve().parent
     if not parent.is_dir():
         raise CliError(f"output directory {str(parent)!r} does not exist")
-    demo = read_bag(args.bag, scan=args.scan, odom=args.odom, cmd=args.cmd, goal=args.goal, map=args.map,
-                    joy=args.joy, use_header_stamps=args.header_stamps)
+    demo = read_bag(
+        args.bag,
+        scan=args.scan,
+        odom=args.odom,
+        cmd=args.cmd,
+        goal=args.goal,
+        map=args.map,
+        joy=args.joy,
+        use_header_stamps=args.header_stamps,
+    )
     print(f"bag        {args.bag}")
-    print(f"topics     scan {args.scan}, odom {args.odom}, "
-          + (f"joy {args.joy}" if args.joy else f"cmd {args.cmd}")
-          + f", goal {args.goal or '(final pose)'}, map {args.map or '(none)'}"
-          + (", header stamps" if args.header_stamps else ", receive times"))
+    print(
+        f"topics     scan {args.scan}, odom {args.odom}, "
+        + (f"joy {args.joy}" if args.joy else f"cmd {args.cmd}")
+        + f", goal {args.goal or '(final pose)'}, map {args.map or '(none)'}"
+        + (", header stamps" if args.header_stamps else ", receive times")
+    )
     _summary(demo)
     demo.save(args.output)
     print(f"saved      {args.output}")
@@ -256,11 +302,15 @@ def _cmd_import_bag(args) -> int:
 # Parser and entry point
 # --------------------------------------------------------------------------------------------
 
+
 def _add_tune(subparsers) -> None:
-    p = subparsers.add_parser("tune", help="learn parameters per context from a demonstration",
-                              description="Segment a demonstration (CHAMP), tune the planner per "
-                              "context with CMA-ES on the BC loss, train the context classifier, "
-                              "print the paper's Tables II and III (BC column) and write the model.")
+    p = subparsers.add_parser(
+        "tune",
+        help="learn parameters per context from a demonstration",
+        description="Segment a demonstration (CHAMP), tune the planner per "
+        "context with CMA-ES on the BC loss, train the context classifier, "
+        "print the paper's Tables II and III (BC column) and write the model.",
+    )
     p.add_argument("demo", help="demonstration .npz (appld simulate / appld import-bag)")
     p.add_argument("--planner", default="dwa", help="dwa or eband (default dwa)")
     p.add_argument("-o", "--output", default="model.json", help="model file to write")
@@ -277,10 +327,13 @@ def _cmd_tune(args) -> int:
     from appld.tune import tune
 
     demo = Demonstration.load(args.demo)
-    model = tune(demo, args.planner, seed=args.seed, workers=args.workers, max_evals=args.max_evals,
-                 window=args.window)
-    print(f"{len(model.contexts)} context(s) from {demo.duration:.1f} s of demonstration; "
-          f"{sum(model.report['evaluations'])} evaluations in {model.report['wall_time']:.1f} s")
+    model = tune(
+        demo, args.planner, seed=args.seed, workers=args.workers, max_evals=args.max_evals, window=args.window
+    )
+    print(
+        f"{len(model.contexts)} context(s) from {demo.duration:.1f} s of demonstration; "
+        f"{sum(model.report['evaluations'])} evaluations in {model.report['wall_time']:.1f} s"
+    )
     rows, columns = preset_rows(model, demo)
     table = "Table IV" if args.planner == "eband" else "Table II"
     print(f"\nParameters (the paper's {table})")
@@ -289,8 +342,10 @@ def _cmd_tune(args) -> int:
     print(loss_table(model, columns))
     clf = model.report.get("classifier")
     if clf:
-        print(f"\ncontext classifier: training accuracy {clf['train_accuracy']:.3f}, "
-              f"held-out (time-blocked) {clf['heldout_accuracy']:.3f}")
+        print(
+            f"\ncontext classifier: training accuracy {clf['train_accuracy']:.3f}, "
+            f"held-out (time-blocked) {clf['heldout_accuracy']:.3f}"
+        )
     model.save(args.output)
     print(f"\nmodel written to {args.output}")
     return EXIT_OK
@@ -305,17 +360,25 @@ EXPORT_FORMATS = ("rosparam",)
 
 def _add_export(subparsers) -> None:
     p = subparsers.add_parser(
-        "export", help="write a model's parameters per context for the robot",
+        "export",
+        help="write a model's parameters per context for the robot",
         description="Export a tuned model: --format rosparam writes one YAML per context plus "
-                    "default.yaml, no_context.yaml and index.yaml into DIR, each loadable with "
-                    "`rosparam load FILE /move_base`.")
+        "default.yaml, no_context.yaml and index.yaml into DIR, each loadable with "
+        "`rosparam load FILE /move_base`.",
+    )
     p.add_argument("model", help="model file (appld tune -o model.json)")
-    p.add_argument("--format", default="rosparam",
-                   help=f"export format: {', '.join(EXPORT_FORMATS)} (default rosparam)")
+    p.add_argument(
+        "--format", default="rosparam", help=f"export format: {', '.join(EXPORT_FORMATS)} (default rosparam)"
+    )
     p.add_argument("-o", "--output", metavar="DIR", required=True, help="directory to write (created)")
-    p.add_argument("--inflation-layer", action="append", default=None, metavar="NAME",
-                   help="costmap InflationLayer plugin name(s) to write inflation_radius under "
-                        "(repeatable; default: inflation_layer and inflater_layer)")
+    p.add_argument(
+        "--inflation-layer",
+        action="append",
+        default=None,
+        metavar="NAME",
+        help="costmap InflationLayer plugin name(s) to write inflation_radius under "
+        "(repeatable; default: inflation_layer and inflater_layer)",
+    )
     p.set_defaults(func=_cmd_export)
 
 
@@ -326,8 +389,9 @@ def _cmd_export(args) -> int:
         raise CliError(f"model file {args.model!r} does not exist")
     from appld.io.rosparam import DEFAULT_INFLATION_LAYERS, export_rosparam
 
-    index = export_rosparam(args.model, args.output,
-                            inflation_layers=tuple(args.inflation_layer or DEFAULT_INFLATION_LAYERS))
+    index = export_rosparam(
+        args.model, args.output, inflation_layers=tuple(args.inflation_layer or DEFAULT_INFLATION_LAYERS)
+    )
     out = Path(args.output)
     print(f"model      {args.model} ({index['planner']}, sha256 {index['model']['sha256'][:16]})")
     for c in index["contexts"]:
@@ -340,9 +404,12 @@ def _cmd_export(args) -> int:
 
 
 def _add_evaluate(subparsers) -> None:
-    p = subparsers.add_parser("evaluate", help="closed-loop evaluation (the paper's Table III)",
-                              description="Drive DEFAULT, the model's no-context parameters and APPLD "
-                              "(online switching) through every region of a world and the whole course.")
+    p = subparsers.add_parser(
+        "evaluate",
+        help="closed-loop evaluation (the paper's Table III)",
+        description="Drive DEFAULT, the model's no-context parameters and APPLD "
+        "(online switching) through every region of a world and the whole course.",
+    )
     p.add_argument("model", help="model file from appld tune")
     p.add_argument("--world", default="jackal_maze")
     p.add_argument("--world-seed", type=int, default=0)
@@ -356,13 +423,21 @@ def _add_evaluate(subparsers) -> None:
 
 def _cmd_evaluate(args) -> int:
     from appld.demonstration import Demonstration
-    from appld.paper.evaluate import evaluate
     from appld.model import load_model
+    from appld.paper.evaluate import evaluate
 
     model = load_model(args.model)
     demo = Demonstration.load(args.demo) if args.demo else None
-    ev = evaluate(_world(args.world, args.world_seed), ["DEFAULT", "NO CONTEXT", "APPLD"], model=model,
-                  model_path=args.model, demo=demo, trials=args.trials, seed=args.seed, workers=args.workers)
+    ev = evaluate(
+        _world(args.world, args.world_seed),
+        ["DEFAULT", "NO CONTEXT", "APPLD"],
+        model=model,
+        model_path=args.model,
+        demo=demo,
+        trials=args.trials,
+        seed=args.seed,
+        workers=args.workers,
+    )
     print(ev.table())
     if args.output:
         for path in ev.write(args.output):
@@ -371,10 +446,13 @@ def _cmd_evaluate(args) -> int:
 
 
 def _add_plot(subparsers) -> None:
-    p = subparsers.add_parser("plot", help="figures: Fig. 3 profiles, loss bars, top view",
-                              description="Write the paper's Fig. 3 for this project (laser heat map with "
-                              "changepoints; v and ω of the demonstration, DEFAULT, no context and APPLD), "
-                              "per-context loss bars and, with --world, a top view of the world.")
+    p = subparsers.add_parser(
+        "plot",
+        help="figures: Fig. 3 profiles, loss bars, top view",
+        description="Write the paper's Fig. 3 for this project (laser heat map with "
+        "changepoints; v and ω of the demonstration, DEFAULT, no context and APPLD), "
+        "per-context loss bars and, with --world, a top view of the world.",
+    )
     p.add_argument("demo")
     p.add_argument("model")
     p.add_argument("-o", "--output", default="figures")
@@ -392,20 +470,24 @@ def _cmd_plot(args) -> int:
     out = Path(args.output)
     paths = [plot_profiles(demo, model, out / "profiles.png"), plot_loss_bars(model, out / "loss_bars.png")]
     if args.world:
-        paths.append(plot_top_view(_world(args.world, args.world_seed), out / "top_view.png", demo=demo,
-                                   model=model))
+        paths.append(
+            plot_top_view(_world(args.world, args.world_seed), out / "top_view.png", demo=demo, model=model)
+        )
     for path in paths:
         print(f"wrote {path}")
     return EXIT_OK
 
 
 def _add_reproduce(subparsers) -> None:
-    p = subparsers.add_parser("reproduce", aliases=["demo"],
-                              help="reproduce the paper: both experiments end to end (the main job)",
-                              description="Simulate the jackal_maze human demonstration, tune the DWA, "
-                              "evaluate DEFAULT / no context / APPLD / demonstrator in closed loop, print "
-                              "Tables II and III; then the bwi_hallway e-band experiment (Table IV). "
-                              "Writes tables, figures and models to the output folder.")
+    p = subparsers.add_parser(
+        "reproduce",
+        aliases=["demo"],
+        help="reproduce the paper: both experiments end to end (the main job)",
+        description="Simulate the jackal_maze human demonstration, tune the DWA, "
+        "evaluate DEFAULT / no context / APPLD / demonstrator in closed loop, print "
+        "Tables II and III; then the bwi_hallway e-band experiment (Table IV). "
+        "Writes tables, figures and models to the output folder.",
+    )
     p.add_argument("-o", "--output", default="appld-output")
     p.add_argument("--trials", type=int, default=10)
     p.add_argument("--max-evals", type=int, default=60)
@@ -417,13 +499,21 @@ def _add_reproduce(subparsers) -> None:
 def _cmd_reproduce(args) -> int:
     from appld.paper.experiment import run_experiment
 
-    run_experiment(args.output, trials=args.trials, max_evals=args.max_evals, seed=args.seed,
-                   workers=args.workers)
+    run_experiment(
+        args.output, trials=args.trials, max_evals=args.max_evals, seed=args.seed, workers=args.workers
+    )
     return EXIT_OK
 
 
-SUBCOMMANDS = [_add_simulate, _add_import_bag, _add_tune, _add_export, _add_evaluate, _add_plot,
-               _add_reproduce]
+SUBCOMMANDS = [
+    _add_simulate,
+    _add_import_bag,
+    _add_tune,
+    _add_export,
+    _add_evaluate,
+    _add_plot,
+    _add_reproduce,
+]
 """Functions that add one subparser each, in --help order."""
 
 
@@ -431,7 +521,8 @@ def build_parser() -> argparse.ArgumentParser:
     from appld import __version__
 
     parser = argparse.ArgumentParser(
-        prog="appld", description="APPLD: learn navigation-planner parameters from a demonstration.")
+        prog="appld", description="APPLD: learn navigation-planner parameters from a demonstration."
+    )
     parser.add_argument("--version", action="version", version=f"appld {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
@@ -447,7 +538,7 @@ def main(argv=None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
-    except SystemExit as e:          # argparse has printed its usage message
+    except SystemExit as e:  # argparse has printed its usage message
         return int(e.code) if isinstance(e.code, int) else EXIT_USAGE
     try:
         return int(args.func(args))
@@ -458,8 +549,11 @@ def main(argv=None) -> int:
         print(f"appld: error: {e}", file=sys.stderr)
         return EXIT_USAGE
     except OSError as e:
-        print(f"appld: error: {e.strerror or e}"
-              + (f": {e.filename!r}" if getattr(e, "filename", None) else ""), file=sys.stderr)
+        print(
+            f"appld: error: {e.strerror or e}"
+            + (f": {e.filename!r}" if getattr(e, "filename", None) else ""),
+            file=sys.stderr,
+        )
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("appld: interrupted", file=sys.stderr)

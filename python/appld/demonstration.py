@@ -55,7 +55,9 @@ class StaticMap:
         bad = ~(((wide >= 0) & (wide <= OCCUPIED)) | (wide == UNKNOWN) | (wide == -1))
         if bad.any():
             value = wide[bad].flat[0]
-            raise ValueError(f"static_map.occupancy values must be 0..100, 255 or -1 (unknown); found {value}")
+            raise ValueError(
+                f"static_map.occupancy values must be 0..100, 255 or -1 (unknown); found {value}"
+            )
         wide[wide == -1] = UNKNOWN
         object.__setattr__(self, "occupancy", _frozen(wide.astype(np.uint8)))
 
@@ -72,8 +74,10 @@ class StaticMap:
 
     def __repr__(self):
         h, w = self.occupancy.shape
-        return (f"StaticMap({w}×{h} cells @ {self.map_resolution:g} m, "
-                f"origin=({self.map_origin[0]:g}, {self.map_origin[1]:g}))")
+        return (
+            f"StaticMap({w}×{h} cells @ {self.map_resolution:g} m, "
+            f"origin=({self.map_origin[0]:g}, {self.map_origin[1]:g}))"
+        )
 
 
 class Demonstration:
@@ -95,9 +99,25 @@ class Demonstration:
     optional ``region_names`` (``region_names[c]`` names code ``c``).
     """
 
-    def __init__(self, *, scan_times, ranges, angle_min, angle_increment, range_min, range_max,
-                 odom_times, poses, velocities, cmd_times, commands, goal,
-                 static_map=None, region_labels=None, region_names=None):
+    def __init__(
+        self,
+        *,
+        scan_times,
+        ranges,
+        angle_min,
+        angle_increment,
+        range_min,
+        range_max,
+        odom_times,
+        poses,
+        velocities,
+        cmd_times,
+        commands,
+        goal,
+        static_map=None,
+        region_labels=None,
+        region_names=None,
+    ):
         self.scan_times = _time_stamps(scan_times, "scan_times")
         self.ranges = _ranges(ranges, len(self.scan_times))
         self.angle_min = _finite_float(angle_min, "angle_min")
@@ -138,7 +158,13 @@ class Demonstration:
         """Bearing of each beam (rad), ``angle_min + i·angle_increment``."""
         return self.angle_min + self.angle_increment * np.arange(self.ranges.shape[1])
 
-    def slice(self, t0: float, t1: float) -> "Demonstration":
+    def command_count(self, t0: float, t1: float) -> int:
+        """How many demonstrated commands lie at ``t0 <= t < t1``: those a BC loss of the
+        segment (t0, t1) scores."""
+        i0, i1 = np.searchsorted(self.cmd_times, [float(t0), float(t1)], side="left")
+        return int(max(i1 - i0, 0))
+
+    def slice(self, t0: float, t1: float) -> Demonstration:
         """A new demonstration with every stream restricted to ``t0 <= t < t1``.
 
         Goal, map and scan geometry carry over unchanged.  An empty stream would make an
@@ -151,23 +177,31 @@ class Demonstration:
         def window(times, name):
             keep = (times >= t0) & (times < t1)
             if not keep.any():
-                raise ValueError(f"slice [{t0}, {t1}) contains no {name} samples "
-                                 f"({name} spans [{times[0]}, {times[-1]}])")
+                raise ValueError(
+                    f"slice [{t0}, {t1}) contains no {name} samples ({name} spans [{times[0]}, {times[-1]}])"
+                )
             return keep
 
         scans = window(self.scan_times, "scan")
         odom = window(self.odom_times, "odom")
         cmds = window(self.cmd_times, "cmd")
         return Demonstration(
-            scan_times=self.scan_times[scans], ranges=self.ranges[scans],
-            angle_min=self.angle_min, angle_increment=self.angle_increment,
-            range_min=self.range_min, range_max=self.range_max,
-            odom_times=self.odom_times[odom], poses=self.poses[odom],
+            scan_times=self.scan_times[scans],
+            ranges=self.ranges[scans],
+            angle_min=self.angle_min,
+            angle_increment=self.angle_increment,
+            range_min=self.range_min,
+            range_max=self.range_max,
+            odom_times=self.odom_times[odom],
+            poses=self.poses[odom],
             velocities=self.velocities[odom],
-            cmd_times=self.cmd_times[cmds], commands=self.commands[cmds],
-            goal=self.goal, static_map=self.static_map,
+            cmd_times=self.cmd_times[cmds],
+            commands=self.commands[cmds],
+            goal=self.goal,
+            static_map=self.static_map,
             region_labels=None if self.region_labels is None else self.region_labels[scans],
-            region_names=self.region_names)
+            region_names=self.region_names,
+        )
 
     def save(self, path) -> None:
         """Write to ``path`` exactly (no ``.npz`` suffix is appended) as a compressed npz.
@@ -176,11 +210,18 @@ class Demonstration:
         """
         fields = {
             "format_version": np.int64(FORMAT_VERSION),
-            "scan_times": self.scan_times, "ranges": self.ranges,
-            "angle_min": self.angle_min, "angle_increment": self.angle_increment,
-            "range_min": self.range_min, "range_max": self.range_max,
-            "odom_times": self.odom_times, "poses": self.poses, "velocities": self.velocities,
-            "cmd_times": self.cmd_times, "commands": self.commands, "goal": self.goal,
+            "scan_times": self.scan_times,
+            "ranges": self.ranges,
+            "angle_min": self.angle_min,
+            "angle_increment": self.angle_increment,
+            "range_min": self.range_min,
+            "range_max": self.range_max,
+            "odom_times": self.odom_times,
+            "poses": self.poses,
+            "velocities": self.velocities,
+            "cmd_times": self.cmd_times,
+            "commands": self.commands,
+            "goal": self.goal,
         }
         if self.static_map is not None:
             fields["map_occupancy"] = self.static_map.occupancy
@@ -194,7 +235,7 @@ class Demonstration:
             np.savez_compressed(f, **fields)
 
     @classmethod
-    def load(cls, path) -> "Demonstration":
+    def load(cls, path) -> Demonstration:
         """Read a file written by :meth:`save`; never unpickles.
 
         Any unreadable, truncated or incomplete file is a ``ValueError`` that names the path
@@ -206,8 +247,10 @@ class Demonstration:
         except FileNotFoundError:
             raise ValueError(f"demonstration file {os.fspath(path)!r} does not exist") from None
         except (OSError, EOFError, ValueError, zipfile.BadZipFile, zlib.error) as e:
-            raise ValueError(f"demonstration file {os.fspath(path)!r} is not a readable "
-                             f"demonstration .npz (corrupt or truncated?): {e}") from e
+            raise ValueError(
+                f"demonstration file {os.fspath(path)!r} is not a readable "
+                f"demonstration .npz (corrupt or truncated?): {e}"
+            ) from e
 
         def take(name):
             if name not in fields:
@@ -216,28 +259,51 @@ class Demonstration:
 
         version = take("format_version")
         if version.shape != () or int(version) != FORMAT_VERSION:
-            raise ValueError(f"demonstration file {os.fspath(path)!r} has format_version "
-                             f"{version!r}; this code reads version {FORMAT_VERSION}")
+            raise ValueError(
+                f"demonstration file {os.fspath(path)!r} has format_version "
+                f"{version!r}; this code reads version {FORMAT_VERSION}"
+            )
         static_map = None
         if "map_occupancy" in fields:
-            static_map = StaticMap(occupancy=take("map_occupancy"),
-                                   map_resolution=take("map_resolution"),
-                                   map_origin=take("map_origin"))
+            static_map = StaticMap(
+                occupancy=take("map_occupancy"),
+                map_resolution=take("map_resolution"),
+                map_origin=take("map_origin"),
+            )
         names = fields.pop("region_names", None)
-        kwargs = {name: take(name) for name in (
-            "scan_times", "ranges", "angle_min", "angle_increment", "range_min", "range_max",
-            "odom_times", "poses", "velocities", "cmd_times", "commands", "goal")}
-        return cls(**kwargs, static_map=static_map,
-                   region_labels=fields.pop("region_labels", None),
-                   region_names=None if names is None else [str(n) for n in names])
+        kwargs = {
+            name: take(name)
+            for name in (
+                "scan_times",
+                "ranges",
+                "angle_min",
+                "angle_increment",
+                "range_min",
+                "range_max",
+                "odom_times",
+                "poses",
+                "velocities",
+                "cmd_times",
+                "commands",
+                "goal",
+            )
+        }
+        return cls(
+            **kwargs,
+            static_map=static_map,
+            region_labels=fields.pop("region_labels", None),
+            region_names=None if names is None else [str(n) for n in names],
+        )
 
     def __repr__(self):
         n, beams = self.ranges.shape
-        parts = [f"duration={self.duration:.2f} s",
-                 f"{n} scans × {beams} beams{_rate(self.scan_times)}",
-                 f"{len(self.odom_times)} odom{_rate(self.odom_times)}",
-                 f"{len(self.cmd_times)} cmds{_rate(self.cmd_times)}",
-                 "goal=({:.2f}, {:.2f}, {:.2f})".format(*self.goal)]
+        parts = [
+            f"duration={self.duration:.2f} s",
+            f"{n} scans × {beams} beams{_rate(self.scan_times)}",
+            f"{len(self.odom_times)} odom{_rate(self.odom_times)}",
+            f"{len(self.cmd_times)} cmds{_rate(self.cmd_times)}",
+            "goal=({:.2f}, {:.2f}, {:.2f})".format(*self.goal),
+        ]
         if self.static_map is not None:
             parts.append(repr(self.static_map))
         if self.region_labels is not None:
@@ -291,8 +357,10 @@ def _time_stamps(value, name):
     steps = np.diff(times)
     if (steps <= 0).any():
         i = int(np.argmax(steps <= 0))
-        raise ValueError(f"{name} must be strictly increasing; {name}[{i + 1}] = {times[i + 1]} "
-                         f"follows {name}[{i}] = {times[i]}")
+        raise ValueError(
+            f"{name} must be strictly increasing; {name}[{i + 1}] = {times[i + 1]} "
+            f"follows {name}[{i}] = {times[i]}"
+        )
     return _frozen(times)
 
 
@@ -328,8 +396,10 @@ def _check_scan_geometry(demo):
     # A single scan cannot cover more than one revolution; more beams than that means the
     # increment (or the beam count) is wrong, e.g. degrees given where radians are expected.
     if span > 2 * math.pi + 1e-6:
-        raise ValueError(f"{beams} beams at angle_increment {demo.angle_increment} span {span:.3f} rad, "
-                         f"more than a full revolution")
+        raise ValueError(
+            f"{beams} beams at angle_increment {demo.angle_increment} span {span:.3f} rad, "
+            f"more than a full revolution"
+        )
     if demo.range_min < 0:
         raise ValueError(f"range_min must be non-negative, got {demo.range_min}")
     if not demo.range_max > demo.range_min:
@@ -358,5 +428,7 @@ def _region_names(value, labels):
     if not all(isinstance(n, str) for n in names):
         raise ValueError("region_names must be strings")
     if labels.max() >= len(names):
-        raise ValueError(f"region_labels uses code {labels.max()} but region_names has only {len(names)} names")
+        raise ValueError(
+            f"region_labels uses code {labels.max()} but region_names has only {len(names)} names"
+        )
     return names

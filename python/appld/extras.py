@@ -7,11 +7,14 @@ from __future__ import annotations
 import importlib
 
 
+def missing_extra(module: str, extra: str, purpose: str) -> ImportError:
+    """The error for `purpose` needing `module`, which comes with the package's `extra`."""
+    return ImportError(f"{purpose} needs {module}, which is not installed: pip install 'appld[{extra}]'")
+
+
 def require(module: str, extra: str, purpose: str):
-    """Imports `module`, or raises ImportError saying that `purpose` needs the `extra`."""
+    """Imports `module`, or raises :func:`missing_extra`'s error."""
     try:
         return importlib.import_module(module)
     except ImportError as e:
-        top = module.split(".")[0]
-        raise ImportError(f"{purpose} needs {top}, which is not installed: "
-                          f"pip install 'appld[{extra}]'") from e
+        raise missing_extra(module.split(".")[0], extra, purpose) from e

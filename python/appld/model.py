@@ -48,10 +48,14 @@ class Context:
     no_context_loss: float
 
     def to_dict(self) -> dict:
-        return {"name": self.name, "params": dict(self.params),
-                "segments": [[float(a), float(b)] for a, b in self.segments],
-                "loss": self.loss, "default_loss": self.default_loss,
-                "no_context_loss": self.no_context_loss}
+        return {
+            "name": self.name,
+            "params": dict(self.params),
+            "segments": [[float(a), float(b)] for a, b in self.segments],
+            "loss": self.loss,
+            "default_loss": self.default_loss,
+            "no_context_loss": self.no_context_loss,
+        }
 
 
 @dataclass
@@ -90,8 +94,10 @@ class Model:
         if x.shape[1] == self.scan["beams"]:
             x = self.features(x)
         elif x.shape[1] != self.feature_spec.bins:
-            raise ValueError(f"expected scans with {self.scan['beams']} beams or features with "
-                             f"{self.feature_spec.bins} bins, got {x.shape[1]} columns")
+            raise ValueError(
+                f"expected scans with {self.scan['beams']} beams or features with "
+                f"{self.feature_spec.bins} bins, got {x.shape[1]} columns"
+            )
         if self.classifier is None:
             return np.zeros(len(x), dtype=np.int64)
         return np.asarray(self.classifier.predict(x), dtype=np.int64)
@@ -107,17 +113,23 @@ class Model:
     def adaptive_planner(self):
         """The C++ deployment of this model: classify, mode-filter, switch θ, plan."""
         from appld.native.deploy import AdaptivePlanner
+
         return AdaptivePlanner(self)
 
     def to_dict(self) -> dict:
         return {
-            "format": FORMAT, "version": FORMAT_VERSION, "planner": self.planner,
-            "param_names": list(self.param_names), "default_params": dict(self.default_params),
+            "format": FORMAT,
+            "version": FORMAT_VERSION,
+            "planner": self.planner,
+            "param_names": list(self.param_names),
+            "default_params": dict(self.default_params),
             "no_context": {"params": dict(self.no_context["params"]), "loss": self.no_context["loss"]},
             "contexts": [c.to_dict() for c in self.contexts],
             "classifier": None if self.classifier is None else self.classifier.to_dict(),
             "feature_spec": self.feature_spec.to_dict(),
-            "window": int(self.window), "scan": dict(self.scan), "report": _plain(self.report),
+            "window": int(self.window),
+            "scan": dict(self.scan),
+            "report": _plain(self.report),
         }
 
     def save(self, path) -> None:
@@ -128,7 +140,7 @@ class Model:
         os.replace(tmp, path)
 
     @classmethod
-    def from_dict(cls, d) -> "Model":
+    def from_dict(cls, d) -> Model:
         return _parse(d)
 
 
@@ -194,8 +206,10 @@ def _parse(d) -> Model:
         raise ValueError(f"param_names {names} do not match the {kind} planner's {[p.name for p in spec]}")
     default = _params(_require(d, "default_params", dict), spec, "default_params")
     nc = _require(d, "no_context", dict)
-    no_context = {"params": _params(_require(nc, "params", dict, "no_context"), spec, "no_context.params"),
-                  "loss": _require(nc, "loss", float, "no_context")}
+    no_context = {
+        "params": _params(_require(nc, "params", dict, "no_context"), spec, "no_context.params"),
+        "loss": _require(nc, "loss", float, "no_context"),
+    }
     contexts = []
     raw = _require(d, "contexts", list)
     if not raw:
@@ -205,11 +219,16 @@ def _parse(d) -> Model:
         segments = _require(c, "segments", list, where)
         if not segments or any(not isinstance(s, list) or len(s) != 2 for s in segments):
             raise ValueError(f"{where}.segments must be a non-empty list of [t0, t1]")
-        contexts.append(Context(_require(c, "name", str, where),
-                                _params(_require(c, "params", dict, where), spec, f"{where}.params"),
-                                [(float(a), float(b)) for a, b in segments],
-                                _require(c, "loss", float, where), _require(c, "default_loss", float, where),
-                                _require(c, "no_context_loss", float, where)))
+        contexts.append(
+            Context(
+                _require(c, "name", str, where),
+                _params(_require(c, "params", dict, where), spec, f"{where}.params"),
+                [(float(a), float(b)) for a, b in segments],
+                _require(c, "loss", float, where),
+                _require(c, "default_loss", float, where),
+                _require(c, "no_context_loss", float, where),
+            )
+        )
     fspec = FeatureSpec.from_dict(_require(d, "feature_spec", dict))
     if "classifier" not in d:
         raise ValueError("model is missing 'classifier'")
@@ -219,18 +238,31 @@ def _parse(d) -> Model:
         if classifier.spec is not None and classifier.spec != fspec:
             raise ValueError("classifier.feature_spec differs from feature_spec")
         if sorted(int(c) for c in classifier.classes_) != list(range(len(contexts))):
-            raise ValueError(f"classifier classes {list(classifier.classes_)} are not the contexts "
-                             f"0..{len(contexts) - 1}")
+            raise ValueError(
+                f"classifier classes {list(classifier.classes_)} are not the contexts 0..{len(contexts) - 1}"
+            )
     window = _require(d, "window", int)
     if window < 1:
         raise ValueError("window must be >= 1")
     scan = _require(d, "scan", dict)
     for key in ("beams", "angle_min", "angle_increment", "range_min", "range_max"):
         _require(scan, key, float, "scan")
-    scan = {k: (int(scan[k]) if k == "beams" else float(scan[k]))
-            for k in ("beams", "angle_min", "angle_increment", "range_min", "range_max")}
-    return Model(kind, names, default, no_context, contexts, classifier, fspec, window, scan,
-                 d.get("report", {}) if isinstance(d.get("report", {}), dict) else {})
+    scan = {
+        k: (int(scan[k]) if k == "beams" else float(scan[k]))
+        for k in ("beams", "angle_min", "angle_increment", "range_min", "range_max")
+    }
+    return Model(
+        kind,
+        names,
+        default,
+        no_context,
+        contexts,
+        classifier,
+        fspec,
+        window,
+        scan,
+        d.get("report", {}) if isinstance(d.get("report", {}), dict) else {},
+    )
 
 
 def _plain(value):

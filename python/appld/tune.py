@@ -13,11 +13,14 @@ import numpy as np
 
 from appld.learn.context import train_context_classifier
 from appld.learn.features import FeatureSpec
-from appld.model import Context, Model
 from appld.learn.optimize import optimize
-from appld.native.planning import planner_spec
-from appld.learn.replay import bc_loss
+from appld.learn.replay import pieces_bc_loss
 from appld.learn.segment import segment as champ_segment
+from appld.model import Context, Model
+from appld.native.planning import planner_preset, planner_spec
+
+_NO_CONTEXT_SEED_OFFSET = 1000
+"""The no-context search runs under seed + 1000, away from the contexts' seed + k."""
 
 
 def _check_segments(segments, demo):
@@ -33,23 +36,29 @@ def _check_segments(segments, demo):
             raise ValueError(f"segment {k} = ({a}, {b}) is empty or not finite")
         if out and a < out[-1][1] - 1e-9:
             raise ValueError(f"segment {k} starts before segment {k - 1} ends")
-        if not np.any((demo.cmd_times >= a) & (demo.cmd_times < b)):
+        if not demo.command_count(a, b):
             raise ValueError(f"segment {k} = ({a:.2f}, {b:.2f}) holds no demonstrated command")
         out.append((a, b))
     return out
 
 
-def _losses(demo, kind, params, segments, epsilon, weights):
-    counts = np.array([np.count_nonzero((demo.cmd_times >= a) & (demo.cmd_times < b)) for a, b in segments],
-                      dtype=float)
-    losses = [bc_loss(demo, kind, params, seg, epsilon, weights) for seg in segments]
-    return float(np.dot(losses, counts) / counts.sum())
-
-
-def tune(demo, planner: str = "dwa", *, seed: int = 0, workers: int | None = None, max_evals: int = 120,
-         no_context_evals: int | None = None, segmenter=None, feature_spec: FeatureSpec = FeatureSpec(),
-         window: int = 5, epsilon: float = 0.25, weights=(1.0, 1.0), restarts: int = 0, sigma0: float = 0.3,
-         progress: bool | None = None) -> Model:
+def tune(
+    demo,
+    planner: str = "dwa",
+    *,
+    seed: int = 0,
+    workers: int | None = None,
+    max_evals: int = 120,
+    no_context_evals: int | None = None,
+    segmenter=None,
+    feature_spec: FeatureSpec = FeatureSpec(),
+    window: int = 5,
+    epsilon: float = 0.25,
+    weights=(1.0, 1.0),
+    restarts: int = 0,
+    sigma0: float = 0.3,
+    progress: bool | None = None,
+) -> Model:
     """Tunes `planner` ("dwa", "eband") to the demonstration `demo`.
 
     `segmenter(demo)` returns the segments as (t0, t1) slices (default: CHAMP through
@@ -71,22 +80,53 @@ def tune(demo, planner: str = "dwa", *, seed: int = 0, workers: int | None = Non
 
     results = []
     for k, seg in enumerate(segments):
-        results.append(optimize(demo, planner, [seg], seed=seed + k, workers=workers, max_evals=max_evals,
-                                restarts=restarts, sigma0=sigma0, epsilon=epsilon, weights=weights,
-                                progress=progress, label=f"context {k + 1}/{k_total}"))
+        results.append(
+            optimize(
+                demo,
+                planner,
+                [seg],
+                seed=seed + k,
+                workers=workers,
+                max_evals=max_evals,
+                restarts=restarts,
+                sigma0=sigma0,
+                epsilon=epsilon,
+                weights=weights,
+                progress=progress,
+                label=f"context {k + 1}/{k_total}",
+            )
+        )
     if k_total == 1:
         # One context is the no-context problem: the paper reports them as one.
         whole = results[0]
     else:
-        whole = optimize(demo, planner, None, seed=seed + 1000, workers=workers, max_evals=no_context_evals,
-                         restarts=restarts, sigma0=sigma0, epsilon=epsilon, weights=weights,
-                         progress=progress, label="no context")
-    defaults = {p.name: (int(p.default) if p.integer else p.default) for p in spec}
+        whole = optimize(
+            demo,
+            planner,
+            None,
+            seed=seed + _NO_CONTEXT_SEED_OFFSET,
+            workers=workers,
+            max_evals=no_context_evals,
+            restarts=restarts,
+            sigma0=sigma0,
+            epsilon=epsilon,
+            weights=weights,
+            progress=progress,
+            label="no context",
+        )
+    defaults = planner_preset(planner, "default")
     contexts = []
     for k, (seg, r) in enumerate(zip(segments, results)):
-        contexts.append(Context(f"context {k}", r.params, [seg], r.loss,
-                                _losses(demo, planner, defaults, [seg], epsilon, weights),
-                                _losses(demo, planner, whole.params, [seg], epsilon, weights)))
+        contexts.append(
+            Context(
+                f"context {k}",
+                r.params,
+                [seg],
+                r.loss,
+                pieces_bc_loss(demo, planner, [(defaults, seg)], epsilon, weights),
+                pieces_bc_loss(demo, planner, [(whole.params, seg)], epsilon, weights),
+            )
+        )
 
     classifier, classifier_report = None, None
     if k_total > 1:
@@ -94,20 +134,36 @@ def tune(demo, planner: str = "dwa", *, seed: int = 0, workers: int | None = Non
     report = {
         "segments": [list(s) for s in segments],
         "evaluations": [r.evaluations for r in results] + ([whole.evaluations] if k_total > 1 else []),
-        "whole_demo_loss": {"default": _losses(demo, planner, defaults, segments, epsilon, weights),
-                            "no_context": whole.loss,
-                            "appld": float(np.average([c.loss for c in contexts],
-                                                      weights=[_count(demo, s) for s in segments]))},
+        "whole_demo_loss": {
+            "default": pieces_bc_loss(demo, planner, [(defaults, s) for s in segments], epsilon, weights),
+            "no_context": whole.loss,
+            "appld": float(
+                np.average([c.loss for c in contexts], weights=[demo.command_count(*s) for s in segments])
+            ),
+        },
         "classifier": classifier_report,
-        "seed": int(seed), "max_evals": int(max_evals), "epsilon": float(epsilon),
-        "weights": [float(w) for w in weights], "wall_time": time.perf_counter() - started,
+        "seed": int(seed),
+        "max_evals": int(max_evals),
+        "epsilon": float(epsilon),
+        "weights": [float(w) for w in weights],
+        "wall_time": time.perf_counter() - started,
     }
-    scan = {"beams": int(demo.ranges.shape[1]), "angle_min": float(demo.angle_min),
-            "angle_increment": float(demo.angle_increment), "range_min": float(demo.range_min),
-            "range_max": float(demo.range_max)}
-    return Model(planner, [p.name for p in spec], defaults, {"params": whole.params, "loss": whole.loss},
-                 contexts, classifier, feature_spec, int(window), scan, report)
-
-
-def _count(demo, seg):
-    return int(np.count_nonzero((demo.cmd_times >= seg[0]) & (demo.cmd_times < seg[1])))
+    scan = {
+        "beams": int(demo.ranges.shape[1]),
+        "angle_min": float(demo.angle_min),
+        "angle_increment": float(demo.angle_increment),
+        "range_min": float(demo.range_min),
+        "range_max": float(demo.range_max),
+    }
+    return Model(
+        planner,
+        [p.name for p in spec],
+        defaults,
+        {"params": whole.params, "loss": whole.loss},
+        contexts,
+        classifier,
+        feature_spec,
+        int(window),
+        scan,
+        report,
+    )

@@ -28,14 +28,19 @@ def make_demo():
     grid[0, 1], grid[2, 3], grid[1, 1] = 100, 255, 37
     return Demonstration(
         scan_times=1_700_000_000.0 + 0.1 * np.arange(n),
-        ranges=ranges, angle_min=-1.2, angle_increment=0.4, range_min=0.1, range_max=8.0,
+        ranges=ranges,
+        angle_min=-1.2,
+        angle_increment=0.4,
+        range_min=0.1,
+        range_max=8.0,
         odom_times=1_700_000_000.013 + 0.04 * np.arange(m),
         poses=np.c_[rng.normal(size=(m, 2)), rng.uniform(-3.1, 3.1, m)],
         velocities=rng.normal(size=(m, 2)),
         cmd_times=1_700_000_000.02 + 0.05 * np.arange(k),
         commands=rng.normal(size=(k, 2)),
         goal=[4.0, -2.0, 2.5],
-        static_map=StaticMap(occupancy=grid, map_resolution=0.05, map_origin=(-1.5, 2.0)))
+        static_map=StaticMap(occupancy=grid, map_resolution=0.05, map_origin=(-1.5, 2.0)),
+    )
 
 
 def assert_matches(read, demo):
@@ -64,8 +69,13 @@ def test_round_trip(tmp_path, version, storage, name):
     path = tmp_path / name
     write_bag(demo, path, version=version, storage=storage)
     for use_header_stamps in (False, True):
-        read = read_bag(path, goal="/move_base_simple/goal", map="/map",
-                        use_header_stamps=use_header_stamps, progress=False)
+        read = read_bag(
+            path,
+            goal="/move_base_simple/goal",
+            map="/map",
+            use_header_stamps=use_header_stamps,
+            progress=False,
+        )
         assert_matches(read, demo)
         np.testing.assert_array_equal(read.static_map.occupancy, demo.static_map.occupancy)
         assert read.static_map.map_resolution == pytest.approx(0.05, rel=1e-7)
@@ -88,17 +98,22 @@ def test_write_refuses_to_overwrite(tmp_path):
 
 # --- bags written by Debian's own ROS 1 tools ---------------------------------------------
 
+
 def system_ros1_available():
     try:
-        probe = subprocess.run([SYSTEM_PYTHON, "-c", "import rosbag, rospy, sensor_msgs.msg, "
-                                "nav_msgs.msg, geometry_msgs.msg"], capture_output=True, timeout=60)
+        probe = subprocess.run(
+            [SYSTEM_PYTHON, "-c", "import rosbag, rospy, sensor_msgs.msg, nav_msgs.msg, geometry_msgs.msg"],
+            capture_output=True,
+            timeout=60,
+        )
     except (OSError, subprocess.TimeoutExpired):
         return False
     return probe.returncode == 0
 
 
-needs_ros1 = pytest.mark.skipif(not system_ros1_available(),
-                                reason=f"Debian's ROS 1 Python packages are missing; run: {ROS1_APT}")
+needs_ros1 = pytest.mark.skipif(
+    not system_ros1_available(), reason=f"Debian's ROS 1 Python packages are missing; run: {ROS1_APT}"
+)
 
 DEBIAN_WRITER = textwrap.dedent("""
     import math, sys
@@ -171,8 +186,13 @@ def test_debian_rosbag_reads_our_ros1_bag(tmp_path):
                 else:
                     print("scan", t.to_nsec(), len(msg.ranges))
     """)
-    out = subprocess.run([SYSTEM_PYTHON, "-c", reader, str(tmp_path / "ours.bag")],
-                         check=True, capture_output=True, text=True, timeout=120).stdout.split("\n")
+    out = subprocess.run(
+        [SYSTEM_PYTHON, "-c", reader, str(tmp_path / "ours.bag")],
+        check=True,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    ).stdout.split("\n")
     cmds = np.array([[float(x) for x in line.split()[1:]] for line in out if line.startswith("cmd")])
     np.testing.assert_allclose(cmds[:, 0] * 1e-9, demo.cmd_times, rtol=0, atol=1e-6)
     np.testing.assert_array_equal(cmds[:, 1:], demo.commands)
@@ -180,6 +200,7 @@ def test_debian_rosbag_reads_our_ros1_bag(tmp_path):
 
 
 # --- hand-built bags ----------------------------------------------------------------------
+
 
 class BagBuilder:
     """Writes arbitrary messages with rosbags, for inputs write_bag would never produce."""
@@ -204,39 +225,56 @@ class BagBuilder:
     def scan(self, topic, receive_ns, stamp_ns=None, ranges=(1.0, 2.0, 3.0)):
         msg = self.types["sensor_msgs/msg/LaserScan"](
             header=self.header(receive_ns if stamp_ns is None else stamp_ns, "laser"),
-            angle_min=-0.5, angle_max=0.5, angle_increment=0.5, time_increment=0.0, scan_time=0.1,
-            range_min=0.1, range_max=10.0, ranges=np.array(ranges, dtype=np.float32),
-            intensities=np.empty(0, dtype=np.float32))
+            angle_min=-0.5,
+            angle_max=0.5,
+            angle_increment=0.5,
+            time_increment=0.0,
+            scan_time=0.1,
+            range_min=0.1,
+            range_max=10.0,
+            ranges=np.array(ranges, dtype=np.float32),
+            intensities=np.empty(0, dtype=np.float32),
+        )
         self.add(topic, "sensor_msgs/msg/LaserScan", receive_ns, msg)
 
     def odom(self, topic, receive_ns, x=0.0):
         t = self.types
         vec = t["geometry_msgs/msg/Vector3"]
         msg = t["nav_msgs/msg/Odometry"](
-            header=self.header(receive_ns), child_frame_id="base_link",
+            header=self.header(receive_ns),
+            child_frame_id="base_link",
             pose=t["geometry_msgs/msg/PoseWithCovariance"](
                 pose=t["geometry_msgs/msg/Pose"](
                     position=t["geometry_msgs/msg/Point"](x=x, y=0.0, z=0.0),
-                    orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0)),
-                covariance=np.zeros(36)),
+                    orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0),
+                ),
+                covariance=np.zeros(36),
+            ),
             twist=t["geometry_msgs/msg/TwistWithCovariance"](
-                twist=t["geometry_msgs/msg/Twist"](linear=vec(x=0.0, y=0.0, z=0.0),
-                                                   angular=vec(x=0.0, y=0.0, z=0.0)),
-                covariance=np.zeros(36)))
+                twist=t["geometry_msgs/msg/Twist"](
+                    linear=vec(x=0.0, y=0.0, z=0.0), angular=vec(x=0.0, y=0.0, z=0.0)
+                ),
+                covariance=np.zeros(36),
+            ),
+        )
         self.add(topic, "nav_msgs/msg/Odometry", receive_ns, msg)
 
     def joy(self, topic, receive_ns, axes):
-        msg = self.types["sensor_msgs/msg/Joy"](header=self.header(receive_ns, "joy"),
-                                                axes=np.array(axes, dtype=np.float32),
-                                                buttons=np.zeros(4, dtype=np.int32))
+        msg = self.types["sensor_msgs/msg/Joy"](
+            header=self.header(receive_ns, "joy"),
+            axes=np.array(axes, dtype=np.float32),
+            buttons=np.zeros(4, dtype=np.int32),
+        )
         self.add(topic, "sensor_msgs/msg/Joy", receive_ns, msg)
 
     def twist_stamped(self, topic, receive_ns, v, w):
         vec = self.types["geometry_msgs/msg/Vector3"]
         msg = self.types["geometry_msgs/msg/TwistStamped"](
             header=self.header(receive_ns, "base_link"),
-            twist=self.types["geometry_msgs/msg/Twist"](linear=vec(x=v, y=0.0, z=0.0),
-                                                        angular=vec(x=0.0, y=0.0, z=w)))
+            twist=self.types["geometry_msgs/msg/Twist"](
+                linear=vec(x=v, y=0.0, z=0.0), angular=vec(x=0.0, y=0.0, z=w)
+            ),
+        )
         self.add(topic, "geometry_msgs/msg/TwistStamped", receive_ns, msg)
 
     def write(self, path):
@@ -312,7 +350,9 @@ def test_empty_topic(tmp_path):
 def test_wrong_message_type(tmp_path):
     path = tmp_path / "d.bag"
     write_bag(make_demo(), path)
-    with pytest.raises(ValueError, match=r"topic '/odom'.*nav_msgs/msg/Odometry.*expected sensor_msgs/msg/LaserScan"):
+    with pytest.raises(
+        ValueError, match=r"topic '/odom'.*nav_msgs/msg/Odometry.*expected sensor_msgs/msg/LaserScan"
+    ):
         read_bag(path, scan="/odom", odom="/scan", progress=False)
     with pytest.raises(ValueError, match=r"topic '/cmd_vel'.*expected sensor_msgs/msg/Joy"):
         read_bag(path, joy="/cmd_vel", progress=False)
@@ -345,8 +385,11 @@ def test_goal_in_another_frame_warns(tmp_path):
     t = bag.types
     goal = t["geometry_msgs/msg/PoseStamped"](
         header=bag.header(T0, "map"),
-        pose=t["geometry_msgs/msg/Pose"](position=t["geometry_msgs/msg/Point"](x=1.0, y=2.0, z=0.0),
-                                         orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0)))
+        pose=t["geometry_msgs/msg/Pose"](
+            position=t["geometry_msgs/msg/Point"](x=1.0, y=2.0, z=0.0),
+            orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0),
+        ),
+    )
     bag.add("/goal", "geometry_msgs/msg/PoseStamped", T0, goal)
     with pytest.warns(UserWarning, match="frame 'map'"):
         read = read_bag(bag.write(tmp_path / "frames.bag"), goal="/goal", progress=False)
@@ -374,12 +417,12 @@ def test_truncated_bag(tmp_path, version, storage, name):
 
 def test_not_a_bag(tmp_path):
     (tmp_path / "junk.bag").write_bytes(b"#ROSBAG V2.0\n" + b"\x00" * 100)
-    with pytest.raises(ValueError, match="junk.bag"):
+    with pytest.raises(ValueError, match=r"junk\.bag"):
         read_bag(tmp_path / "junk.bag", progress=False)
     with pytest.raises(ValueError, match="does not exist"):
         read_bag(tmp_path / "absent.bag", progress=False)
     (tmp_path / "demo.db3").write_bytes(b"")
-    with pytest.raises(ValueError, match="must end in .bag"):
+    with pytest.raises(ValueError, match=r"must end in \.bag"):
         read_bag(tmp_path / "demo.db3", progress=False)
 
 

@@ -13,8 +13,12 @@ from appld.demonstration import Demonstration
 @pytest.fixture(scope="module")
 def bwi_npz(tmp_path_factory):
     path = tmp_path_factory.mktemp("cli") / "bwi.npz"
-    assert main(["simulate", "--world", "bwi_hallway", "--demonstrator", "human", "--seed", "3",
-                 "-o", str(path)]) == EXIT_OK
+    assert (
+        main(
+            ["simulate", "--world", "bwi_hallway", "--demonstrator", "human", "--seed", "3", "-o", str(path)]
+        )
+        == EXIT_OK
+    )
     return path
 
 
@@ -22,8 +26,8 @@ def test_simulate_human_writes_a_demo(bwi_npz, capsys):
     demo = Demonstration.load(bwi_npz)
     assert 14 < demo.duration < 21
     assert list(demo.region_names) == ["hallway"]
-    from appld.sim import human
-    from appld.sim import make_world
+    from appld.sim import human, make_world
+
     np.testing.assert_array_equal(demo.commands, human(make_world("bwi_hallway"), seed=3).commands)
 
 
@@ -37,18 +41,36 @@ def test_simulate_prints_a_summary(tmp_path, capsys):
 
 def test_simulate_planted(tmp_path, capsys):
     out = tmp_path / "planted.npz"
-    assert main(["simulate", "--world", "bwi_hallway", "--demonstrator", "planted", "-o", str(out)]) == EXIT_OK
+    assert (
+        main(["simulate", "--world", "bwi_hallway", "--demonstrator", "planted", "-o", str(out)]) == EXIT_OK
+    )
     assert "planted eband" in capsys.readouterr().out
     demo = Demonstration.load(out)
     from appld.learn.replay import bc_loss
+
     assert bc_loss(demo, "eband", None) == pytest.approx(0.0, abs=1e-12)
 
 
 def test_simulate_run(tmp_path, capsys):
     params = tmp_path / "p.yaml"
     params.write_text("max_vel_lin: 0.6\nmax_vel_th: 0.8\n")
-    assert main(["simulate", "--run", "--world", "bwi_hallway", "--planner", "eband",
-                 "--params", str(params), "--time-limit", "60"]) == EXIT_OK
+    assert (
+        main(
+            [
+                "simulate",
+                "--run",
+                "--world",
+                "bwi_hallway",
+                "--planner",
+                "eband",
+                "--params",
+                str(params),
+                "--time-limit",
+                "60",
+            ]
+        )
+        == EXIT_OK
+    )
     text = capsys.readouterr().out
     assert "outcome    success" in text and "time" in text
 
@@ -60,11 +82,14 @@ def test_simulate_run_failure_is_exit_1(capsys):
 
 def test_import_bag(bwi_npz, tmp_path, capsys):
     from appld.io import write_bag
+
     bag = tmp_path / "demo.bag"
     write_bag(Demonstration.load(bwi_npz), bag)
     out = tmp_path / "imported.npz"
-    assert main(["import-bag", str(bag), "-o", str(out), "--goal", "/move_base_simple/goal",
-                 "--map", "/map"]) == EXIT_OK
+    assert (
+        main(["import-bag", str(bag), "-o", str(out), "--goal", "/move_base_simple/goal", "--map", "/map"])
+        == EXIT_OK
+    )
     text = capsys.readouterr().out
     assert "/move_base_simple/goal" in text and "10.0 Hz" in text and "50.0 Hz" in text
     demo, original = Demonstration.load(out), Demonstration.load(bwi_npz)
@@ -73,13 +98,16 @@ def test_import_bag(bwi_npz, tmp_path, capsys):
     assert demo.static_map is not None
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["simulate", "--world", "nowhere"], "unknown world 'nowhere'"),
-    (["simulate", "--run", "--world", "bwi_hallway", "--params", "/no/such/p.yaml"], "does not exist"),
-    (["import-bag", "/no/such/demo.bag", "-o", "x.npz"], "does not exist"),
-    (["simulate", "--world", "bwi_hallway", "-o", "/no/such/dir/demo.npz"], "does not exist"),
-    (["simulate", "--run", "--world", "bwi_hallway", "--time-limit", "-1"], "must be positive"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["simulate", "--world", "nowhere"], "unknown world 'nowhere'"),
+        (["simulate", "--run", "--world", "bwi_hallway", "--params", "/no/such/p.yaml"], "does not exist"),
+        (["import-bag", "/no/such/demo.bag", "-o", "x.npz"], "does not exist"),
+        (["simulate", "--world", "bwi_hallway", "-o", "/no/such/dir/demo.npz"], "does not exist"),
+        (["simulate", "--run", "--world", "bwi_hallway", "--time-limit", "-1"], "must be positive"),
+    ],
+)
 def test_bad_input_is_exit_2(argv, message, capsys):
     assert main(argv) == EXIT_USAGE
     err = capsys.readouterr().err
@@ -110,9 +138,65 @@ def test_argparse_errors_return_2(capsys):
 
 def test_python_dash_m(repo_root):
     import os
+
     env = dict(os.environ, PYTHONPATH=str(repo_root / "python"))
     r = subprocess.run([sys.executable, "-m", "appld", "--help"], capture_output=True, text=True, env=env)
     assert r.returncode == 0 and "simulate" in r.stdout and "import-bag" in r.stdout
-    r = subprocess.run([sys.executable, "-m", "appld", "simulate", "--world", "x"], capture_output=True,
-                       text=True, env=env)
+    r = subprocess.run(
+        [sys.executable, "-m", "appld", "simulate", "--world", "x"], capture_output=True, text=True, env=env
+    )
     assert r.returncode == 2 and "appld: error: unknown world" in r.stderr and "Traceback" not in r.stderr
+
+
+@pytest.fixture(scope="module")
+def bwi_model(bwi_npz, tmp_path_factory):
+    path = tmp_path_factory.mktemp("cli_tune") / "model.json"
+    argv = ["tune", str(bwi_npz), "--planner", "eband", "-o", str(path), "--max-evals", "4", "--workers", "2"]
+    assert main(argv) == EXIT_OK
+    return path
+
+
+def test_tune_writes_a_loadable_model_and_prints_the_tables(bwi_model, capsys):
+    import appld
+
+    model = appld.load_model(bwi_model)
+    assert model.planner == "eband"
+    assert len(model.contexts) >= 1
+
+
+@pytest.mark.slow
+def test_evaluate_writes_json_and_csv(bwi_model, bwi_npz, tmp_path, capsys):
+    argv = ["evaluate", str(bwi_model), "--world", "bwi_hallway", "--demo", str(bwi_npz), "--trials", "1"]
+    assert main([*argv, "-o", str(tmp_path)]) == EXIT_OK
+    out = capsys.readouterr().out
+    assert "APPLD" in out and "DEFAULT" in out
+    assert (tmp_path / "evaluation.json").stat().st_size > 0
+    assert (tmp_path / "evaluation.csv").read_text().count("\n") >= 4
+
+
+def test_plot_writes_figures(bwi_model, bwi_npz, tmp_path, capsys):
+    argv = ["plot", str(bwi_npz), str(bwi_model), "-o", str(tmp_path), "--world", "bwi_hallway"]
+    assert main(argv) == EXIT_OK
+    pngs = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert pngs, "no figure written"
+    assert all((tmp_path / p).read_bytes()[:4] == b"\x89PNG" for p in pngs)
+
+
+def test_reproduce_and_its_alias_demo_parse_the_same():
+    from appld.cli import build_parser
+
+    parser = build_parser()
+    a = parser.parse_args(["reproduce", "-o", "x", "--trials", "2"])
+    b = parser.parse_args(["demo", "-o", "x", "--trials", "2"])
+    assert a.func is b.func
+    assert (a.output, a.trials, a.max_evals) == (b.output, b.trials, b.max_evals) == ("x", 2, 60)
+
+
+@pytest.mark.slow
+def test_reproduce_runs_both_experiments(tmp_path, capsys):
+    out = tmp_path / "out"
+    argv = ["reproduce", "-o", str(out), "--trials", "1", "--max-evals", "2", "--workers", "2"]
+    assert main(argv) == EXIT_OK
+    tables = (out / "tables.txt").read_text()
+    assert "Table II" in tables and "Table III" in tables and "bwi_hallway" in tables
+    assert (out / "jackal_maze_model.json").exists() and (out / "bwi_hallway_model.json").exists()

@@ -16,11 +16,19 @@ def test_consumer_loads_a_model_and_produces_commands(repo_root, tmp_path):
         pytest.skip("run CTest first: it builds the consumer against the installed package")
     spec = make_world("jackal_maze", 0)
     curve = spec.regions[0]
-    demo = Simulator(spec).run(appld.DwaPlanner({"max_vel_x": 1.0}), curve.start, curve.goal,
-                               RunConfig(time_limit=8.0)).to_demonstration()
+    demo = (
+        Simulator(spec)
+        .run(appld.DwaPlanner({"max_vel_x": 1.0}), curve.start, curve.goal, RunConfig(time_limit=8.0))
+        .to_demonstration()
+    )
     t0, t1 = demo.scan_times[0], demo.cmd_times[-1] + 0.01
-    model = appld.tune(demo, "dwa", max_evals=3, no_context_evals=2,
-                       segmenter=lambda d: [(t0, (t0 + t1) / 2), ((t0 + t1) / 2, t1)])
+    model = appld.tune(
+        demo,
+        "dwa",
+        max_evals=3,
+        no_context_evals=2,
+        segmenter=lambda d: [(t0, (t0 + t1) / 2), ((t0 + t1) / 2, t1)],
+    )
     path = tmp_path / "model.json"
     model.save(path)
     out = subprocess.run([str(binary), str(path)], capture_output=True, text=True, timeout=120)

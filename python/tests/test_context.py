@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
+from appld.demonstration import Demonstration
 from appld.learn.classifier import ContextClassifier, forward
 from appld.learn.context import train_context_classifier
 from appld.learn.features import FeatureSpec, scan_features
 from appld.learn.mode_filter import ModeFilter, mode_filter
-from appld.demonstration import Demonstration
 
 # ---------------------------------------------------------------- features
 
@@ -69,8 +69,15 @@ def test_features_errors():
         scan_features(np.ones((2, 3, 4)), 0.1, 30.0, FeatureSpec(bins=2))
     with pytest.raises(ValueError):
         scan_features(np.ones((2, 0)), 0.1, 30.0, FeatureSpec(bins=2))
-    for bad in (dict(bins=0), dict(bins=-3), dict(bins=2.5), dict(clip=0.0), dict(clip=-1.0),
-                dict(clip=math.inf), dict(clip=math.nan)):
+    for bad in (
+        dict(bins=0),
+        dict(bins=-3),
+        dict(bins=2.5),
+        dict(clip=0.0),
+        dict(clip=-1.0),
+        dict(clip=math.inf),
+        dict(clip=math.nan),
+    ):
         with pytest.raises(ValueError):
             FeatureSpec(**bad)
     assert scan_features(np.ones((0, 40)), 0.1, 30.0).shape == (0, 36)
@@ -104,7 +111,7 @@ def test_exported_forward_equals_sklearn_predict(k):
     clf = ContextClassifier(hidden=(16, 8), max_iter=300, seed=1).fit(x, y)
     test = np.random.default_rng(100 + k).normal(0.0, 2.0, (500, x.shape[1]))
     for data in (x, test):
-        sk = clf._mlp.predict(clf._scaler.transform(data))          # scikit-learn itself
+        sk = clf._mlp.predict(clf._scaler.transform(data))  # scikit-learn itself
         np.testing.assert_array_equal(forward(clf.to_dict(), data), sk)
         np.testing.assert_array_equal(clf.forward(data), sk)
         np.testing.assert_array_equal(clf.predict(data), sk)
@@ -131,8 +138,19 @@ def test_round_trip_through_json_is_identical():
 def test_exported_layout():
     x, y = random_problem(3, f=12)
     d = ContextClassifier(hidden=(20, 10), max_iter=200, spec=FeatureSpec(bins=12)).fit(x, y).to_dict()
-    assert set(d) == {"format", "version", "feature_spec", "n_features", "classes", "activation",
-                      "output_activation", "scaler_mean", "scaler_scale", "coefs", "intercepts"}
+    assert set(d) == {
+        "format",
+        "version",
+        "feature_spec",
+        "n_features",
+        "classes",
+        "activation",
+        "output_activation",
+        "scaler_mean",
+        "scaler_scale",
+        "coefs",
+        "intercepts",
+    }
     assert d["format"] == "appld.context_classifier" and d["version"] == 1
     assert d["feature_spec"] == {"bins": 12, "clip": 2.0} and d["n_features"] == 12
     assert d["classes"] == [5, 8, 11] and d["activation"] == "relu"
@@ -148,9 +166,22 @@ def exported():
     return ContextClassifier(hidden=(8, 6), max_iter=100).fit(x, y).to_dict()
 
 
-@pytest.mark.parametrize("key", ["format", "version", "feature_spec", "n_features", "classes",
-                                 "activation", "output_activation", "scaler_mean",
-                                 "scaler_scale", "coefs", "intercepts"])
+@pytest.mark.parametrize(
+    "key",
+    [
+        "format",
+        "version",
+        "feature_spec",
+        "n_features",
+        "classes",
+        "activation",
+        "output_activation",
+        "scaler_mean",
+        "scaler_scale",
+        "coefs",
+        "intercepts",
+    ],
+)
 def test_missing_key_is_named(exported, key):
     d = copy.deepcopy(exported)
     del d[key]
@@ -166,11 +197,11 @@ def _tamper(d, what):
     elif what == "scaler_scale":
         d["scaler_scale"][3] = 0.0
     elif what == r"coefs\[1\]":
-        d["coefs"][1] = d["coefs"][1][:-1]               # one row short
+        d["coefs"][1] = d["coefs"][1][:-1]  # one row short
     elif what == r"coefs\[0\]":
-        d["coefs"][0][2] = d["coefs"][0][2][:-1]         # ragged
+        d["coefs"][0][2] = d["coefs"][0][2][:-1]  # ragged
     elif what == r"coefs\[2\]":
-        d["coefs"][2] = [row[:-1] for row in d["coefs"][2]]   # 2 outputs for 3 classes
+        d["coefs"][2] = [row[:-1] for row in d["coefs"][2]]  # 2 outputs for 3 classes
     elif what == r"intercepts\[1\]":
         d["intercepts"][1] = d["intercepts"][1] + [0.0]
     elif what == "intercepts":
@@ -190,10 +221,24 @@ def _tamper(d, what):
     return d
 
 
-@pytest.mark.parametrize("what", ["scaler_mean", "scaler_scale", r"coefs\[1\]", r"coefs\[0\]",
-                                  r"coefs\[2\]", r"intercepts\[1\]", "intercepts", "classes",
-                                  "output_activation", "activation", r"coefs\[2\] holds non-finite",
-                                  "n_features", "version"])
+@pytest.mark.parametrize(
+    "what",
+    [
+        "scaler_mean",
+        "scaler_scale",
+        r"coefs\[1\]",
+        r"coefs\[0\]",
+        r"coefs\[2\]",
+        r"intercepts\[1\]",
+        "intercepts",
+        "classes",
+        "output_activation",
+        "activation",
+        r"coefs\[2\] holds non-finite",
+        "n_features",
+        "version",
+    ],
+)
 def test_tampered_dict_is_rejected(exported, what):
     d = _tamper(copy.deepcopy(exported), what)
     with pytest.raises(ValueError, match=what):
@@ -209,7 +254,7 @@ def test_fit_rejects_bad_input():
         ContextClassifier().fit(x, np.linspace(0, 1, 20))
     with pytest.raises(ValueError, match="one per"):
         ContextClassifier().fit(x, np.arange(19) % 2)
-    with pytest.raises(ValueError, match="spec.bins"):
+    with pytest.raises(ValueError, match=r"spec\.bins"):
         ContextClassifier(spec=FeatureSpec(bins=5)).fit(x, np.arange(20) % 2)
     with pytest.raises(ValueError, match="hidden"):
         ContextClassifier(hidden=())
@@ -304,7 +349,7 @@ FOV = math.radians(270.0)
 def corridor_scan(rng, angles):
     """Walls left and right at half-widths of 0.5–0.9 m, open ahead, noisy, some dropouts."""
     left, right = rng.uniform(0.5, 0.9, 2)
-    heading = rng.normal(0.0, 0.1)   # robot not exactly aligned with the corridor
+    heading = rng.normal(0.0, 0.1)  # robot not exactly aligned with the corridor
     s = np.sin(angles + heading)
     with np.errstate(divide="ignore"):
         r = np.where(s > 0, left / s, -right / s)
@@ -330,19 +375,30 @@ def synthetic_demo(kinds=("corridor", "open", "corridor", "open"), seconds=15.0,
     rng = np.random.default_rng(seed)
     angles = -FOV / 2 + FOV / (BEAMS - 1) * np.arange(BEAMS)
     per = int(seconds * hz)
-    scans = [corridor_scan(rng, angles) if kind == "corridor" else open_scan(rng, angles)
-             for kind in kinds for _ in range(per)]
+    scans = [
+        corridor_scan(rng, angles) if kind == "corridor" else open_scan(rng, angles)
+        for kind in kinds
+        for _ in range(per)
+    ]
     n = len(scans)
     t0 = 1000.0
     times = t0 + np.arange(n) / hz
     segments = [(t0 + k * seconds, t0 + (k + 1) * seconds) for k in range(len(kinds))]
     m = 2 * n
     demo = Demonstration(
-        scan_times=times, ranges=np.array(scans), angle_min=-FOV / 2,
-        angle_increment=FOV / (BEAMS - 1), range_min=0.1, range_max=30.0,
-        odom_times=t0 + np.arange(m) / (2 * hz), poses=np.zeros((m, 3)),
-        velocities=np.zeros((m, 2)), cmd_times=t0 + np.arange(m) / (2 * hz),
-        commands=np.zeros((m, 2)), goal=[10.0, 0.0, 0.0])
+        scan_times=times,
+        ranges=np.array(scans),
+        angle_min=-FOV / 2,
+        angle_increment=FOV / (BEAMS - 1),
+        range_min=0.1,
+        range_max=30.0,
+        odom_times=t0 + np.arange(m) / (2 * hz),
+        poses=np.zeros((m, 3)),
+        velocities=np.zeros((m, 2)),
+        cmd_times=t0 + np.arange(m) / (2 * hz),
+        commands=np.zeros((m, 2)),
+        goal=[10.0, 0.0, 0.0],
+    )
     return demo, segments
 
 

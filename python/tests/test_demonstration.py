@@ -12,7 +12,10 @@ def make_fields(n=20, m=50, k=30, beams=8):
     return dict(
         scan_times=100.0 + 0.1 * np.arange(n),
         ranges=rng.uniform(0.2, 5.0, (n, beams)),
-        angle_min=-1.0, angle_increment=2.0 / (beams - 1), range_min=0.1, range_max=10.0,
+        angle_min=-1.0,
+        angle_increment=2.0 / (beams - 1),
+        range_min=0.1,
+        range_max=10.0,
         odom_times=100.0 + 0.04 * np.arange(m),
         poses=rng.normal(size=(m, 3)),
         velocities=rng.normal(size=(m, 2)),
@@ -26,8 +29,17 @@ def make_fields(n=20, m=50, k=30, beams=8):
 
 
 def assert_same(a, b):
-    for name in ("scan_times", "ranges", "odom_times", "poses", "velocities",
-                 "cmd_times", "commands", "goal", "region_labels"):
+    for name in (
+        "scan_times",
+        "ranges",
+        "odom_times",
+        "poses",
+        "velocities",
+        "cmd_times",
+        "commands",
+        "goal",
+        "region_labels",
+    ):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
     for name in ("angle_min", "angle_increment", "range_min", "range_max", "region_names"):
         assert getattr(a, name) == getattr(b, name), name
@@ -41,8 +53,16 @@ def assert_same(a, b):
 
 def test_arrays_are_contiguous_float64_and_frozen():
     demo = Demonstration(**make_fields())
-    for name in ("scan_times", "ranges", "odom_times", "poses", "velocities",
-                 "cmd_times", "commands", "goal"):
+    for name in (
+        "scan_times",
+        "ranges",
+        "odom_times",
+        "poses",
+        "velocities",
+        "cmd_times",
+        "commands",
+        "goal",
+    ):
         array = getattr(demo, name)
         assert array.dtype == np.float64 and array.flags.c_contiguous, name
         with pytest.raises(ValueError):
@@ -131,26 +151,29 @@ def bad(field, value):
     return fields
 
 
-@pytest.mark.parametrize("fields, message", [
-    (bad("scan_times", 100.0 + 0.1 * np.r_[0, 1, 1, *range(3, 20)]), "scan_times.*strictly increasing"),
-    (bad("odom_times", 100.0 - 0.04 * np.arange(50)), "odom_times.*strictly increasing"),
-    (bad("cmd_times", np.r_[np.nan, 100.1 + 0.066 * np.arange(29)]), "cmd_times.*finite"),
-    (bad("poses", np.r_[np.zeros((49, 3)), [[0, np.nan, 0]]]), "poses.*finite"),
-    (bad("velocities", np.full((50, 2), np.inf)), "velocities.*finite"),
-    (bad("commands", np.zeros((29, 2))), "commands has 29 rows.*cmd_times has 30"),
-    (bad("poses", np.zeros((50, 2))), "poses must be N × 3"),
-    (bad("ranges", np.ones((19, 8))), "ranges has 19 scans"),
-    (bad("ranges", np.ones(20)), "ranges must be a 2-D"),
-    (bad("ranges", -np.ones((20, 8))), "ranges must be non-negative"),
-    (bad("angle_increment", 1.0), "more than a full revolution"),
-    (bad("angle_increment", 0.0), "angle_increment must be non-zero"),
-    (bad("range_max", 0.05), "range_max"),
-    (bad("goal", [1.0, np.nan, 0.0]), "goal must be finite"),
-    (bad("goal", [1.0, 2.0]), "goal must be"),
-    (bad("scan_times", []), "scan_times is empty"),
-    (bad("region_labels", np.arange(19)), "region_labels"),
-    (bad("region_names", ["open"]), "region_names has only 1"),
-])
+@pytest.mark.parametrize(
+    "fields, message",
+    [
+        (bad("scan_times", 100.0 + 0.1 * np.r_[0, 1, 1, *range(3, 20)]), "scan_times.*strictly increasing"),
+        (bad("odom_times", 100.0 - 0.04 * np.arange(50)), "odom_times.*strictly increasing"),
+        (bad("cmd_times", np.r_[np.nan, 100.1 + 0.066 * np.arange(29)]), "cmd_times.*finite"),
+        (bad("poses", np.r_[np.zeros((49, 3)), [[0, np.nan, 0]]]), "poses.*finite"),
+        (bad("velocities", np.full((50, 2), np.inf)), "velocities.*finite"),
+        (bad("commands", np.zeros((29, 2))), "commands has 29 rows.*cmd_times has 30"),
+        (bad("poses", np.zeros((50, 2))), "poses must be N × 3"),
+        (bad("ranges", np.ones((19, 8))), "ranges has 19 scans"),
+        (bad("ranges", np.ones(20)), "ranges must be a 2-D"),
+        (bad("ranges", -np.ones((20, 8))), "ranges must be non-negative"),
+        (bad("angle_increment", 1.0), "more than a full revolution"),
+        (bad("angle_increment", 0.0), "angle_increment must be non-zero"),
+        (bad("range_max", 0.05), "range_max"),
+        (bad("goal", [1.0, np.nan, 0.0]), "goal must be finite"),
+        (bad("goal", [1.0, 2.0]), "goal must be"),
+        (bad("scan_times", []), "scan_times is empty"),
+        (bad("region_labels", np.arange(19)), "region_labels"),
+        (bad("region_names", ["open"]), "region_names has only 1"),
+    ],
+)
 def test_bad_input_is_a_value_error_naming_the_field(fields, message):
     with pytest.raises(ValueError, match=message):
         Demonstration(**fields)
@@ -174,7 +197,7 @@ def test_truncated_file(tmp_path):
 
 def test_garbage_and_missing_files(tmp_path):
     (tmp_path / "junk.npz").write_bytes(b"not a zip at all")
-    with pytest.raises(ValueError, match="junk.npz"):
+    with pytest.raises(ValueError, match=r"junk\.npz"):
         Demonstration.load(tmp_path / "junk.npz")
     with pytest.raises(ValueError, match="does not exist"):
         Demonstration.load(tmp_path / "absent.npz")

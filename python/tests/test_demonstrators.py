@@ -1,22 +1,17 @@
 """The demonstrators: the human-like teleoperator and the planted planner run."""
 
+import itertools
+
 import numpy as np
 import pytest
 
-from appld.sim import (PLANTED_DWA_PARAMS, DemonstrationFailed, human, planted,
-                                 region_spans)
 from appld.learn.replay import bc_loss
-from appld.sim import make_world
+from appld.sim import PLANTED_DWA_PARAMS, DemonstrationFailed, human, make_world, planted, region_spans
 
 
 @pytest.fixture(scope="module")
-def maze():
-    return make_world("jackal_maze", 0)
-
-
-@pytest.fixture(scope="module")
-def human_demo(maze):
-    return human(maze, seed=0)
+def human_demo(human_maze_demo):
+    return human_maze_demo
 
 
 @pytest.fixture(scope="module")
@@ -38,11 +33,12 @@ def test_human_completes_the_maze(maze, human_demo):
     assert abs(d.velocities[-1, 0]) < 0.05
     # every tick collision-free (re-checked on the recorded poses)
     from appld.native.simulator import Simulator
+
     sim = Simulator(maze)
     assert not any(sim.collides(p) for p in d.poses[::5])
     # regions visited in order, each once
     labels = d.region_labels
-    order = [int(labels[0])] + [int(c) for a, c in zip(labels[:-1], labels[1:]) if a != c]
+    order = [int(labels[0])] + [int(c) for a, c in itertools.pairwise(labels) if a != c]
     assert order == [0, 1, 2, 3]
     assert list(d.region_names) == maze.region_names()
 
@@ -52,7 +48,7 @@ def test_human_stream_layout(maze, human_demo):
     dt = 0.02
     np.testing.assert_allclose(d.odom_times, np.arange(len(d.odom_times)) * dt, atol=1e-12)
     np.testing.assert_array_equal(d.cmd_times, d.odom_times)
-    np.testing.assert_allclose(d.scan_times, d.odom_times[::5][:len(d.scan_times)], atol=1e-12)
+    np.testing.assert_allclose(d.scan_times, d.odom_times[::5][: len(d.scan_times)], atol=1e-12)
     assert d.scan_times[0] == 0.0 and len(d.scan_times) == (len(d.odom_times) + 4) // 5
     assert d.ranges.shape == (len(d.scan_times), 720)
     np.testing.assert_array_equal(d.goal, maze.goal)
@@ -76,12 +72,21 @@ def test_human_is_not_a_planner(human_demo):
 
 def test_human_is_deterministic(maze, human_demo):
     again = human(maze, seed=0)
-    for field in ("scan_times", "ranges", "odom_times", "poses", "velocities", "cmd_times", "commands",
-                  "region_labels"):
+    for field in (
+        "scan_times",
+        "ranges",
+        "odom_times",
+        "poses",
+        "velocities",
+        "cmd_times",
+        "commands",
+        "region_labels",
+    ):
         np.testing.assert_array_equal(getattr(again, field), getattr(human_demo, field), err_msg=field)
     other = human(maze, seed=1)
-    assert len(other.cmd_times) != len(human_demo.cmd_times) or not np.array_equal(other.commands,
-                                                                                  human_demo.commands)
+    assert len(other.cmd_times) != len(human_demo.cmd_times) or not np.array_equal(
+        other.commands, human_demo.commands
+    )
 
 
 def test_human_bwi_hallway():
@@ -90,7 +95,7 @@ def test_human_bwi_hallway():
     assert 14.0 <= d.duration <= 21.0
     cruise = d.velocities[(d.odom_times > 4.0) & (d.odom_times < d.duration - 4.0), 0]
     assert 0.6 <= cruise.mean() <= 0.8
-    assert np.abs(d.velocities[:, 1]).max() < 0.3          # straight lines
+    assert np.abs(d.velocities[:, 1]).max() < 0.3  # straight lines
     assert np.hypot(*(d.poses[-1, :2] - np.asarray(world.goal[:2]))) < 0.3
     assert d.ranges.shape[1] == 682
 
@@ -100,6 +105,7 @@ def test_human_time_limit_is_an_error(maze):
         human(maze, seed=0, time_limit=5.0)
 
 
+@pytest.mark.slow
 def test_planted_replays_with_its_own_params(planted_demo):
     spans = region_spans(planted_demo)
     assert list(spans) == ["curve", "obstacle", "corridor", "open"]
@@ -120,6 +126,7 @@ def test_planted_params_are_distinct():
     assert len({tuple(sorted(p.items())) for p in table.values()}) == 4
 
 
+@pytest.mark.slow
 def test_planted_bwi_hallway_eband():
     world = make_world("bwi_hallway")
     d = planted(world, None, planner="eband")

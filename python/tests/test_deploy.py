@@ -5,36 +5,23 @@ import json
 
 import numpy as np
 import pytest
+from conftest import halves
 
 import appld
 from appld.learn.mode_filter import mode_filter
 from appld.native.deploy import AdaptivePlanner, DeployedModel, run_model
 from appld.native.planning import LaserScan, LocalPlanner
 from appld.native.simulator import RunConfig, Simulator
-from appld.sim import make_world
-
-THETA = {"max_vel_x": 1.0, "max_vel_theta": 1.2, "vx_samples": 5, "vtheta_samples": 12,
-         "occdist_scale": 0.05, "pdist_scale": 0.9, "gdist_scale": 0.6, "inflation_radius": 0.2}
 
 
 @pytest.fixture(scope="module")
-def world():
-    return make_world("jackal_maze", 0)
+def world(maze):
+    return maze
 
 
 @pytest.fixture(scope="module")
-def demo(world):
-    """14 s of the DWA driving the maze's curvy pathway with known parameters."""
-    curve = world.regions[0]
-    run = Simulator(world).run(appld.DwaPlanner(THETA), curve.start, curve.goal, RunConfig(time_limit=14.0))
-    assert run.outcome in ("success", "timeout")
-    return run.to_demonstration()
-
-
-def halves(demo):
-    t0, t1 = demo.scan_times[0], demo.cmd_times[-1] + 0.01
-    mid = 0.5 * (t0 + t1)
-    return [(t0, mid), (mid, t1)]
+def demo(curve_demo):
+    return curve_demo
 
 
 @pytest.fixture(scope="module")
@@ -52,8 +39,13 @@ def model_path(model, tmp_path_factory):
 
 
 def _scan(demo, i):
-    return LaserScan(np.ascontiguousarray(demo.ranges[i]), demo.angle_min, demo.angle_increment,
-                     demo.range_min, demo.range_max)
+    return LaserScan(
+        np.ascontiguousarray(demo.ranges[i]),
+        demo.angle_min,
+        demo.angle_increment,
+        demo.range_min,
+        demo.range_max,
+    )
 
 
 def _odom_at(demo, t):
@@ -73,10 +65,10 @@ def test_model_file_read_by_cpp_matches_python(model, model_path):
 
 
 def test_classifier_and_filter_equal_python_on_every_frame(demo, model, model_path):
-    expected_raw = model.predict_context(demo.ranges)         # scikit-learn's predict
+    expected_raw = model.predict_context(demo.ranges)  # scikit-learn's predict
     expected_filtered = mode_filter(expected_raw, model.window)
     assert np.array_equal(expected_filtered, model.filtered_contexts(demo.ranges))
-    for source in (model_path, model):                        # the file, and in memory
+    for source in (model_path, model):  # the file, and in memory
         planner = AdaptivePlanner(source)
         got = np.array([planner.classify(r) for r in demo.ranges])
         assert np.array_equal(got[:, 0], expected_raw)
@@ -84,14 +76,17 @@ def test_classifier_and_filter_equal_python_on_every_frame(demo, model, model_pa
     # the test means something: both contexts are predicted, and the filter acts
     assert set(expected_raw.tolist()) == {0, 1}
     assert planner.switches == int(np.count_nonzero(np.diff(expected_filtered)))
-    print(f"\n{len(expected_raw)} frames; raw switches {np.count_nonzero(np.diff(expected_raw))}, "
-          f"filtered switches {planner.switches}, window {model.window}")
+    print(
+        f"\n{len(expected_raw)} frames; raw switches {np.count_nonzero(np.diff(expected_raw))}, "
+        f"filtered switches {planner.switches}, window {model.window}"
+    )
 
 
 def test_three_contexts_shuffled_frames_and_ties_equal_python(demo, tmp_path):
     """A softmax classifier (three contexts) on the demonstration's frames in shuffled
     order, so predictions flicker, and an even window (4), so the filter meets ties: the
     C++ side still equals scikit-learn's predict and Python's mode filter."""
+
     def thirds(d):
         t0, t1 = d.scan_times[0], d.cmd_times[-1] + 0.01
         a, b = t0 + (t1 - t0) / 3, t0 + 2 * (t1 - t0) / 3
@@ -114,8 +109,10 @@ def test_three_contexts_shuffled_frames_and_ties_equal_python(demo, tmp_path):
     counts = np.stack([np.convolve(raw == k, np.ones(4), "full")[: len(raw)] for k in range(3)], axis=1)
     ties = int(np.sum((counts == counts.max(axis=1, keepdims=True)).sum(axis=1) > 1))
     assert len(set(raw.tolist())) == 3 and np.count_nonzero(np.diff(raw)) > 30 and ties > 10
-    print(f"\nshuffled: raw switches {np.count_nonzero(np.diff(raw))}, filtered switches "
-          f"{np.count_nonzero(np.diff(filtered))}, frames with a tie {ties}")
+    print(
+        f"\nshuffled: raw switches {np.count_nonzero(np.diff(raw))}, filtered switches "
+        f"{np.count_nonzero(np.diff(filtered))}, frames with a tie {ties}"
+    )
 
 
 def test_adaptive_command_equals_python_path_on_every_frame(demo, model, model_path):
@@ -137,9 +134,11 @@ def test_adaptive_command_equals_python_path_on_every_frame(demo, model, model_p
     again = AdaptivePlanner(model_path)
     pose, vel = _odom_at(demo, demo.scan_times[0])
     assert again.plan(demo.ranges[0], pose, vel, goal) == AdaptivePlanner(model_path).plan(
-        _scan(demo, 0), pose, vel, goal)
+        _scan(demo, 0), pose, vel, goal
+    )
 
 
+@pytest.mark.slow
 def test_run_model_records_the_filtered_context_of_the_newest_scan(world, model, model_path):
     curve = world.regions[0]
     run = run_model(Simulator(world), model_path, curve.start, curve.goal, RunConfig(time_limit=8.0))
@@ -166,7 +165,7 @@ def test_single_context_model(model, tmp_path):
 
 def test_bad_input(model, model_path, tmp_path, world):
     planner = AdaptivePlanner(model_path)
-    with pytest.raises(ValueError, match="100 beams.*720-beam"):
+    with pytest.raises(ValueError, match=r"100 beams.*720-beam"):
         planner.classify(np.full(100, np.inf))
     with pytest.raises(ValueError, match="720-beam"):
         planner.plan(LaserScan(np.full(100, np.inf), -1.0, 0.02, 0.1, 30.0), (0, 0, 0), (0, 0), (1, 0, 0))
@@ -176,8 +175,10 @@ def test_bad_input(model, model_path, tmp_path, world):
         "missing_nested": (lambda d: d["scan"].pop("beams"), "scan.beams"),
         "missing_weights": (lambda d: d["classifier"].pop("coefs"), "classifier.coefs"),
         "kind": (lambda d: d.__setitem__("planner", "eband"), "param_names do not match the eband"),
-        "bounds": (lambda d: d["contexts"][1]["params"].__setitem__("max_vel_x", 9.0),
-                   r"contexts\[1\].params.*max_vel_x"),
+        "bounds": (
+            lambda d: d["contexts"][1]["params"].__setitem__("max_vel_x", 9.0),
+            r"contexts\[1\].params.*max_vel_x",
+        ),
     }
     for name, (tamper, message) in cases.items():
         d = json.loads(text)

@@ -1,10 +1,12 @@
 import json
+from pathlib import Path
 
 import pytest
 
-from appld.sim import human
 from appld.paper.evaluate import evaluate
-from appld.sim import make_world
+from appld.sim import human, make_world
+
+pytestmark = pytest.mark.slow  # whole tunes and closed-loop runs
 
 
 @pytest.fixture(scope="module")
@@ -31,13 +33,13 @@ def test_table_rows_and_failure_penalty(hallway, tmp_path):
     assert "*60.00±0.00" in table
     assert "2/2" in table and "0/2" in table
     jpath, cpath = ev.write(tmp_path)
-    data = json.loads(open(jpath).read())
+    data = json.loads(Path(jpath).read_text())
     assert [c["policy"] for c in data["cells"]] == policies
-    assert open(cpath).read().count("\n") == 4  # header + 3 rows
+    assert Path(cpath).read_text().count("\n") == 4  # header + 3 rows
 
 
 def test_bad_input(hallway):
-    spec, demo = hallway
+    spec, _demo = hallway
     with pytest.raises(ValueError, match="trials"):
         evaluate(spec, ["DEFAULT"], trials=0)
     with pytest.raises(ValueError, match="unknown policy"):

@@ -13,8 +13,16 @@ def open_world():
 
 def test_spec_read_from_cpp():
     spec = appld.planner_spec("dwa")
-    assert [p.name for p in spec] == ["max_vel_x", "max_vel_theta", "vx_samples", "vtheta_samples",
-                                      "occdist_scale", "pdist_scale", "gdist_scale", "inflation_radius"]
+    assert [p.name for p in spec] == [
+        "max_vel_x",
+        "max_vel_theta",
+        "vx_samples",
+        "vtheta_samples",
+        "occdist_scale",
+        "pdist_scale",
+        "gdist_scale",
+        "inflation_radius",
+    ]
     assert spec[2].integer and spec[2].lower == 3 and spec[2].upper == 20
     assert [p.default for p in spec] == [0.5, 1.57, 6, 20, 0.1, 0.75, 1.0, 0.30]
     assert "dwa" in appld.planner_kinds()
@@ -70,8 +78,9 @@ def test_wrong_length_ranges():
 
 def test_float32_and_non_contiguous_ranges_rejected():
     scan = open_world().scan((0, 0, 0))
-    f32 = appld.LaserScan(scan.ranges.astype(np.float32), scan.angle_min, scan.angle_increment,
-                          scan.range_min, scan.range_max)
+    f32 = appld.LaserScan(
+        scan.ranges.astype(np.float32), scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max
+    )
     with pytest.raises(TypeError, match="float64"):
         appld.DwaPlanner().plan(f32, (0, 0, 0), (0, 0), (4, 0, 0))
     strided = np.repeat(scan.ranges, 2)[::2]

@@ -1,15 +1,15 @@
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import CURVE_THETA
 
 import appld
-from appld.paper import plots
 from appld.native.simulator import RunConfig, Simulator
+from appld.paper import plots
 from appld.sim import make_world
 
-THETA = {"max_vel_x": 1.0, "max_vel_theta": 1.2, "vx_samples": 5, "vtheta_samples": 12,
-         "occdist_scale": 0.05, "pdist_scale": 0.9, "gdist_scale": 0.6, "inflation_radius": 0.2}
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
@@ -18,29 +18,33 @@ def setup():
     """A 10 s closed-loop DWA demo in the maze's curve and a small two-context model."""
     spec = make_world("jackal_maze", 0)
     curve = spec.regions[0]
-    run = Simulator(spec).run(appld.DwaPlanner(THETA), curve.start, curve.goal, RunConfig(time_limit=10.0))
+    run = Simulator(spec).run(
+        appld.DwaPlanner(CURVE_THETA), curve.start, curve.goal, RunConfig(time_limit=10.0)
+    )
     demo = run.to_demonstration()
     t0, t1 = demo.scan_times[0], demo.cmd_times[-1] + 0.01
     mid = 0.5 * (t0 + t1)
-    model = appld.tune(demo, "dwa", max_evals=4, no_context_evals=2, segmenter=lambda d: [(t0, mid), (mid, t1)])
+    model = appld.tune(
+        demo, "dwa", max_evals=4, no_context_evals=2, segmenter=lambda d: [(t0, mid), (mid, t1)]
+    )
     return spec, run, demo, model
 
 
 def check_png(path, min_kb=20):
-    data = open(path, "rb").read()
+    data = Path(path).read_bytes()
     assert data[:8] == PNG
     assert len(data) > min_kb * 1024, len(data)
 
 
 def test_profiles_figure(setup, tmp_path):
-    spec, run, demo, model = setup
+    _spec, _run, demo, model = setup
     out = plots.plot_profiles(demo, model, tmp_path / "new" / "dir" / "profiles.png", title="test")
     assert out == str(tmp_path / "new" / "dir" / "profiles.png")
     check_png(out)
 
 
 def test_profiles_data_is_what_the_bc_loss_compares(setup):
-    spec, run, demo, model = setup
+    _spec, _run, demo, model = setup
     data = plots.profiles(demo, model)
     assert set(data) == {"DEFAULT", "NO CONTEXT", "APPLD"}
     for matched, loss in data.values():
@@ -48,8 +52,11 @@ def test_profiles_data_is_what_the_bc_loss_compares(setup):
         assert np.all(np.diff(matched[:, 0]) >= 0)
         assert np.isfinite(loss)
     # the stitched APPLD replay matches the model's per-context losses
-    counts = [np.count_nonzero((demo.cmd_times >= a) & (demo.cmd_times < b))
-              for c in model.contexts for a, b in c.segments]
+    counts = [
+        np.count_nonzero((demo.cmd_times >= a) & (demo.cmd_times < b))
+        for c in model.contexts
+        for a, b in c.segments
+    ]
     expected = np.average([c.loss for c in model.contexts], weights=counts)
     assert data["APPLD"][1] == pytest.approx(expected, rel=1e-9, abs=1e-12)
     assert data["DEFAULT"][1] == pytest.approx(appld.bc_loss(demo, "dwa", model.default_params), rel=1e-9)
@@ -69,8 +76,13 @@ def test_top_view_with_runs_coloured_by_context(setup, tmp_path):
     assert np.all(labels[run.odom[:, 0] >= switch] == 1)
     assert np.all(labels[run.odom[:, 0] < switch] == 0)
     assert plots.run_contexts(run) is None  # a plain planner run carries no contexts (-1)
-    out = plots.plot_top_view(spec, tmp_path / "top.png", demo=demo, model=model,
-                              runs={"APPLD": with_contexts, "DEFAULT": [run, failed]})
+    out = plots.plot_top_view(
+        spec,
+        tmp_path / "top.png",
+        demo=demo,
+        model=model,
+        runs={"APPLD": with_contexts, "DEFAULT": [run, failed]},
+    )
     check_png(out)
     check_png(plots.plot_top_view(spec, tmp_path / "bare.png"))
     with pytest.raises(ValueError, match="runs"):
@@ -80,15 +92,19 @@ def test_top_view_with_runs_coloured_by_context(setup, tmp_path):
 
 
 def test_loss_bars(setup, tmp_path):
-    spec, run, demo, model = setup
+    _spec, _run, _demo, model = setup
     check_png(plots.plot_loss_bars(model, tmp_path / "a" / "bars.png"), min_kb=10)
 
 
 def test_demo_outside_the_models_segments_is_an_error(setup, tmp_path):
-    spec, run, demo, model = setup
-    shifted = dataclasses.replace(model, contexts=[dataclasses.replace(c, segments=[(a + 1000.0, b + 1000.0)
-                                                                                   for a, b in c.segments])
-                                                   for c in model.contexts])
+    _spec, _run, demo, model = setup
+    shifted = dataclasses.replace(
+        model,
+        contexts=[
+            dataclasses.replace(c, segments=[(a + 1000.0, b + 1000.0) for a, b in c.segments])
+            for c in model.contexts
+        ],
+    )
     with pytest.raises(ValueError, match="was the model tuned on this demonstration"):
         plots.plot_profiles(demo, shifted, tmp_path / "x.png")
     assert not (tmp_path / "x.png").exists()
@@ -99,7 +115,7 @@ def test_figures_are_closed_in_loops(setup, tmp_path):
 
     import matplotlib.figure
 
-    spec, run, demo, model = setup
+    spec, _run, demo, model = setup
     gc.collect()
     before = sum(isinstance(o, matplotlib.figure.Figure) for o in gc.get_objects())
     for k in range(3):
@@ -112,14 +128,21 @@ def test_figures_are_closed_in_loops(setup, tmp_path):
 
 def test_profiles_on_an_absolute_clock(setup, tmp_path):
     """Bag demonstrations carry ROS time; the figure still renders (times shifted)."""
-    spec, run, demo, model = setup
+    _spec, run, _demo, model = setup
     shift = 1.7e9
-    moved = dataclasses.replace(run, odom=run.odom + np.eye(6)[0] * shift,
-                                commands=run.commands + np.eye(3)[0] * shift,
-                                scan_times=run.scan_times + shift,
-                                cycles=run.cycles + np.array([shift, shift, 0, 0, 0]))
+    moved = dataclasses.replace(
+        run,
+        odom=run.odom + np.eye(6)[0] * shift,
+        commands=run.commands + np.eye(3)[0] * shift,
+        scan_times=run.scan_times + shift,
+        cycles=run.cycles + np.array([shift, shift, 0, 0, 0]),
+    )
     demo2 = moved.to_demonstration()
-    model2 = dataclasses.replace(model, contexts=[dataclasses.replace(c, segments=[(a + shift, b + shift)
-                                                                                  for a, b in c.segments])
-                                                  for c in model.contexts])
+    model2 = dataclasses.replace(
+        model,
+        contexts=[
+            dataclasses.replace(c, segments=[(a + shift, b + shift) for a, b in c.segments])
+            for c in model.contexts
+        ],
+    )
     check_png(plots.plot_profiles(demo2, model2, tmp_path / "abs.png"))

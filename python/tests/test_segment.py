@@ -1,5 +1,6 @@
 """Tests for appld.learn.segment (CHAMP changepoint detection)."""
 
+import itertools
 import math
 import types
 
@@ -36,23 +37,28 @@ def piecewise_gaussian(seed, bounds, n_dims=4, mean_scale=2.0, min_shift=1.5):
             break
     x = np.empty((n, n_dims))
     for k in range(k_seg):
-        x[bounds[k]:bounds[k + 1]] = rng.normal(mu[k], sd[k], (bounds[k + 1] - bounds[k], n_dims))
+        x[bounds[k] : bounds[k + 1]] = rng.normal(mu[k], sd[k], (bounds[k + 1] - bounds[k], n_dims))
     return x
 
 
 # ---------------------------------------------------------------- detection
 
+
 @pytest.mark.parametrize("seed", range(10))
 def test_finds_planted_changepoints(seed):
-    planted = [150, 320, 450]             # 15 s, 17 s, 13 s, 15 s at 10 Hz
+    planted = [150, 320, 450]  # 15 s, 17 s, 13 s, 15 s at 10 Hz
     x = piecewise_gaussian(seed, [0] + planted + [600])
     t = np.arange(600) / HZ
     c = Champ().fit(x, t)
     assert len(c.changepoints_) == len(planted), c.changepoints_
     assert np.all(np.abs(c.changepoints_ - planted) <= 3), c.changepoints_
     np.testing.assert_allclose(c.changepoint_times_, t[c.changepoints_])
-    assert c.segments_ == [(0, c.changepoints_[0]), (c.changepoints_[0], c.changepoints_[1]),
-                           (c.changepoints_[1], c.changepoints_[2]), (c.changepoints_[2], 600)]
+    assert c.segments_ == [
+        (0, c.changepoints_[0]),
+        (c.changepoints_[0], c.changepoints_[1]),
+        (c.changepoints_[1], c.changepoints_[2]),
+        (c.changepoints_[2], 600),
+    ]
     assert c.models_ == ["gauss"] * 4
     labels = Champ().fit_predict(x, t)
     assert labels[0] == 0 and labels[-1] == 3 and np.all(np.diff(labels) >= 0)
@@ -127,6 +133,7 @@ def test_pruning_to_few_particles_still_works():
 
 # ---------------------------------------------------------------- length prior
 
+
 def test_length_prior_no_underflow_for_very_long_segments():
     p = LengthPrior(15.0, 10.0, 3.0)
     L = np.array([1e3, 1e4, 1e4 + 0.1])
@@ -140,15 +147,21 @@ def test_length_prior_no_underflow_for_very_long_segments():
     assert naive == -np.inf
     # asymptotically log mass ~ log(0.1 * pdf) at this scale
     z = (1e4 - 15.0) / 10.0
-    approx = -0.5 * z * z - math.log(10.0 * math.sqrt(2 * math.pi)) + math.log(0.1) \
+    approx = (
+        -0.5 * z * z
+        - math.log(10.0 * math.sqrt(2 * math.pi))
+        + math.log(0.1)
         - norm.logsf((3.0 - 15.0) / 10.0)
+    )
     assert abs(mass[1] - approx) < 0.01 * abs(approx)
     # monotone: longer is less likely in the far tail
     assert sf[0] > sf[1] > sf[2]
 
 
-@pytest.mark.parametrize("L0,L1", [(3.0, 3.1), (4.0, 5.0), (14.9, 15.0), (15.0, 40.0),
-                                   (30.0, 30.1), (60.0, 60.1), (1.0, 3.5), (0.0, 2.0)])
+@pytest.mark.parametrize(
+    "L0,L1",
+    [(3.0, 3.1), (4.0, 5.0), (14.9, 15.0), (15.0, 40.0), (30.0, 30.1), (60.0, 60.1), (1.0, 3.5), (0.0, 2.0)],
+)
 def test_length_prior_matches_direct_computation(L0, L1):
     mu, sig, a = 15.0, 10.0, 3.0
     p = LengthPrior(mu, sig, a)
@@ -162,7 +175,7 @@ def test_length_prior_matches_direct_computation(L0, L1):
         direct_mass = math.log(G(L1) - G(L0)) if G(L1) > G(L0) else -np.inf
     assert float(p.log_mass(L0, L1)) == pytest.approx(direct_mass, rel=1e-9, abs=1e-12)
     assert float(p.log_sf(L1)) == pytest.approx(math.log1p(-G(L1)), rel=1e-9, abs=1e-12)
-    if L1 > a:
+    if a < L1:
         direct_pdf = norm.logpdf(L1, mu, sig) - math.log(Z)
         assert float(p.log_pdf(L1)) == pytest.approx(direct_pdf, rel=1e-12)
 
@@ -177,12 +190,13 @@ def test_length_prior_masses_sum_to_cdf():
 
 # ---------------------------------------------------------------- features
 
+
 def test_scan_features_standardised_and_inf_counted_at_clip():
     n, beams = 50, 30
     rng = np.random.default_rng(0)
     ranges = rng.uniform(0.5, 20.0, (n, beams))
     ranges[:, :5] = np.inf
-    ranges[0, :] = np.inf                   # a scan with no return at all
+    ranges[0, :] = np.inf  # a scan with no return at all
     cmds = np.column_stack([np.full(n, 0.5), rng.normal(0, 0.3, n)])  # v constant
     raw = scan_features_for_segmentation(ranges, cmds, clip=(0.1, 10.0), standardize=False)
     assert raw.shape == (n, 4)
@@ -214,19 +228,23 @@ def test_scan_features_bad_input():
 
 # ---------------------------------------------------------------- validation
 
-@pytest.mark.parametrize("kwargs,msg", [
-    (dict(len_mean=0.0), "len_mean"),
-    (dict(len_mean=-1.0), "len_mean"),
-    (dict(len_sigma=0.0), "len_sigma"),
-    (dict(min_len=-3.0), "min_len"),
-    (dict(min_len=float("nan")), "min_len"),
-    (dict(max_particles=0), "max_particles"),
-    (dict(max_particles=2.5), "max_particles"),
-    (dict(models=()), "models"),
-    (dict(models=("poisson",)), "poisson"),
-    (dict(models="gauss"), "models"),
-    (dict(var_floor=0.0), "var_floor"),
-])
+
+@pytest.mark.parametrize(
+    "kwargs,msg",
+    [
+        (dict(len_mean=0.0), "len_mean"),
+        (dict(len_mean=-1.0), "len_mean"),
+        (dict(len_sigma=0.0), "len_sigma"),
+        (dict(min_len=-3.0), "min_len"),
+        (dict(min_len=float("nan")), "min_len"),
+        (dict(max_particles=0), "max_particles"),
+        (dict(max_particles=2.5), "max_particles"),
+        (dict(models=()), "models"),
+        (dict(models=("poisson",)), "poisson"),
+        (dict(models="gauss"), "models"),
+        (dict(var_floor=0.0), "var_floor"),
+    ],
+)
 def test_bad_parameters_raise(kwargs, msg):
     with pytest.raises(ValueError, match=msg):
         Champ(**kwargs)
@@ -248,7 +266,7 @@ def test_bad_data_raise():
         Champ().fit(x, t[:-1])
     xn = x.copy()
     xn[10, 2] = np.nan
-    with pytest.raises(ValueError, match="NaN.*frame 10, column 2"):
+    with pytest.raises(ValueError, match=r"NaN.*frame 10, column 2"):
         Champ().fit(xn, t)
     tb = t.copy()
     tb[50] = tb[49]
@@ -257,12 +275,13 @@ def test_bad_data_raise():
     with pytest.raises(ValueError, match="monotone"):
         Champ().fit(x, t[::-1])
     with pytest.raises(ValueError, match="min_len"):
-        Champ(min_len=20.0).fit(x, t)          # 10 s of data
+        Champ(min_len=20.0).fit(x, t)  # 10 s of data
     with pytest.raises(ValueError, match="frames"):
         Champ().fit(x[:1], t[:1])
 
 
 # ---------------------------------------------------------------- segment(demo)
+
 
 def make_demo(seed=0, n=600, beams=60, hz=10.0, cmd_hz=20.0):
     """Four contexts: open space, narrow corridor, obstacle field, open + turning."""
@@ -279,7 +298,7 @@ def make_demo(seed=0, n=600, beams=60, hz=10.0, cmd_hz=20.0):
     for k, (m, s, *_rest) in enumerate(regimes):
         i0, i1 = bounds[k], bounds[k + 1]
         ranges[i0:i1] = np.abs(rng.normal(m, s, (i1 - i0, beams))) + 0.1
-    ranges[ranges > 9.0] = np.inf             # no return beyond the sensor's reach
+    ranges[ranges > 9.0] = np.inf  # no return beyond the sensor's reach
     # commands at 20 Hz, each issued 10 ms before the scan it goes with
     cmd_times = 100.0 + np.arange(int((n / hz) * cmd_hz)) / cmd_hz - 0.01
     seg_of_cmd = np.searchsorted(scan_times[bounds[1:-1]] - 0.02, cmd_times, side="right")
@@ -288,8 +307,14 @@ def make_demo(seed=0, n=600, beams=60, hz=10.0, cmd_hz=20.0):
         sel = seg_of_cmd == k
         commands[sel, 0] = v + rng.normal(0, 0.05, sel.sum())
         commands[sel, 1] = w + rng.normal(0, wn, sel.sum())
-    return types.SimpleNamespace(scan_times=scan_times, ranges=ranges, range_min=0.1,
-                                 range_max=30.0, cmd_times=cmd_times, commands=commands), bounds
+    return types.SimpleNamespace(
+        scan_times=scan_times,
+        ranges=ranges,
+        range_min=0.1,
+        range_max=30.0,
+        cmd_times=cmd_times,
+        commands=commands,
+    ), bounds
 
 
 def test_segment_demo_covers_and_finds_contexts():
@@ -297,7 +322,7 @@ def test_segment_demo_covers_and_finds_contexts():
     slices = segment(demo)
     assert slices[0][0] == demo.scan_times[0]
     assert slices[-1][1] >= demo.scan_times[-1] and slices[-1][1] >= demo.cmd_times[-1]
-    for (a0, a1), (b0, _b1) in zip(slices, slices[1:]):
+    for (a0, a1), (b0, _b1) in itertools.pairwise(slices):
         assert a1 == b0 and a0 < a1
     # every scan falls in exactly one half-open slice
     counts = sum(((demo.scan_times >= t0) & (demo.scan_times < t1)).astype(int) for t0, t1 in slices)
@@ -318,8 +343,9 @@ def test_segment_demo_stationary_single_slice_and_kwargs():
     demo, _ = make_demo()
     rng = np.random.default_rng(5)
     demo.ranges = np.abs(rng.normal(4.0, 1.0, demo.ranges.shape)) + 0.1
-    demo.commands = np.column_stack([1.0 + rng.normal(0, 0.05, len(demo.cmd_times)),
-                                     rng.normal(0, 0.1, len(demo.cmd_times))])
+    demo.commands = np.column_stack(
+        [1.0 + rng.normal(0, 0.05, len(demo.cmd_times)), rng.normal(0, 0.1, len(demo.cmd_times))]
+    )
     slices = segment(demo, min_len=2.0, max_particles=50)
     assert len(slices) == 1
     assert slices[0][0] == demo.scan_times[0]
@@ -329,6 +355,7 @@ def test_segment_demo_stationary_single_slice_and_kwargs():
 
 def test_segment_demo_command_alignment():
     from appld.learn.segment import _commands_at
+
     st = np.array([0.0, 0.1, 0.2, 0.3])
     ct = np.array([0.15, 0.25])
     cmd = np.array([[1.0, 0.1], [2.0, 0.2]])

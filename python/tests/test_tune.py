@@ -2,34 +2,22 @@ import json
 
 import numpy as np
 import pytest
+from conftest import CURVE_THETA, halves
 
 import appld
 from appld.learn.optimize import optimize
-from appld.native.simulator import RunConfig, Simulator
 from appld.sim import make_world
 
-THETA = {"max_vel_x": 1.0, "max_vel_theta": 1.2, "vx_samples": 5, "vtheta_samples": 12,
-         "occdist_scale": 0.05, "pdist_scale": 0.9, "gdist_scale": 0.6, "inflation_radius": 0.2}
+pytestmark = pytest.mark.slow  # whole tunes and closed-loop runs
 
 
 @pytest.fixture(scope="module")
-def demo():
-    """14 s of the DWA driving the maze's curvy pathway with known parameters."""
-    spec = make_world("jackal_maze", 0)
-    curve = spec.regions[0]
-    run = Simulator(spec).run(appld.DwaPlanner(THETA), curve.start, curve.goal, RunConfig(time_limit=14.0))
-    assert run.outcome in ("success", "timeout")
-    return run.to_demonstration()
-
-
-def halves(demo):
-    t0, t1 = demo.scan_times[0], demo.cmd_times[-1] + 0.01
-    mid = 0.5 * (t0 + t1)
-    return [(t0, mid), (mid, t1)]
+def demo(curve_demo):
+    return curve_demo
 
 
 def test_own_parameters_give_zero_loss_and_cmaes_gets_close(demo):
-    assert appld.bc_loss(demo, "dwa", THETA) < 1e-12
+    assert appld.bc_loss(demo, "dwa", CURVE_THETA) < 1e-12
     default = appld.bc_loss(demo, "dwa")
     result = optimize(demo, "dwa", seed=0, max_evals=40, workers=2)
     assert result.evaluations <= 40
@@ -110,7 +98,7 @@ def planted_model():
 
 
 def test_planted_demo_gives_four_contexts_at_the_region_boundaries(planted_model):
-    demo, spans, model = planted_model
+    _demo, spans, model = planted_model
     assert len(model.contexts) == 4
     found = [c.segments[0][0] for c in model.contexts[1:]]
     truth = [spans[name][0] for name in ("obstacle", "corridor", "open")]
@@ -118,7 +106,7 @@ def test_planted_demo_gives_four_contexts_at_the_region_boundaries(planted_model
 
 
 def test_planted_contexts_tune_well_below_the_defaults(planted_model):
-    demo, spans, model = planted_model
+    _demo, _spans, model = planted_model
     for c in model.contexts:
         assert c.loss * 5 <= c.default_loss, (c.name, c.loss, c.default_loss)
 

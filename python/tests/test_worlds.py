@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from scipy.ndimage import distance_transform_edt
 
-from appld.sim.jackal_maze import jackal_maze
 from appld.sim import JACKAL_HALF_EXTENTS, WORLD_NAMES, Region, WorldSpec, make_world
+from appld.sim.jackal_maze import jackal_maze
 
 BARN_PATH = "/work/shared/data/barn/barn.npz"
 
@@ -72,19 +72,19 @@ def test_world_names_and_types(maze, hallway):
         assert not w.occupancy.flags.writeable and not w.route.flags.writeable
         assert all(isinstance(r, Region) for r in w.regions)
         assert w.start == w.regions[0].start and w.goal == w.regions[-1].goal
-    with pytest.raises(Exception):
+    with pytest.raises(AttributeError):
         maze.name = "other"
 
 
 def test_unknown_world_is_value_error():
-    with pytest.raises(ValueError, match="jackal_maze.*bwi_hallway"):
+    with pytest.raises(ValueError, match=r"jackal_maze.*bwi_hallway"):
         make_world("no_such_world")
     with pytest.raises(ValueError):
         make_world("barn_300", barn_path=BARN_PATH)
 
 
 def test_determinism():
-    a = jackal_maze.__wrapped__(3)   # bypass the cache: built twice from scratch
+    a = jackal_maze.__wrapped__(3)  # bypass the cache: built twice from scratch
     b = jackal_maze.__wrapped__(3)
     assert np.array_equal(a.occupancy, b.occupancy)
     assert np.array_equal(a.route, b.route)
@@ -149,7 +149,9 @@ def test_obstacle_field_passages(maze):
     bound = [p["r"] if p["kind"] == "disc" else p["h"] * math.sqrt(2) for p in posts]
     for i in range(len(posts)):
         for j in range(i):
-            gap = math.hypot(posts[i]["x"] - posts[j]["x"], posts[i]["y"] - posts[j]["y"]) - bound[i] - bound[j]
+            gap = (
+                math.hypot(posts[i]["x"] - posts[j]["x"], posts[i]["y"] - posts[j]["y"]) - bound[i] - bound[j]
+            )
             assert gap >= 1.0 - 1e-9
     # the field really is cluttered: the route passes close to posts somewhere
     d = clearance_at(maze, maze.route)
@@ -169,7 +171,7 @@ def test_corridor_is_narrow_and_open_space_is_open(maze):
     open_ = d[labels == 3]
     assert np.mean(open_ > 1.5) > 0.6
     curve = d[labels == 0]
-    assert 0.75 <= curve.min() and curve.max() <= 1.05   # 1.6–2.0 m wide pathway
+    assert curve.min() >= 0.75 and curve.max() <= 1.05  # 1.6–2.0 m wide pathway
 
 
 def test_regions_in_traversal_order(maze):
@@ -189,7 +191,7 @@ def test_regions_in_traversal_order(maze):
             tangent = math.atan2(*(maze.route[j] - maze.route[i0])[::-1])
             assert abs(math.remainder(pose[2] - tangent, 2 * math.pi)) < 0.2
         if k + 1 < len(maze.regions):
-            assert reg.goal == maze.regions[k + 1].start   # regions touch end to end
+            assert reg.goal == maze.regions[k + 1].start  # regions touch end to end
     starts = [float(s[np.argmin(np.hypot(*(maze.route - r.start[:2]).T))]) for r in maze.regions]
     assert starts == sorted(starts) and starts[0] == 0.0
     assert np.hypot(*(maze.route[-1] - np.array(maze.goal[:2]))) < 1e-9
@@ -215,7 +217,7 @@ def test_hallway(hallway):
     assert 12.0 <= hallway.size[0] <= 16.0
     assert 11.0 <= hallway.route_length <= 15.0
     d = clearance_at(hallway, route)
-    assert 2.0 <= 2 * d.min() <= 2.6          # 2.0–2.5 m wide
+    assert 2.0 <= 2 * d.min() <= 2.6  # 2.0–2.5 m wide
     assert (d >= 0.3 + 0.5).all()
     assert hallway.footprint_free(*hallway.start) and hallway.footprint_free(*hallway.goal)
     assert hallway.region_at(route[:, 0], route[:, 1]).tolist() == [0] * len(route)

@@ -19,9 +19,9 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
-from appld.learn.classifier import ContextClassifier, forward  # noqa: E402
-from appld.learn.features import FeatureSpec, scan_features  # noqa: E402
-from appld.learn.mode_filter import ModeFilter, mode_filter  # noqa: E402
+from appld.learn.classifier import ContextClassifier, forward
+from appld.learn.features import FeatureSpec, scan_features
+from appld.learn.mode_filter import ModeFilter, mode_filter
 
 BEAMS = 720
 RANGE_MIN, RANGE_MAX = 0.1, 30.0
@@ -57,7 +57,7 @@ def main():
     labels = np.arange(800) * 4 // 800
     clf = ContextClassifier(spec=spec, max_iter=50, seed=0).fit(feats, labels)
     model = clf.to_dict()
-    loaded = ContextClassifier.from_dict(model)   # a deployment: validated once, numpy forward
+    loaded = ContextClassifier.from_dict(model)  # a deployment: validated once, numpy forward
     frames = scans(args.frames, seed=2)
     n = args.frames
 
@@ -86,13 +86,17 @@ def main():
         x = scan_features(frames, RANGE_MIN, RANGE_MAX, spec)
         mode_filter(forward(model, x), args.window)
 
-    print(f"{BEAMS}-beam scans, {spec.bins} bins, hidden {clf.hidden}, {len(clf.classes_)} classes, "
-          f"window {args.window}, {n} frames; best / median of {args.repeat} runs, µs per frame")
-    for name, fn in (("per frame: features + forward + mode filter", per_frame),
-                     ("  features only (C++ via cffi)", features_only),
-                     ("  forward only (numpy)", forward_only),
-                     ("  ModeFilter.update only", filter_only),
-                     ("batched offline: features + forward + mode_filter", batched)):
+    print(
+        f"{BEAMS}-beam scans, {spec.bins} bins, hidden {clf.hidden}, {len(clf.classes_)} classes, "
+        f"window {args.window}, {n} frames; best / median of {args.repeat} runs, µs per frame"
+    )
+    for name, fn in (
+        ("per frame: features + forward + mode filter", per_frame),
+        ("  features only (C++ via cffi)", features_only),
+        ("  forward only (numpy)", forward_only),
+        ("  ModeFilter.update only", filter_only),
+        ("batched offline: features + forward + mode_filter", batched),
+    ):
         best, med = best_median(fn, args.repeat)
         print(f"{name:52s} {1e6 * best / n:8.1f} {1e6 * med / n:8.1f}")
 

@@ -34,8 +34,9 @@ def main():
         demo = Demonstration.load(sys.argv[1])
     else:
         spec = make_world("jackal_maze", 0)
-        run = Simulator(spec).run(appld.DwaPlanner({"max_vel_x": 1.0}), spec.start, spec.goal,
-                                  RunConfig(time_limit=90))
+        run = Simulator(spec).run(
+            appld.DwaPlanner({"max_vel_x": 1.0}), spec.start, spec.goal, RunConfig(time_limit=90)
+        )
         demo = run.to_demonstration()
     duration = demo.duration
     t = time.perf_counter()
@@ -51,8 +52,10 @@ def main():
     for frac in (0.25, 0.5, 1.0):
         t0 = demo.scan_times[0]
         seg = (t0, t0 + frac * duration)
-        s = timed(lambda: bc_loss(demo, planner, None, seg))
-        print(f"  first {frac * duration:5.1f} s of it: {s * 1e3:.0f} ms ({s / (frac * duration) * 1e3:.1f} ms per demo second)")
+        s = timed(lambda seg=seg: bc_loss(demo, planner, None, seg))
+        per_second = s / (frac * duration) * 1e3
+        head = f"  first {frac * duration:5.1f} s of it"
+        print(f"{head}: {s * 1e3:.0f} ms ({per_second:.1f} ms per demo second)")
     thetas = [{"max_vel_x": 0.3 + 0.1 * k, "vtheta_samples": 10 + 2 * k} for k in range(8)]
 
     def evaluate(theta):
@@ -64,8 +67,10 @@ def main():
             t = time.perf_counter()
             list(pool.map(evaluate, thetas))
             rates[workers] = len(thetas) / (time.perf_counter() - t)
-    print(f"throughput: 1 thread {rates[1]:.2f} eval/s, 2 threads {rates[2]:.2f} eval/s "
-          f"= {rates[2] / rates[1]:.2f}x")
+    print(
+        f"throughput: 1 thread {rates[1]:.2f} eval/s, 2 threads {rates[2]:.2f} eval/s "
+        f"= {rates[2] / rates[1]:.2f}x"
+    )
 
 
 if __name__ == "__main__":

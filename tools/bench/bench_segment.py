@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
-from appld.learn.segment import Champ  # noqa: E402
+from appld.learn.segment import Champ
 
 
 def series(n, dims=4, hz=10.0, seg_s=15.0, seed=0):
@@ -43,9 +43,11 @@ def main():
                 c = Champ(**kwargs).fit(x, t)
                 times.append(time.perf_counter() - t0)
             planted = n // seg - (1 if n % seg == 0 else 0)
-            print(f"n={n:5d} frames, 4 features, models={c.models!s:20s} "
-                  f"best {min(times) * 1e3:7.1f} ms  median {np.median(times) * 1e3:7.1f} ms  "
-                  f"changepoints found {len(c.changepoints_)} (planted {planted})")
+            print(
+                f"n={n:5d} frames, 4 features, models={c.models!s:20s} "
+                f"best {min(times) * 1e3:7.1f} ms  median {np.median(times) * 1e3:7.1f} ms  "
+                f"changepoints found {len(c.changepoints_)} (planted {planted})"
+            )
 
 
 if __name__ == "__main__":

@@ -10,8 +10,7 @@ import argparse
 import time
 
 import appld
-from appld.sim import human
-from appld.sim import make_world
+from appld.sim import human, make_world
 
 
 def main():
@@ -33,10 +32,15 @@ def main():
     for c in model.contexts:
         below = c.loss < c.default_loss and (len(model.contexts) == 1 or c.loss < c.no_context_loss)
         ok &= below
-        print(f"  {c.name}: APPLD {c.loss:.4f}  DEFAULT {c.default_loss:.4f}  NO CONTEXT {c.no_context_loss:.4f}"
-              f"  {'below both' if below else 'NOT below both'}")
+        print(
+            f"  {c.name}: APPLD {c.loss:.4f}  DEFAULT {c.default_loss:.4f}"
+            f"  NO CONTEXT {c.no_context_loss:.4f}"
+            f"  {'below both' if below else 'NOT below both'}"
+        )
     w = model.report["whole_demo_loss"]
-    print(f"  whole demo: APPLD {w['appld']:.4f}  DEFAULT {w['default']:.4f}  NO CONTEXT {w['no_context']:.4f}")
+    print(
+        f"  whole demo: APPLD {w['appld']:.4f}  DEFAULT {w['default']:.4f}  NO CONTEXT {w['no_context']:.4f}"
+    )
     print("every context below DEFAULT and NO CONTEXT" if ok else "some context is not below both")
 
 

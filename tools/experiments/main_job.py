@@ -17,8 +17,9 @@ def main():
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--workers", type=int, default=None)
     args = ap.parse_args()
-    run_experiment(args.output, trials=args.trials, max_evals=args.max_evals, seed=args.seed,
-                   workers=args.workers)
+    run_experiment(
+        args.output, trials=args.trials, max_evals=args.max_evals, seed=args.seed, workers=args.workers
+    )
 
 
 if __name__ == "__main__":

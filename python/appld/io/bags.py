@@ -30,15 +30,16 @@ from pathlib import Path
 
 import numpy as np
 
-from appld.extras import require
+from appld.extras import missing_extra
 
-require("rosbags", "bags", "reading and writing ROS bags")
-
-from rosbags.highlevel import AnyReader
-from rosbags.rosbag1 import Writer as Writer1
-from rosbags.rosbag2 import StoragePlugin
-from rosbags.rosbag2 import Writer as Writer2
-from rosbags.typesys import Stores, get_typestore
+try:
+    from rosbags.highlevel import AnyReader
+    from rosbags.rosbag1 import Writer as Writer1
+    from rosbags.rosbag2 import StoragePlugin
+    from rosbags.rosbag2 import Writer as Writer2
+    from rosbags.typesys import Stores, get_typestore
+except ImportError as e:
+    raise missing_extra("rosbags", "bags", "reading and writing ROS bags") from e
 from tqdm import tqdm
 
 from appld.demonstration import Demonstration, StaticMap
@@ -59,9 +60,19 @@ class _TopicError(ValueError):
     """A problem found in a readable bag, already described with bag and topic."""
 
 
-def read_bag(path, scan="/scan", odom="/odom", cmd="/cmd_vel", goal=None, map=None, joy=None,
-             joy_axes=(1, 0), joy_scale=JACKAL_JOY_SCALE, use_header_stamps=False,
-             progress=None) -> Demonstration:
+def read_bag(
+    path,
+    scan="/scan",
+    odom="/odom",
+    cmd="/cmd_vel",
+    goal=None,
+    map=None,
+    joy=None,
+    joy_axes=(1, 0),
+    joy_scale=JACKAL_JOY_SCALE,
+    use_header_stamps=False,
+    progress=None,
+) -> Demonstration:
     """Build a demonstration from a ROS 1 ``.bag`` file or a ROS 2 bag directory.
 
     ``scan`` (LaserScan), ``odom`` (Odometry) and the command source are required.  Commands
@@ -84,19 +95,26 @@ def read_bag(path, scan="/scan", odom="/odom", cmd="/cmd_vel", goal=None, map=No
     if not path.exists():
         raise ValueError(f"bag {str(path)!r} does not exist")
     if path.is_file() and path.suffix != ".bag":
-        raise ValueError(f"bag {str(path)!r}: a ROS 1 bag file must end in .bag; "
-                         f"a ROS 2 bag is read from its directory")
+        raise ValueError(
+            f"bag {str(path)!r}: a ROS 1 bag file must end in .bag; a ROS 2 bag is read from its directory"
+        )
     command_topic = joy if joy is not None else cmd
     if command_topic is None:
         raise ValueError("read_bag needs a command topic: cmd (Twist) or joy (Joy)")
-    wanted = {scan: (LASER_SCAN,), odom: (ODOMETRY,),
-              command_topic: (JOY,) if joy is not None else (TWIST, TWIST_STAMPED),
-              goal: (POSE_STAMPED,), map: (OCCUPANCY_GRID,)}
+    wanted = {
+        scan: (LASER_SCAN,),
+        odom: (ODOMETRY,),
+        command_topic: (JOY,) if joy is not None else (TWIST, TWIST_STAMPED),
+        goal: (POSE_STAMPED,),
+        map: (OCCUPANCY_GRID,),
+    }
     wanted.pop(None, None)
     named = [t for t in (scan, odom, command_topic, goal, map) if t is not None]
     if len(wanted) != len(named):
-        raise ValueError(f"read_bag needs distinct topics, got scan={scan!r} odom={odom!r} "
-                         f"{'joy' if joy is not None else 'cmd'}={command_topic!r} goal={goal!r} map={map!r}")
+        raise ValueError(
+            f"read_bag needs distinct topics, got scan={scan!r} odom={odom!r} "
+            f"{'joy' if joy is not None else 'cmd'}={command_topic!r} goal={goal!r} map={map!r}"
+        )
 
     try:
         messages = _read_topics(path, wanted, use_header_stamps, progress)
@@ -106,8 +124,9 @@ def read_bag(path, scan="/scan", odom="/odom", cmd="/cmd_vel", goal=None, map=No
         # A damaged file makes rosbags (and apsw, numpy, the mcap parser below it) raise
         # nearly anything — fuzzing found a dozen exception types, including MemoryError for
         # a corrupted length field — so everything from reading is reported as one kind.
-        raise ValueError(f"bag {str(path)!r} is unreadable (corrupt or truncated?): "
-                         f"{type(e).__name__}: {e}") from e
+        raise ValueError(
+            f"bag {str(path)!r} is unreadable (corrupt or truncated?): {type(e).__name__}: {e}"
+        ) from e
 
     fields = _topic(scan, lambda: _scans(messages[scan]))
     fields.update(_topic(odom, lambda: _odometry(messages[odom])))
@@ -159,16 +178,19 @@ def write_bag(demo: Demonstration, path, version=1, storage="sqlite3") -> None:
 
     make = _MessageFactory(typestore)
     start = min(demo.scan_times[0], demo.odom_times[0], demo.cmd_times[0])
-    streams = [("/scan", LASER_SCAN, demo.scan_times, make.scans(demo)),
-               ("/odom", ODOMETRY, demo.odom_times, make.odometry(demo)),
-               ("/cmd_vel", TWIST, demo.cmd_times, make.twists(demo)),
-               ("/move_base_simple/goal", POSE_STAMPED, [start], [make.goal(demo, start)])]
+    streams = [
+        ("/scan", LASER_SCAN, demo.scan_times, make.scans(demo)),
+        ("/odom", ODOMETRY, demo.odom_times, make.odometry(demo)),
+        ("/cmd_vel", TWIST, demo.cmd_times, make.twists(demo)),
+        ("/move_base_simple/goal", POSE_STAMPED, [start], [make.goal(demo, start)]),
+    ]
     if demo.static_map is not None:
         streams.append(("/map", OCCUPANCY_GRID, [start], [make.static_map(demo.static_map, start)]))
 
     with writer:
-        connections = [writer.add_connection(topic, msgtype, typestore=typestore)
-                       for topic, msgtype, _, _ in streams]
+        connections = [
+            writer.add_connection(topic, msgtype, typestore=typestore) for topic, msgtype, _, _ in streams
+        ]
         # Written in global time order, as a recorder would, so every storage's index is sorted.
         timed = [[(_nanoseconds(t), i) for t in times] for i, (_, _, times, _) in enumerate(streams)]
         messages = [iter(msgs) for _, _, _, msgs in streams]
@@ -183,19 +205,24 @@ def _read_topics(path, wanted, use_header_stamps, progress):
         topics = reader.topics
         for topic, types in wanted.items():
             if topic not in topics:
-                raise _TopicError(f"bag {str(path)!r} has no topic {topic!r}; "
-                                  f"it has {sorted(topics)}")
+                raise _TopicError(f"bag {str(path)!r} has no topic {topic!r}; it has {sorted(topics)}")
             found = topics[topic].msgtype
             if found not in types:
-                raise _TopicError(f"topic {topic!r} in bag {str(path)!r} carries "
-                                  f"{found or 'several message types'}, expected {' or '.join(types)}")
+                raise _TopicError(
+                    f"topic {topic!r} in bag {str(path)!r} carries "
+                    f"{found or 'several message types'}, expected {' or '.join(types)}"
+                )
         connections = [c for c in reader.connections if c.topic in wanted]
         messages = {topic: [] for topic in wanted}
         total = sum(topics[topic].msgcount for topic in wanted)
         show = sys.stderr.isatty() if progress is None else bool(progress)
-        for connection, receive_ns, raw in tqdm(reader.messages(connections=connections),
-                                                total=total, disable=not show, unit="msg",
-                                                desc=f"reading {path.name}"):
+        for connection, receive_ns, raw in tqdm(
+            reader.messages(connections=connections),
+            total=total,
+            disable=not show,
+            unit="msg",
+            desc=f"reading {path.name}",
+        ):
             msg = reader.deserialize(raw, connection.msgtype)
             if use_header_stamps and hasattr(msg, "header"):
                 stamp = msg.header.stamp
@@ -222,28 +249,37 @@ def _times(received):
     steps = np.diff(times)
     if (steps <= 0).any():
         i = int(np.argmax(steps <= 0))
-        raise ValueError(f"time stamps must strictly increase; message {i + 1} at {times[i + 1]:.9f} s "
-                         f"follows message {i} at {times[i]:.9f} s")
+        raise ValueError(
+            f"time stamps must strictly increase; message {i + 1} at {times[i + 1]:.9f} s "
+            f"follows message {i} at {times[i]:.9f} s"
+        )
     return times
 
 
 def _scans(received):
     first = received[0][1]
-    geometry = (first.angle_min, first.angle_increment, first.range_min, first.range_max,
-                len(first.ranges))
+    geometry = (first.angle_min, first.angle_increment, first.range_min, first.range_max, len(first.ranges))
     ranges = np.empty((len(received), geometry[-1]), dtype=np.float64)
     for i, (_, msg) in enumerate(received):
         here = (msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max, len(msg.ranges))
         if here != geometry:
-            raise ValueError(f"scan {i} has (angle_min, angle_increment, range_min, range_max, beams) "
-                             f"= {here}, but the first scan has {geometry}")
+            raise ValueError(
+                f"scan {i} has (angle_min, angle_increment, range_min, range_max, beams) "
+                f"= {here}, but the first scan has {geometry}"
+            )
         ranges[i] = msg.ranges
     with np.errstate(invalid="ignore"):
         no_return = ~((ranges >= first.range_min) & (ranges <= first.range_max))
     ranges[no_return] = np.inf
     angle_min, angle_increment, range_min, range_max, _ = (float(x) for x in geometry)
-    return dict(scan_times=_times(received), ranges=ranges, angle_min=angle_min,
-                angle_increment=angle_increment, range_min=range_min, range_max=range_max)
+    return dict(
+        scan_times=_times(received),
+        ranges=ranges,
+        angle_min=angle_min,
+        angle_increment=angle_increment,
+        range_min=range_min,
+        range_max=range_max,
+    )
 
 
 def _yaw(q):
@@ -251,37 +287,43 @@ def _yaw(q):
 
 
 def _odometry(received):
-    poses = np.array([(m.pose.pose.position.x, m.pose.pose.position.y, _yaw(m.pose.pose.orientation))
-                      for _, m in received])
+    poses = np.array(
+        [(m.pose.pose.position.x, m.pose.pose.position.y, _yaw(m.pose.pose.orientation)) for _, m in received]
+    )
     velocities = np.array([(m.twist.twist.linear.x, m.twist.twist.angular.z) for _, m in received])
     return dict(odom_times=_times(received), poses=poses, velocities=velocities)
 
 
 def _twist_commands(received):
     twists = [m.twist if hasattr(m, "twist") else m for _, m in received]
-    return dict(cmd_times=_times(received),
-                commands=np.array([(t.linear.x, t.angular.z) for t in twists]))
+    return dict(cmd_times=_times(received), commands=np.array([(t.linear.x, t.angular.z) for t in twists]))
 
 
 def _joy_commands(received, axes, scale):
     axes = tuple(int(a) for a in axes)
     scale = tuple(float(s) for s in scale)
     if len(axes) != 2 or len(scale) != 2 or min(axes) < 0:
-        raise ValueError(f"joy_axes and joy_scale must be (v, ω) pairs of non-negative axis indices "
-                         f"and scales, got {axes} and {scale}")
+        raise ValueError(
+            f"joy_axes and joy_scale must be (v, ω) pairs of non-negative axis indices "
+            f"and scales, got {axes} and {scale}"
+        )
     commands = np.empty((len(received), 2))
     for i, (_, msg) in enumerate(received):
         if max(axes) >= len(msg.axes):
-            raise ValueError(f"Joy message {i} has {len(msg.axes)} axes; joy_axes={axes} needs "
-                             f"{max(axes) + 1}")
+            raise ValueError(
+                f"Joy message {i} has {len(msg.axes)} axes; joy_axes={axes} needs {max(axes) + 1}"
+            )
         commands[i] = scale[0] * msg.axes[axes[0]], scale[1] * msg.axes[axes[1]]
     return dict(cmd_times=_times(received), commands=commands)
 
 
 def _check_frame(msg, odom_frame, what):
     if msg.header.frame_id != odom_frame:
-        warnings.warn(f"{what} is in frame {msg.header.frame_id!r} but odometry in {odom_frame!r}; "
-                      f"no transform is applied", stacklevel=4)
+        warnings.warn(
+            f"{what} is in frame {msg.header.frame_id!r} but odometry in {odom_frame!r}; "
+            f"no transform is applied",
+            stacklevel=4,
+        )
 
 
 def _goal(received, odom_frame):
@@ -295,14 +337,17 @@ def _static_map(received, odom_frame):
     _check_frame(msg, odom_frame, "map")
     info = msg.info
     if abs(_yaw(info.origin.orientation)) > 1e-9:
-        raise ValueError(f"map origin is rotated by {_yaw(info.origin.orientation)} rad; "
-                         f"rotated maps are not supported")
+        raise ValueError(
+            f"map origin is rotated by {_yaw(info.origin.orientation)} rad; rotated maps are not supported"
+        )
     data = np.asarray(msg.data, dtype=np.int8)
     if data.size != info.width * info.height:
         raise ValueError(f"map data has {data.size} cells, info says {info.width} × {info.height}")
-    return StaticMap(occupancy=data.reshape(info.height, info.width),
-                     map_resolution=float(info.resolution),
-                     map_origin=(info.origin.position.x, info.origin.position.y))
+    return StaticMap(
+        occupancy=data.reshape(info.height, info.width),
+        map_resolution=float(info.resolution),
+        map_origin=(info.origin.position.x, info.origin.position.y),
+    )
 
 
 def _nanoseconds(t):
@@ -320,8 +365,7 @@ class _MessageFactory:
 
     def _header(self, t, frame, seq=0):
         ns = _nanoseconds(t)
-        stamp = self.types["builtin_interfaces/msg/Time"](sec=ns // 1_000_000_000,
-                                                         nanosec=ns % 1_000_000_000)
+        stamp = self.types["builtin_interfaces/msg/Time"](sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
         extra = {"seq": seq} if self.ros1 else {}
         return self.types["std_msgs/msg/Header"](stamp=stamp, frame_id=frame, **extra)
 
@@ -332,29 +376,40 @@ class _MessageFactory:
         t = self.types
         return t["geometry_msgs/msg/Pose"](
             position=t["geometry_msgs/msg/Point"](x=x, y=y, z=0.0),
-            orientation=t["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=math.sin(yaw / 2),
-                                                          w=math.cos(yaw / 2)))
+            orientation=t["geometry_msgs/msg/Quaternion"](
+                x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2)
+            ),
+        )
 
     def scans(self, demo):
         scan_time = float(np.median(np.diff(demo.scan_times))) if len(demo.scan_times) > 1 else 0.0
         angle_max = demo.angle_min + demo.angle_increment * (demo.ranges.shape[1] - 1)
         for i, (t, ranges) in enumerate(zip(demo.scan_times, demo.ranges)):
             yield self.types[LASER_SCAN](
-                header=self._header(t, "base_laser", i), angle_min=demo.angle_min,
-                angle_max=angle_max, angle_increment=demo.angle_increment, time_increment=0.0,
-                scan_time=scan_time, range_min=demo.range_min, range_max=demo.range_max,
-                ranges=ranges.astype(np.float32), intensities=np.empty(0, dtype=np.float32))
+                header=self._header(t, "base_laser", i),
+                angle_min=demo.angle_min,
+                angle_max=angle_max,
+                angle_increment=demo.angle_increment,
+                time_increment=0.0,
+                scan_time=scan_time,
+                range_min=demo.range_min,
+                range_max=demo.range_max,
+                ranges=ranges.astype(np.float32),
+                intensities=np.empty(0, dtype=np.float32),
+            )
 
     def odometry(self, demo):
         t = self.types
         zeros = np.zeros(36)
         for i, (stamp, (x, y, yaw), (v, w)) in enumerate(zip(demo.odom_times, demo.poses, demo.velocities)):
             yield t[ODOMETRY](
-                header=self._header(stamp, "odom", i), child_frame_id="base_link",
+                header=self._header(stamp, "odom", i),
+                child_frame_id="base_link",
                 pose=t["geometry_msgs/msg/PoseWithCovariance"](pose=self._pose(x, y, yaw), covariance=zeros),
                 twist=t["geometry_msgs/msg/TwistWithCovariance"](
-                    twist=t[TWIST](linear=self._vector(x=v), angular=self._vector(z=w)),
-                    covariance=zeros))
+                    twist=t[TWIST](linear=self._vector(x=v), angular=self._vector(z=w)), covariance=zeros
+                ),
+            )
 
     def twists(self, demo):
         for v, w in demo.commands:
@@ -366,8 +421,12 @@ class _MessageFactory:
     def static_map(self, grid, t):
         height, width = grid.occupancy.shape
         info = self.types["nav_msgs/msg/MapMetaData"](
-            map_load_time=self._header(t, "odom").stamp, resolution=grid.map_resolution,
-            width=width, height=height, origin=self._pose(*grid.map_origin, 0.0))
+            map_load_time=self._header(t, "odom").stamp,
+            resolution=grid.map_resolution,
+            width=width,
+            height=height,
+            origin=self._pose(*grid.map_origin, 0.0),
+        )
         # uint8 255 is int8 -1, ROS's "unknown"; 0..100 are the same in both.
         data = grid.occupancy.reshape(-1).view(np.int8)
         return self.types[OCCUPANCY_GRID](header=self._header(t, "odom"), info=info, data=data)

@@ -76,6 +76,7 @@ a file that is in the way but was not written by APPLD is an error.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -108,14 +109,31 @@ _DWA_NAMES = {
     "pdist_scale": ("path_distance_bias", "pdist_scale"),
     "gdist_scale": ("goal_distance_bias", "gdist_scale"),
 }
-_EBAND_NAMES = {name: (name,) for name in ("max_vel_lin", "max_vel_th", "eband_internal_force_gain",
-                                           "eband_external_force_gain", "costmap_weight")}
+_EBAND_NAMES = {
+    name: (name,)
+    for name in (
+        "max_vel_lin",
+        "max_vel_th",
+        "eband_internal_force_gain",
+        "eband_external_force_gain",
+        "costmap_weight",
+    )
+}
 _RESERVED = {"default", "no_context", "index"}
 # What each planner's dynamic_reconfigure server declares (BaseLocalPlanner.cfg,
 # EBandPlanner.cfg), among the names written here.
 _RECONFIGURABLE = {
-    "dwa": {"max_vel_x", "max_vel_theta", "min_vel_theta", "vx_samples", "vtheta_samples",
-            "occdist_scale", "pdist_scale", "gdist_scale", "dwa"},
+    "dwa": {
+        "max_vel_x",
+        "max_vel_theta",
+        "min_vel_theta",
+        "vx_samples",
+        "vtheta_samples",
+        "occdist_scale",
+        "pdist_scale",
+        "gdist_scale",
+        "dwa",
+    },
     "eband": set(_EBAND_NAMES),
 }
 
@@ -137,7 +155,7 @@ def ros_params(planner: str, params: dict, *, inflation_layers=DEFAULT_INFLATION
     elif planner == "eband":
         table = _EBAND_NAMES
         unmapped = set(names) - set(table)
-    else:                                            # planner_spec knows it, we do not
+    else:  # planner_spec knows it, we do not
         raise ValueError(f"no ROS parameter mapping for planner {planner!r}")
     if unmapped:
         raise ValueError(f"no ROS name for {planner} parameters {sorted(unmapped)}")
@@ -173,12 +191,22 @@ def reconfigure_servers(planner: str, *, inflation_layers=DEFAULT_INFLATION_LAYE
     params = {p.name: (int(p.default) if p.integer else p.default) for p in planner_spec(planner)}
     tree = ros_params(planner, params, inflation_layers=inflation_layers)
     keys = [k for k in tree[PLANNER_NAMESPACE[planner]] if k in _RECONFIGURABLE[planner]]
-    servers = [{"server": f"{NODE}/{PLANNER_NAMESPACE[planner]}",
-                "namespace": PLANNER_NAMESPACE[planner], "keys": keys}]
+    servers = [
+        {
+            "server": f"{NODE}/{PLANNER_NAMESPACE[planner]}",
+            "namespace": PLANNER_NAMESPACE[planner],
+            "keys": keys,
+        }
+    ]
     for costmap in COSTMAPS:
         for layer in _layer_names(inflation_layers) if costmap in tree else ():
-            servers.append({"server": f"{NODE}/{costmap}/{layer}", "namespace": f"{costmap}/{layer}",
-                            "keys": ["inflation_radius"]})
+            servers.append(
+                {
+                    "server": f"{NODE}/{costmap}/{layer}",
+                    "namespace": f"{costmap}/{layer}",
+                    "keys": ["inflation_radius"],
+                }
+            )
     return servers
 
 
@@ -218,12 +246,15 @@ def export_rosparam(model, out_dir, *, model_path=None, inflation_layers=DEFAULT
 
     def param_file(what: str, params: dict) -> str:
         tree = ros_params(kind, params, inflation_layers=layers)
-        return (f"{HEADER}\n# {what}; planner {kind}, model {source} (sha256 {digest[:16]}…)\n"
-                f"# Load with: rosparam load FILE {NODE}\n" + _dump(tree))
+        return (
+            f"{HEADER}\n# {what}; planner {kind}, model {source} (sha256 {digest[:16]}…)\n"
+            f"# Load with: rosparam load FILE {NODE}\n" + _dump(tree)
+        )
 
     files["default.yaml"] = param_file("Default parameters", model.default_params)
-    files["no_context.yaml"] = param_file("No-context parameters (one θ for the whole demonstration)",
-                                          model.no_context["params"])
+    files["no_context.yaml"] = param_file(
+        "No-context parameters (one θ for the whole demonstration)", model.no_context["params"]
+    )
     contexts = []
     taken = set(_RESERVED)
     for k, c in enumerate(model.contexts):
@@ -231,12 +262,20 @@ def export_rosparam(model, out_dir, *, model_path=None, inflation_layers=DEFAULT
         taken.add(stem)
         name = f"{stem}.yaml"
         files[name] = param_file(f"Context {k} {c.name!r}", c.params)
-        contexts.append({"index": k, "name": c.name, "file": name,
-                         "segments": [[float(a), float(b)] for a, b in c.segments],
-                         "loss": float(c.loss), "default_loss": float(c.default_loss),
-                         "no_context_loss": float(c.no_context_loss)})
+        contexts.append(
+            {
+                "index": k,
+                "name": c.name,
+                "file": name,
+                "segments": [[float(a), float(b)] for a, b in c.segments],
+                "loss": float(c.loss),
+                "default_loss": float(c.default_loss),
+                "no_context_loss": float(c.no_context_loss),
+            }
+        )
     index = {
-        "format": INDEX_FORMAT, "version": INDEX_VERSION,
+        "format": INDEX_FORMAT,
+        "version": INDEX_VERSION,
         "planner": kind,
         "planner_namespace": PLANNER_NAMESPACE[kind],
         "node": NODE,
@@ -250,16 +289,21 @@ def export_rosparam(model, out_dir, *, model_path=None, inflation_layers=DEFAULT
         "no_context": {"file": "no_context.yaml", "loss": float(model.no_context["loss"])},
         "contexts": contexts,
     }
-    index_text = (f"{HEADER}\n# Index of a parameter export; the contexts are the model's "
-                  f"classes 0..{len(contexts) - 1}, in order.\n" + _dump(index))
+    index_text = (
+        f"{HEADER}\n# Index of a parameter export; the contexts are the model's "
+        f"classes 0..{len(contexts) - 1}, in order.\n" + _dump(index)
+    )
 
     previous = _previous_files(out_dir)
     for name in list(files) + [INDEX_FILE]:
         path = out_dir / name
-        if (path.exists() or path.is_symlink()) and not (path.is_file() and not path.is_symlink()
-                                                         and _is_ours(path)):
-            raise ValueError(f"{str(path)!r} exists and was not written by appld export; "
-                             f"refusing to overwrite it (choose another directory)")
+        if (path.exists() or path.is_symlink()) and not (
+            path.is_file() and not path.is_symlink() and _is_ours(path)
+        ):
+            raise ValueError(
+                f"{str(path)!r} exists and was not written by appld export; "
+                f"refusing to overwrite it (choose another directory)"
+            )
     for name, text in files.items():
         _write_atomic(out_dir / name, text)
     _write_atomic(out_dir / INDEX_FILE, index_text)
@@ -354,12 +398,16 @@ def _write_atomic(path: Path, text: str) -> None:
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
-        try:
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
-        except OSError:
-            pass
         raise
 
 
-__all__ = ["export_rosparam", "ros_params", "reconfigure_servers", "load_index", "PLANNER_NAMESPACE",
-           "DEFAULT_INFLATION_LAYERS"]
+__all__ = [
+    "DEFAULT_INFLATION_LAYERS",
+    "PLANNER_NAMESPACE",
+    "export_rosparam",
+    "load_index",
+    "reconfigure_servers",
+    "ros_params",
+]

@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import numbers
 import warnings
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -52,7 +52,6 @@ from appld.learn.features import FeatureSpec
 
 FORMAT = "appld.context_classifier"
 FORMAT_VERSION = 1
-
 
 
 def _as_list(a: np.ndarray):
@@ -77,8 +76,19 @@ def _validate_export(d) -> dict:
     "coefs", "intercepts", "output"} as numpy arrays.  Raises ValueError naming the field."""
     if not isinstance(d, dict):
         raise ValueError(f"classifier must be a dict, got {type(d).__name__}")
-    required = ("format", "version", "feature_spec", "n_features", "classes", "activation",
-                "output_activation", "scaler_mean", "scaler_scale", "coefs", "intercepts")
+    required = (
+        "format",
+        "version",
+        "feature_spec",
+        "n_features",
+        "classes",
+        "activation",
+        "output_activation",
+        "scaler_mean",
+        "scaler_scale",
+        "coefs",
+        "intercepts",
+    )
     missing = [k for k in required if k not in d]
     if missing:
         raise ValueError(f"classifier dict is missing {', '.join(missing)}")
@@ -99,8 +109,9 @@ def _validate_export(d) -> dict:
         raise ValueError(f"n_features ({nf}) must equal feature_spec.bins ({spec.bins})")
 
     classes = d["classes"]
-    if (not isinstance(classes, (list, tuple))
-            or any(isinstance(c, bool) or not isinstance(c, numbers.Integral) for c in classes)):
+    if not isinstance(classes, (list, tuple)) or any(
+        isinstance(c, bool) or not isinstance(c, numbers.Integral) for c in classes
+    ):
         raise ValueError(f"classes must be a list of integers, got {classes!r}")
     if len(classes) < 2:
         raise ValueError(f"classes must list at least two contexts, got {list(classes)}")
@@ -113,8 +124,9 @@ def _validate_export(d) -> dict:
         raise ValueError(f"activation must be 'relu', got {d['activation']!r}")
     want_out = "logistic" if k == 2 else "softmax"
     if d["output_activation"] != want_out:
-        raise ValueError(f"output_activation must be {want_out!r} for {k} classes, "
-                         f"got {d['output_activation']!r}")
+        raise ValueError(
+            f"output_activation must be {want_out!r} for {k} classes, got {d['output_activation']!r}"
+        )
 
     mean = _array(d["scaler_mean"], "scaler_mean", 1)
     scale = _array(d["scaler_scale"], "scaler_scale", 1)
@@ -137,20 +149,30 @@ def _validate_export(d) -> dict:
         w = _array(w, f"coefs[{i}]", 2)
         b = _array(b, f"intercepts[{i}]", 1)
         if w.shape[0] != width:
-            raise ValueError(f"coefs[{i}] must have {width} rows (the previous layer's width), "
-                             f"got shape {w.shape}")
+            raise ValueError(
+                f"coefs[{i}] must have {width} rows (the previous layer's width), got shape {w.shape}"
+            )
         if w.shape[1] < 1:
             raise ValueError(f"coefs[{i}] has no columns")
         if i == n_layers - 1 and w.shape[1] != out_width:
-            raise ValueError(f"coefs[{i}] (the output layer) must have {out_width} columns "
-                             f"for {k} classes, got shape {w.shape}")
+            raise ValueError(
+                f"coefs[{i}] (the output layer) must have {out_width} columns "
+                f"for {k} classes, got shape {w.shape}"
+            )
         if b.shape != (w.shape[1],):
             raise ValueError(f"intercepts[{i}] must have {w.shape[1]} entries, got shape {b.shape}")
         coefs.append(w)
         intercepts.append(b)
         width = w.shape[1]
-    return {"spec": spec, "classes": classes, "mean": mean, "scale": scale, "coefs": coefs,
-            "intercepts": intercepts, "output": want_out}
+    return {
+        "spec": spec,
+        "classes": classes,
+        "mean": mean,
+        "scale": scale,
+        "coefs": coefs,
+        "intercepts": intercepts,
+        "output": want_out,
+    }
 
 
 def _forward_proba(m: dict, features) -> np.ndarray:
@@ -209,12 +231,20 @@ class ContextClassifier:
     with :func:`forward` from the exported arrays, which gives the same answers.
     """
 
-    def __init__(self, hidden: Sequence[int] = (64, 64), *, alpha: float = 1e-4,
-                 learning_rate_init: float = 1e-3, max_iter: int = 1000, seed: int = 0,
-                 spec: FeatureSpec | None = None):
+    def __init__(
+        self,
+        hidden: Sequence[int] = (64, 64),
+        *,
+        alpha: float = 1e-4,
+        learning_rate_init: float = 1e-3,
+        max_iter: int = 1000,
+        seed: int = 0,
+        spec: FeatureSpec | None = None,
+    ):
         hidden = tuple(hidden)
-        if not hidden or any(isinstance(h, bool) or not isinstance(h, numbers.Integral) or h < 1
-                             for h in hidden):
+        if not hidden or any(
+            isinstance(h, bool) or not isinstance(h, numbers.Integral) or h < 1 for h in hidden
+        ):
             raise ValueError(f"hidden must be a non-empty sequence of positive integers, got {hidden}")
         if not (isinstance(max_iter, numbers.Integral) and max_iter >= 1):
             raise ValueError(f"max_iter must be a positive integer, got {max_iter!r}")
@@ -232,7 +262,7 @@ class ContextClassifier:
 
     # -- training
 
-    def fit(self, features, labels) -> "ContextClassifier":
+    def fit(self, features, labels) -> ContextClassifier:
         from sklearn.exceptions import ConvergenceWarning
         from sklearn.neural_network import MLPClassifier
         from sklearn.preprocessing import StandardScaler
@@ -251,14 +281,21 @@ class ContextClassifier:
             raise ValueError(f"labels must be integers (context indices), got dtype {y.dtype}")
         y = y.astype(np.int64)
         if np.unique(y).size < 2:
-            raise ValueError("labels must contain at least two contexts "
-                             "(with one context there is nothing to predict)")
+            raise ValueError(
+                "labels must contain at least two contexts (with one context there is nothing to predict)"
+            )
 
         scaler = StandardScaler().fit(x)
-        mlp = MLPClassifier(hidden_layer_sizes=self.hidden, activation="relu", solver="adam",
-                            alpha=self.alpha, learning_rate_init=self.learning_rate_init,
-                            max_iter=self.max_iter, random_state=self.seed,
-                            early_stopping=False)
+        mlp = MLPClassifier(
+            hidden_layer_sizes=self.hidden,
+            activation="relu",
+            solver="adam",
+            alpha=self.alpha,
+            learning_rate_init=self.learning_rate_init,
+            max_iter=self.max_iter,
+            random_state=self.seed,
+            early_stopping=False,
+        )
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", ConvergenceWarning)
             mlp.fit(scaler.transform(x), y)
@@ -347,7 +384,7 @@ class ContextClassifier:
         }
 
     @classmethod
-    def from_dict(cls, d) -> "ContextClassifier":
+    def from_dict(cls, d) -> ContextClassifier:
         """A classifier from :meth:`to_dict` output (e.g. after a JSON round trip).
         Raises ValueError naming the field for missing keys, wrong shapes or values."""
         m = _validate_export(d)
@@ -360,4 +397,3 @@ class ContextClassifier:
     def __repr__(self):
         state = "unfitted" if self._export is None else f"classes={list(self.classes_)}"
         return f"ContextClassifier(hidden={self.hidden}, seed={self.seed}, {state})"
-

@@ -1,5 +1,5 @@
 """:func:`train_context_classifier` labels a demonstration's scans by segment and trains
-  the classifier, reporting accuracy on a time-blocked held-out split.
+the classifier, reporting accuracy on a time-blocked held-out split.
 """
 
 from __future__ import annotations
@@ -23,8 +23,10 @@ def _segment_labels(times: np.ndarray, segments, labels):
         if not (math.isfinite(t0) and math.isfinite(t1) and t0 < t1):
             raise ValueError(f"segments[{k}] must have finite t0 < t1, got ({t0}, {t1})")
         if segs and t0 < segs[-1][1]:
-            raise ValueError(f"segments[{k}] starts at {t0}, before segments[{k - 1}] ends "
-                             f"({segs[-1][1]}): segments must be in order and not overlap")
+            raise ValueError(
+                f"segments[{k}] starts at {t0}, before segments[{k - 1}] ends "
+                f"({segs[-1][1]}): segments must be in order and not overlap"
+            )
         segs.append((t0, t1))
     if not segs:
         raise ValueError("segments is empty")
@@ -47,8 +49,15 @@ def _segment_labels(times: np.ndarray, segments, labels):
     return segs, np.array(contexts, dtype=np.int64), seg_of
 
 
-def train_context_classifier(demo, segments, spec: FeatureSpec = FeatureSpec(), seed: int = 0,
-                             holdout: float = 0.2, labels=None, **classifier_kwargs):
+def train_context_classifier(
+    demo,
+    segments,
+    spec: FeatureSpec = FeatureSpec(),
+    seed: int = 0,
+    holdout: float = 0.2,
+    labels=None,
+    **classifier_kwargs,
+):
     """Train f_φ on a demonstration's scans labelled by segment.
 
     ``segments`` are the half-open time slices ``[(t0, t1), ...]`` (in order, not
@@ -79,32 +88,41 @@ def train_context_classifier(demo, segments, spec: FeatureSpec = FeatureSpec(), 
     train_mask = np.ones(y.shape, dtype=bool)
     per_seg_rows = []
     for k in range(len(segs)):
-        rows = np.flatnonzero(seg_idx == k)          # in time order
+        rows = np.flatnonzero(seg_idx == k)  # in time order
         n_hold = int(round(holdout * rows.size))
-        n_hold = min(n_hold, rows.size - 1)           # keep at least one training frame
-        held = rows[rows.size - n_hold:] if n_hold > 0 else rows[:0]
+        n_hold = min(n_hold, rows.size - 1)  # keep at least one training frame
+        held = rows[rows.size - n_hold :] if n_hold > 0 else rows[:0]
         train_mask[held] = False
         per_seg_rows.append(held)
 
-    report = {"n_frames": int(times.size), "n_unlabelled": int((~keep).sum()),
-              "n_train": int(train_mask.sum()), "n_heldout": int((~train_mask).sum()),
-              "train_accuracy": None, "heldout_accuracy": None,
-              "heldout_accuracy_per_segment": [None] * len(segs),
-              "classes": sorted(int(c) for c in set(contexts.tolist())),
-              "feature_spec": spec.to_dict(), "seed": int(seed), "holdout": float(holdout)}
+    report = {
+        "n_frames": int(times.size),
+        "n_unlabelled": int((~keep).sum()),
+        "n_train": int(train_mask.sum()),
+        "n_heldout": int((~train_mask).sum()),
+        "train_accuracy": None,
+        "heldout_accuracy": None,
+        "heldout_accuracy_per_segment": [None] * len(segs),
+        "classes": sorted(int(c) for c in set(contexts.tolist())),
+        "feature_spec": spec.to_dict(),
+        "seed": int(seed),
+        "holdout": float(holdout),
+    }
 
     if report["n_heldout"] > 0:
         if np.unique(y[train_mask]).size < 2:
             raise ValueError("the training split has fewer than two contexts")
         probe = ContextClassifier(seed=seed, spec=spec, **classifier_kwargs).fit(
-            feats[train_mask], y[train_mask])
+            feats[train_mask], y[train_mask]
+        )
         report["train_accuracy"] = float(np.mean(probe.predict(feats[train_mask]) == y[train_mask]))
         pred_held = probe.predict(feats[~train_mask])
         report["heldout_accuracy"] = float(np.mean(pred_held == y[~train_mask]))
         for k, held in enumerate(per_seg_rows):
             if held.size:
                 report["heldout_accuracy_per_segment"][k] = float(
-                    np.mean(probe.predict(feats[held]) == y[held]))
+                    np.mean(probe.predict(feats[held]) == y[held])
+                )
 
     clf = ContextClassifier(seed=seed, spec=spec, **classifier_kwargs).fit(feats, y)
     report["final_train_accuracy"] = float(np.mean(clf.predict(feats) == y))

@@ -1,7 +1,7 @@
-"""Context features (paper §III-C): :func:`scan_features` computes, through the C++ core (``appld_scan_features``), the
-  features the classifier sees: per angular sector the smallest valid range, clipped and
-  divided by the clip distance, so training here and deployment in C++ share one
-  definition (see ``cpp/include/appld/scan_features.hpp``).
+"""Context features (paper §III-C): :func:`scan_features` computes, through the C++ core
+(``appld_scan_features``), the features the classifier sees: per angular sector the
+smallest valid range, clipped and divided by the clip distance, so training here and
+deployment in C++ share one definition (see ``cpp/include/appld/scan_features.hpp``).
 """
 
 from __future__ import annotations
@@ -44,7 +44,7 @@ class FeatureSpec:
         return {"bins": self.bins, "clip": self.clip}
 
     @classmethod
-    def from_dict(cls, d) -> "FeatureSpec":
+    def from_dict(cls, d) -> FeatureSpec:
         if not isinstance(d, dict):
             raise ValueError(f"feature_spec must be a dict, got {type(d).__name__}")
         missing = [k for k in ("bins", "clip") if k not in d]
@@ -56,8 +56,9 @@ class FeatureSpec:
         return cls(bins=d["bins"], clip=d["clip"])
 
 
-def scan_features(ranges, range_min: float, range_max: float,
-                  spec: FeatureSpec = FeatureSpec()) -> np.ndarray:
+def scan_features(
+    ranges, range_min: float, range_max: float, spec: FeatureSpec = FeatureSpec()
+) -> np.ndarray:
     """Classifier features of one scan (1-D, ``beams``) or a batch (2-D, n × beams).
 
     Returns an (n, bins) float64 array (n = 1 for a single scan), every value in [0, 1]
@@ -84,7 +85,9 @@ def scan_features(ranges, range_min: float, range_max: float,
     src = ffi.cast("double *", ffi.from_buffer(arr))
     dst = ffi.cast("double *", ffi.from_buffer(out))
     for i in range(n):
-        check(c.appld_scan_features(src + i * beams, beams, rmin, rmax, spec.bins, spec.clip,
-                                    dst + i * spec.bins))
+        check(
+            c.appld_scan_features(
+                src + i * beams, beams, rmin, rmax, spec.bins, spec.clip, dst + i * spec.bins
+            )
+        )
     return out
-

@@ -1,5 +1,5 @@
 """:class:`ModeFilter` / :func:`mode_filter` are eq. 3: the context reported at time t is
-  the mode of the last ``window`` predictions.
+the mode of the last ``window`` predictions.
 """
 
 from __future__ import annotations
@@ -83,12 +83,12 @@ def mode_filter(predictions, window: int) -> np.ndarray:
     onehot[np.arange(1, n + 1), codes] = 1
     cum = np.cumsum(onehot, axis=0)
     lo = np.maximum(np.arange(1, n + 1) - window, 0)
-    counts = cum[1:] - cum[lo]                       # counts[t] over pred[max(0,t-p+1) .. t]
+    counts = cum[1:] - cum[lo]  # counts[t] over pred[max(0,t-p+1) .. t]
     best = counts.max(axis=1)
     is_top = counts == best[:, None]
     n_top = is_top.sum(axis=1)
-    out = np.argmax(counts, axis=1)                  # right wherever the top is unique
-    for t in np.flatnonzero(n_top > 1):              # t >= 1: a single frame cannot tie
+    out = np.argmax(counts, axis=1)  # right wherever the top is unique
+    for t in np.flatnonzero(n_top > 1):  # t >= 1: a single frame cannot tie
         prev = out[t - 1]
         if is_top[t, prev]:
             out[t] = prev
@@ -98,4 +98,3 @@ def mode_filter(predictions, window: int) -> np.ndarray:
                     out[t] = codes[i]
                     break
     return values[out]
-

@@ -24,8 +24,12 @@ from dataclasses import dataclass, field
 import cma
 import numpy as np
 
-from appld.native.planning import LocalPlanner, planner_spec
 from appld.learn.replay import bc_loss, replay_cache
+from appld.native.planning import LocalPlanner, planner_spec
+
+_RESTART_SEED_STRIDE = 1009
+"""pycma's seed of restart r under seed s is s·1009 + r + 1: distinct for every (s, r) with
+r < 1009, and never 0 (which pycma reads as "seed from the clock")."""
 
 
 @dataclass(frozen=True)
@@ -57,8 +61,7 @@ class _Objective:
         self._local = threading.local()
         self._memo: dict = {}
         self._memo_lock = threading.Lock()
-        counts = [len(demo.cmd_times) if seg is None else
-                  np.count_nonzero((demo.cmd_times >= seg[0]) & (demo.cmd_times < seg[1])) for seg in segments]
+        counts = [len(demo.cmd_times) if seg is None else demo.command_count(*seg) for seg in segments]
         self.counts = np.array(counts, dtype=float)
         if self.counts.sum() == 0:
             raise ValueError("the segments hold no demonstrated command")
@@ -81,8 +84,10 @@ class _Objective:
         if planner is None:
             planner = self._local.planner = LocalPlanner(kind=self.kind)
         planner.set_params(np.array(key))
-        losses = [bc_loss(self.demo, planner, None, seg, self.epsilon, self.weights) if n else 0.0
-                  for seg, n in zip(self.segments, self.counts)]
+        losses = [
+            bc_loss(self.demo, planner, None, seg, self.epsilon, self.weights) if n else 0.0
+            for seg, n in zip(self.segments, self.counts)
+        ]
         loss = float(np.dot(losses, self.counts) / self.counts.sum())
         with self._memo_lock:
             self._memo[key] = loss
@@ -105,13 +110,27 @@ def _progress(total, desc, enabled):
     if not enabled:
         return None
     from tqdm import tqdm
+
     return tqdm(total=total, desc=desc, unit="eval", leave=False, dynamic_ncols=True)
 
 
-def optimize(demo, planner: str = "dwa", segments=None, *, seed: int = 0, workers: int | None = None,
-             max_evals: int = 200, popsize: int | None = None, sigma0: float = 0.3, tol: float = 1e-4,
-             restarts: int = 0, epsilon: float = 0.25, weights=(1.0, 1.0), progress: bool | None = None,
-             label: str = "") -> OptimizeResult:
+def optimize(
+    demo,
+    planner: str = "dwa",
+    segments=None,
+    *,
+    seed: int = 0,
+    workers: int | None = None,
+    max_evals: int = 200,
+    popsize: int | None = None,
+    sigma0: float = 0.3,
+    tol: float = 1e-4,
+    restarts: int = 0,
+    epsilon: float = 0.25,
+    weights=(1.0, 1.0),
+    progress: bool | None = None,
+    label: str = "",
+) -> OptimizeResult:
     """CMA-ES for the parameters of `planner` minimising the BC loss on `segments`
     (a list of (t0, t1); the whole demonstration when None), weighted by each
     segment's number of demonstrated commands. `max_evals` bounds the distinct
@@ -137,9 +156,15 @@ def optimize(demo, planner: str = "dwa", segments=None, *, seed: int = 0, worker
             for restart in range(restarts + 1):
                 if objective.evaluations >= max_evals:
                     break
-                opts = {"bounds": [0.0, 1.0], "seed": int(seed) * 1009 + restart + 1, "verbose": -9,
-                        "tolfun": tol, "tolx": 1e-6, "integer_variables": list(np.flatnonzero(objective.integer))}
-                pop = int((popsize or 4 + int(3 * math.log(n))) * 2 ** restart)
+                opts = {
+                    "bounds": [0.0, 1.0],
+                    "seed": int(seed) * _RESTART_SEED_STRIDE + restart + 1,
+                    "verbose": -9,
+                    "tolfun": tol,
+                    "tolx": 1e-6,
+                    "integer_variables": list(np.flatnonzero(objective.integer)),
+                }
+                pop = int((popsize or 4 + int(3 * math.log(n))) * 2**restart)
                 # A budget smaller than one generation shrinks the generation.
                 opts["popsize"] = max(2, min(pop, max_evals - objective.evaluations))
                 es = cma.CMAEvolutionStrategy(np.full(n, 0.5), sigma0, opts)
@@ -165,5 +190,6 @@ def optimize(demo, planner: str = "dwa", segments=None, *, seed: int = 0, worker
     if best_theta is None:
         raise ValueError(f"max_evals = {max_evals} is too small for one generation")
     params = {p.name: (int(v) if p.integer else float(v)) for p, v in zip(objective.spec, best_theta)}
-    return OptimizeResult(params, float(best_loss), objective.evaluations, generations, history,
-                          time.perf_counter() - started)
+    return OptimizeResult(
+        params, float(best_loss), objective.evaluations, generations, history, time.perf_counter() - started
+    )

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from appld.native.binding import array_ptr, check, ffi, lib
-from appld.native.planning import LocalPlanner, param_vector
+from appld.native.planning import LocalPlanner
 
 
 class ReplayCache:
@@ -60,7 +60,7 @@ class ReplayCache:
         return int(out[0])
 
 
-_caches: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+_caches: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _caches_lock = threading.Lock()
 
 
@@ -101,17 +101,61 @@ def _planner(planner, params) -> LocalPlanner:
     return planner
 
 
-def bc_loss(demo, planner, params=None, segment=None, epsilon: float = 0.25, weights=(1.0, 1.0), *,
-            controller_frequency: float = 20.0, jitter: float = 0.0, seed: int = 0) -> float:
+def bc_loss(
+    demo,
+    planner,
+    params=None,
+    segment=None,
+    epsilon: float = 0.25,
+    weights=(1.0, 1.0),
+    *,
+    controller_frequency: float = 20.0,
+    jitter: float = 0.0,
+    seed: int = 0,
+) -> float:
     """BC loss of `planner` ("dwa", "eband" or a planner object) with `params` on `demo`
     (restricted to commands in `segment` = (t0, t1) when given)."""
     p = _planner(planner, params)
     cache = replay_cache(demo, p.kind)
     loss = ffi.new("double *")
-    check(lib().appld_bc_loss(cache._handle, p._handle,
-                              _options(segment, epsilon, weights, controller_frequency, jitter, seed),
-                              loss, ffi.NULL))
+    check(
+        lib().appld_bc_loss(
+            cache._handle,
+            p._handle,
+            _options(segment, epsilon, weights, controller_frequency, jitter, seed),
+            loss,
+            ffi.NULL,
+        )
+    )
     return float(loss[0])
+
+
+def pieces_bc_loss(
+    demo,
+    planner: str,
+    pieces,
+    epsilon: float = 0.25,
+    weights=(1.0, 1.0),
+    *,
+    jitter: float = 0.0,
+    seed: int = 0,
+) -> float:
+    """BC loss over several stretches of `demo`, each replayed with its own θ: `pieces` is
+    ``[(params, (t0, t1)), ...]``. The mean over every demonstrated command of all of them,
+    i.e. each stretch's loss weighted by its command count; stretches without commands
+    count for nothing, and a ValueError says so when none has any."""
+    losses, counts = [], []
+    for params, (t0, t1) in pieces:
+        n = demo.command_count(t0, t1)
+        if n:
+            losses.append(
+                bc_loss(demo, planner, params, (t0, t1), epsilon, weights, jitter=jitter, seed=seed)
+            )
+            counts.append(n)
+    if not counts:
+        spans = ", ".join(f"({t0:.2f}, {t1:.2f})" for _, (t0, t1) in pieces)
+        raise ValueError(f"the stretches {spans} hold no demonstrated command")
+    return float(np.dot(losses, counts) / sum(counts))
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,15 +168,30 @@ class ReplayOutput:
     matched: np.ndarray
 
 
-def replay(demo, planner, params=None, segment=None, epsilon: float = 0.25, weights=(1.0, 1.0), *,
-           controller_frequency: float = 20.0, jitter: float = 0.0, seed: int = 0) -> ReplayOutput:
+def replay(
+    demo,
+    planner,
+    params=None,
+    segment=None,
+    epsilon: float = 0.25,
+    weights=(1.0, 1.0),
+    *,
+    controller_frequency: float = 20.0,
+    jitter: float = 0.0,
+    seed: int = 0,
+) -> ReplayOutput:
     """Like `bc_loss`, returning the planner's timed outputs and the matched commands."""
     p = _planner(planner, params)
     cache = replay_cache(demo, p.kind)
     out = ffi.new("appld_replay_result **")
-    check(lib().appld_replay_run(cache._handle, p._handle,
-                                 _options(segment, epsilon, weights, controller_frequency, jitter, seed),
-                                 out))
+    check(
+        lib().appld_replay_run(
+            cache._handle,
+            p._handle,
+            _options(segment, epsilon, weights, controller_frequency, jitter, seed),
+            out,
+        )
+    )
     result = ffi.gc(out[0], lib().appld_replay_result_destroy)
     loss = ffi.new("double *")
     check(lib().appld_replay_result_loss(result, loss))
@@ -145,6 +204,6 @@ def replay(demo, planner, params=None, segment=None, epsilon: float = 0.25, weig
         tables.append(table)
     matched = tables[1]
     i0 = np.searchsorted(demo.cmd_times, matched[0, 0]) if len(matched) else 0
-    demonstrated = demo.commands[i0:i0 + len(matched)]
+    demonstrated = demo.commands[i0 : i0 + len(matched)]
     matched = np.column_stack([matched[:, 0], demonstrated, matched[:, 1:]])
     return ReplayOutput(float(loss[0]), tables[0], matched)

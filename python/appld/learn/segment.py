@@ -30,18 +30,18 @@ reference are not provided, only the Gaussian and linear ones.
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 from scipy.special import log_ndtr
 
 __all__ = [
+    "DEFAULT_CLIP_MAX",
+    "SEGMENT_DEFAULTS",
     "Champ",
     "LengthPrior",
     "scan_features_for_segmentation",
     "segment",
-    "DEFAULT_CLIP_MAX",
-    "SEGMENT_DEFAULTS",
 ]
 
 #: Upper clip for laser ranges used as segmentation features, in metres.
@@ -58,6 +58,7 @@ _MODELS = ("gauss", "linear")
 # features
 # --------------------------------------------------------------------------
 
+
 def _standardize(x: np.ndarray) -> np.ndarray:
     """Per column: zero mean, unit std; a constant column becomes all zeros."""
     mu = x.mean(axis=0)
@@ -68,8 +69,9 @@ def _standardize(x: np.ndarray) -> np.ndarray:
     return out
 
 
-def scan_features_for_segmentation(ranges, commands, clip=(0.0, DEFAULT_CLIP_MAX),
-                                   standardize=True) -> np.ndarray:
+def scan_features_for_segmentation(
+    ranges, commands, clip=(0.0, DEFAULT_CLIP_MAX), standardize=True
+) -> np.ndarray:
     """Per-frame features ``[range mean, range std, v, omega]`` for CHAMP.
 
     Parameters
@@ -122,6 +124,7 @@ def scan_features_for_segmentation(ranges, commands, clip=(0.0, DEFAULT_CLIP_MAX
 # --------------------------------------------------------------------------
 # length prior
 # --------------------------------------------------------------------------
+
 
 def _log1mexp(x: np.ndarray) -> np.ndarray:
     """log(1 - exp(x)) for x <= 0, accurate on both sides of -ln 2."""
@@ -192,18 +195,19 @@ class LengthPrior:
         L = np.asarray(L, dtype=np.float64)
         z = self._z(L)
         out = -0.5 * z * z - 0.5 * _LOG_2PI - math.log(self.sigma) - self._log_z
-        return np.where(L >= self.min_len, out, -np.inf)
+        return np.where(self.min_len <= L, out, -np.inf)
 
 
 # --------------------------------------------------------------------------
 # segment models (BIC evidence from prefix sums)
 # --------------------------------------------------------------------------
 
+
 class _Prefix:
     """Prefix sums of x, x^2 (and t, t^2, t*x for the linear model)."""
 
     def __init__(self, x: np.ndarray, t: np.ndarray, linear: bool):
-        n, d = x.shape
+        _n, d = x.shape
         z = np.zeros((1, d))
         self.S1 = np.vstack([z, np.cumsum(x, axis=0)])
         self.S2 = np.vstack([z, np.cumsum(x * x, axis=0)])
@@ -222,7 +226,7 @@ def _gauss_evidence(P: _Prefix, a: np.ndarray, b: int, var_floor: float, scale: 
     s1 = P.S1[b] - P.S1[a]
     s2 = P.S2[b] - P.S2[a]
     mu = s1 / n
-    vhat = np.maximum(s2 / n - mu * mu, 0.0)       # ML variance
+    vhat = np.maximum(s2 / n - mu * mu, 0.0)  # ML variance
     var = np.maximum(vhat, var_floor)
     ll = -0.5 * n * scale * (_LOG_2PI + np.log(var) + vhat / var)
     k = 2 * P.d
@@ -257,6 +261,7 @@ _MIN_FRAMES = {"gauss": 2, "linear": 3}
 # --------------------------------------------------------------------------
 # CHAMP
 # --------------------------------------------------------------------------
+
 
 def _positive(name, value):
     try:
@@ -320,10 +325,16 @@ class Champ:
         Log score of the MAP segmentation.
     """
 
-    def __init__(self, len_mean: float = 15.0, len_sigma: float = 10.0,
-                 min_len: float = 3.0, max_particles: int = 100,
-                 models: Sequence[str] = ("gauss",), var_floor: float = 0.05,
-                 correlation_time: float = 0.0):
+    def __init__(
+        self,
+        len_mean: float = 15.0,
+        len_sigma: float = 10.0,
+        min_len: float = 3.0,
+        max_particles: int = 100,
+        models: Sequence[str] = ("gauss",),
+        var_floor: float = 0.05,
+        correlation_time: float = 0.0,
+    ):
         self.len_mean = len_mean
         self.len_sigma = len_sigma
         self.min_len = min_len
@@ -346,8 +357,9 @@ class Champ:
         if isinstance(mp, bool) or not isinstance(mp, (int, np.integer)) or mp < 1:
             raise ValueError(f"max_particles must be an integer >= 1, got {mp!r}")
         if isinstance(self.models, str):
-            raise ValueError(f"models must be a sequence of model names, e.g. ('gauss',), "
-                             f"got the string {self.models!r}")
+            raise ValueError(
+                f"models must be a sequence of model names, e.g. ('gauss',), got the string {self.models!r}"
+            )
         models = tuple(self.models)
         if not models:
             raise ValueError("models must name at least one segment model")
@@ -360,8 +372,9 @@ class Champ:
     def _validate_data(self, features, times):
         x = np.asarray(features, dtype=np.float64)
         if x.ndim != 2:
-            raise ValueError(f"features must be a 2-D (frames x dims) array, got {x.ndim}-D "
-                             f"with shape {x.shape}")
+            raise ValueError(
+                f"features must be a 2-D (frames x dims) array, got {x.ndim}-D with shape {x.shape}"
+            )
         if x.shape[1] == 0:
             raise ValueError("features must have at least one column")
         if not np.isfinite(x).all():
@@ -373,8 +386,9 @@ class Champ:
         if t.ndim != 1:
             raise ValueError(f"times must be 1-D, got shape {t.shape}")
         if t.shape[0] != x.shape[0]:
-            raise ValueError(f"features have {x.shape[0]} frames but times has {t.shape[0]} entries "
-                             "(lengths mismatch)")
+            raise ValueError(
+                f"features have {x.shape[0]} frames but times has {t.shape[0]} entries (lengths mismatch)"
+            )
         if not np.isfinite(t).all():
             raise ValueError("times contain NaN or inf")
         if x.shape[0] < 2:
@@ -382,12 +396,14 @@ class Champ:
         dt = np.diff(t)
         if (dt <= 0).any():
             i = int(np.argmax(dt <= 0))
-            raise ValueError(f"times must be strictly monotone increasing; times[{i + 1}]="
-                             f"{t[i + 1]!r} <= times[{i}]={t[i]!r}")
+            raise ValueError(
+                f"times must be strictly monotone increasing; times[{i + 1}]="
+                f"{t[i + 1]!r} <= times[{i}]={t[i]!r}"
+            )
         return x, t
 
     # -- main --------------------------------------------------------------
-    def fit(self, features, times) -> "Champ":
+    def fit(self, features, times) -> Champ:
         """Segment ``features`` (n x d) sampled at ``times`` (n, seconds)."""
         self._validate_params()
         x, t = self._validate_data(features, times)
@@ -401,8 +417,10 @@ class Champ:
         edge[:n] = t
         edge[n] = t[-1] + float(np.median(np.diff(t)))
         if edge[n] - edge[0] < prior.min_len:
-            raise ValueError(f"demonstration lasts {edge[n] - edge[0]:.3g} s, fewer frames than "
-                             f"min_len={prior.min_len:g} s needs")
+            raise ValueError(
+                f"demonstration lasts {edge[n] - edge[0]:.3g} s, fewer frames than "
+                f"min_len={prior.min_len:g} s needs"
+            )
 
         P = _Prefix(x, t, linear="linear" in models)
         # Neighbouring frames of a demonstration are strongly correlated; treating them as
@@ -413,19 +431,18 @@ class Champ:
         min_frames = max(_MIN_FRAMES[m] for m in models)
         log_q = -math.log(len(models))
 
-        pmap = np.full(n + 1, -np.inf)   # P_MAP(b): best score with a changepoint at b
+        pmap = np.full(n + 1, -np.inf)  # P_MAP(b): best score with a changepoint at b
         pmap[0] = 0.0
         back = np.full(n + 1, -1, dtype=np.int64)
         back_model = np.zeros(n + 1, dtype=np.int64)
 
         active = np.zeros(0, dtype=np.int64)  # scored (mature) candidate starts
-        pending = [0]                         # candidates still younger than min_len
+        pending = [0]  # candidates still younger than min_len
         final = None
         for b in range(1, n + 1):
             # CHAMP's min_len rule: a candidate enters the filter once the
             # segment it starts is at least min_len long (and has enough frames).
-            while pending and (edge[b] - edge[pending[0]] >= prior.min_len
-                               and b - pending[0] >= min_frames):
+            while pending and (edge[b] - edge[pending[0]] >= prior.min_len and b - pending[0] >= min_frames):
                 active = np.append(active, pending.pop(0))
             if active.size:
                 a = active
@@ -491,6 +508,7 @@ class Champ:
 # convenience on a Demonstration
 # --------------------------------------------------------------------------
 
+
 def _commands_at(scan_times, cmd_times, commands):
     """The latest command at or before each scan; scans before the first
     command take the first command (a zero there would be a one-frame outlier
@@ -501,8 +519,9 @@ def _commands_at(scan_times, cmd_times, commands):
     if cmd.ndim != 2 or cmd.shape[1] != 2:
         raise ValueError(f"demo.commands must be (k x 2), got shape {cmd.shape}")
     if ct.shape[0] != cmd.shape[0]:
-        raise ValueError(f"demo.cmd_times has {ct.shape[0]} entries but demo.commands has "
-                         f"{cmd.shape[0]} rows")
+        raise ValueError(
+            f"demo.cmd_times has {ct.shape[0]} entries but demo.commands has {cmd.shape[0]} rows"
+        )
     if ct.size == 0:
         raise ValueError("demo has no commands (cmd_times is empty)")
     if (np.diff(ct) < 0).any():

@@ -42,7 +42,8 @@ def _library_path() -> pathlib.Path:
     if not candidates:
         raise ImportError(
             f"{_LIBRARY_NAME} is not installed in {here}: install the package with "
-            "`pip install python/`, or set APPLD_LIBRARY to a CMake build of the library")
+            "`pip install python/`, or set APPLD_LIBRARY to a CMake build of the library"
+        )
     return candidates[0]
 
 
@@ -102,10 +103,15 @@ def array_ptr(array, name: str, dtype=np.float64, shape=None):
         raise TypeError(f"{name} must have dtype {np.dtype(dtype).name}, got {array.dtype.name}")
     if not array.flags.c_contiguous:
         raise TypeError(f"{name} must be C-contiguous (use np.ascontiguousarray)")
-    if shape is not None:
-        if array.ndim != len(shape) or any(s is not None and s != a for s, a in zip(shape, array.shape)):
-            want = "×".join("n" if s is None else str(s) for s in shape)
-            raise ValueError(f"{name} must have shape {want}, got {array.shape}")
-    ctype = {np.dtype(np.float64): "double *", np.dtype(np.uint8): "uint8_t *",
-             np.dtype(np.int64): "int64_t *", np.dtype(np.int32): "int32_t *"}[np.dtype(dtype)]
+    if shape is not None and (
+        array.ndim != len(shape) or any(s is not None and s != a for s, a in zip(shape, array.shape))
+    ):
+        want = "×".join("n" if s is None else str(s) for s in shape)
+        raise ValueError(f"{name} must have shape {want}, got {array.shape}")
+    ctype = {
+        np.dtype(np.float64): "double *",
+        np.dtype(np.uint8): "uint8_t *",
+        np.dtype(np.int64): "int64_t *",
+        np.dtype(np.int32): "int32_t *",
+    }[np.dtype(dtype)]
     return ffi.cast(ctype, ffi.from_buffer(array))

@@ -55,14 +55,19 @@ class DeployedModel:
         self.beams = int(n[0])
         geometry = [ffi.new("double *") for _ in range(4)]
         check(lib().appld_model_scan_geometry(self._handle, *geometry))
-        self.scan_geometry = tuple(float(g[0]) for g in geometry)  # angle_min, angle_increment, range_min, range_max
+        self.scan_geometry = tuple(
+            float(g[0]) for g in geometry
+        )  # angle_min, angle_increment, range_min, range_max
         self.spec = planner_spec(self.kind)
 
     def context_params(self, context: int) -> dict:
         """θ of context index `context`, as the C++ side read it."""
         values = np.empty(len(self.spec))
-        check(lib().appld_model_context_params(self._handle, int(context), array_ptr(values, "params"),
-                                               values.size))
+        check(
+            lib().appld_model_context_params(
+                self._handle, int(context), array_ptr(values, "params"), values.size
+            )
+        )
         return {p.name: (int(v) if p.integer else float(v)) for p, v in zip(self.spec, values)}
 
 
@@ -83,7 +88,7 @@ class AdaptivePlanner:
         self.last_result: dict = {}
 
     @classmethod
-    def from_model(cls, model) -> "AdaptivePlanner":
+    def from_model(cls, model) -> AdaptivePlanner:
         return cls(model)
 
     @property
@@ -111,8 +116,11 @@ class AdaptivePlanner:
         if ranges.ndim != 1:
             raise ValueError(f"ranges must be one scan (1-D), got shape {ranges.shape}")
         raw, filtered = ffi.new("int32_t *"), ffi.new("int32_t *")
-        check(lib().appld_adaptive_classify(self._handle, array_ptr(ranges, "ranges"), ranges.size, raw,
-                                            filtered))
+        check(
+            lib().appld_adaptive_classify(
+                self._handle, array_ptr(ranges, "ranges"), ranges.size, raw, filtered
+            )
+        )
         return int(raw[0]), int(filtered[0])
 
     def plan(self, scan, pose, velocity, goal, path=None) -> tuple[float, float]:
@@ -126,8 +134,11 @@ class AdaptivePlanner:
             scan = None
         else:
             ranges = np.ascontiguousarray(scan.ranges, dtype=np.float64)
-        geometry = self.model.scan_geometry if scan is None else (
-            scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max)
+        geometry = (
+            self.model.scan_geometry
+            if scan is None
+            else (scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max)
+        )
         if path is not None:
             path = np.ascontiguousarray(path, dtype=np.float64)
         args, _keep = cycle_arguments(ranges, geometry, pose, velocity, goal, path)
@@ -144,8 +155,16 @@ def run_model(simulator: Simulator, model_or_path, start, goal, config: RunConfi
     model = _deployed(model_or_path)
     start, goal = _vector(start, 3, "start"), _vector(goal, 3, "goal")
     out = ffi.new("appld_run **")
-    check(lib().appld_sim_run_model(simulator._handle, model._handle, array_ptr(start, "start"),
-                                    array_ptr(goal, "goal"), config._c(), out))
+    check(
+        lib().appld_sim_run_model(
+            simulator._handle,
+            model._handle,
+            array_ptr(start, "start"),
+            array_ptr(goal, "goal"),
+            config._c(),
+            out,
+        )
+    )
     return simulator._result(out[0], goal)
 
 

@@ -7,8 +7,8 @@ Parameter spaces are read from the C++ library, never repeated here.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -28,8 +28,9 @@ class ParamSpec:
 
 def planner_kinds() -> list[str]:
     """Planner names the library knows."""
-    return [ffi.string(lib().appld_planner_kind_name(i)).decode()
-            for i in range(lib().appld_planner_kind_count())]
+    return [
+        ffi.string(lib().appld_planner_kind_name(i)).decode() for i in range(lib().appld_planner_kind_count())
+    ]
 
 
 def planner_spec(kind: str) -> list[ParamSpec]:
@@ -42,8 +43,11 @@ def planner_spec(kind: str) -> list[ParamSpec]:
     spec = ffi.new("appld_param_spec *")
     for i in range(n[0]):
         check(lib().appld_planner_spec_get(kind.encode(), i, spec))
-        out.append(ParamSpec(ffi.string(spec.name).decode(), spec.default_value, spec.lower,
-                             spec.upper, bool(spec.integer)))
+        out.append(
+            ParamSpec(
+                ffi.string(spec.name).decode(), spec.default_value, spec.lower, spec.upper, bool(spec.integer)
+            )
+        )
     return out
 
 
@@ -51,7 +55,9 @@ def planner_preset(kind: str, preset: str) -> dict:
     """A named parameter set of planner `kind` ("default"; "expert" for "eband")."""
     spec = planner_spec(kind)
     values = np.empty(len(spec))
-    check(lib().appld_planner_preset(kind.encode(), preset.encode(), array_ptr(values, "values"), values.size))
+    check(
+        lib().appld_planner_preset(kind.encode(), preset.encode(), array_ptr(values, "values"), values.size)
+    )
     return {p.name: (int(v) if p.integer else float(v)) for p, v in zip(spec, values)}
 
 
@@ -71,8 +77,9 @@ def param_vector(kind: str, params) -> np.ndarray:
         return values
     seq = np.asarray(params, dtype=np.float64)
     if seq.shape != values.shape:
-        raise ValueError(f"{kind} takes {len(spec)} parameters ({', '.join(p.name for p in spec)}), "
-                         f"got {seq.size}")
+        raise ValueError(
+            f"{kind} takes {len(spec)} parameters ({', '.join(p.name for p in spec)}), got {seq.size}"
+        )
     return np.ascontiguousarray(seq)
 
 
@@ -97,7 +104,12 @@ class LidarConfig:
     def _c(self):
         c = ffi.new("appld_lidar_config *")
         c.fov, c.beams, c.range_min, c.range_max, c.noise_std = (
-            self.fov, self.beams, self.range_min, self.range_max, self.noise_std)
+            self.fov,
+            self.beams,
+            self.range_min,
+            self.range_max,
+            self.noise_std,
+        )
         return c
 
 
@@ -112,12 +124,13 @@ class LaserScan:
     range_max: float
 
     @classmethod
-    def from_lidar(cls, ranges, lidar: LidarConfig = LidarConfig()) -> "LaserScan":
+    def from_lidar(cls, ranges, lidar: LidarConfig = LidarConfig()) -> LaserScan:
         """Interprets bare ranges with a LiDAR's geometry (their count must match)."""
         ranges = np.asarray(ranges)
         if ranges.ndim != 1 or ranges.size != lidar.beams:
-            raise ValueError(f"ranges must be a 1-D array of {lidar.beams} beams for this LiDAR, "
-                             f"got shape {ranges.shape}")
+            raise ValueError(
+                f"ranges must be a 1-D array of {lidar.beams} beams for this LiDAR, got shape {ranges.shape}"
+            )
         return cls(ranges, lidar.angle_min, lidar.angle_increment, lidar.range_min, lidar.range_max)
 
 
@@ -137,19 +150,34 @@ class World:
         self.origin = (float(origin[0]), float(origin[1]))
         out = ffi.new("appld_world **")
         h, w = self.occupancy.shape
-        check(lib().appld_world_create(array_ptr(self.occupancy, "occupancy", np.uint8), w, h,
-                                       self.resolution, self.origin[0], self.origin[1], out))
+        check(
+            lib().appld_world_create(
+                array_ptr(self.occupancy, "occupancy", np.uint8),
+                w,
+                h,
+                self.resolution,
+                self.origin[0],
+                self.origin[1],
+                out,
+            )
+        )
         self._handle = ffi.gc(out[0], lib().appld_world_destroy)
 
     def scan(self, pose, lidar: LidarConfig = LidarConfig(), seed: int = 0) -> LaserScan:
         """The scan seen from `pose` (x, y, yaw), with seeded Gaussian range noise."""
         pose = _vector(pose, 3, "pose")
         ranges = np.empty(lidar.beams, dtype=np.float64)
-        check(lib().appld_world_scan(self._handle, array_ptr(pose, "pose"), lidar._c(),
-                                     int(seed) & 0xFFFFFFFFFFFFFFFF, array_ptr(ranges, "ranges"),
-                                     ranges.size))
-        return LaserScan(ranges, lidar.angle_min, lidar.angle_increment, lidar.range_min,
-                         lidar.range_max)
+        check(
+            lib().appld_world_scan(
+                self._handle,
+                array_ptr(pose, "pose"),
+                lidar._c(),
+                int(seed) & 0xFFFFFFFFFFFFFFFF,
+                array_ptr(ranges, "ranges"),
+                ranges.size,
+            )
+        )
+        return LaserScan(ranges, lidar.angle_min, lidar.angle_increment, lidar.range_min, lidar.range_max)
 
 
 class LocalPlanner:
@@ -185,8 +213,14 @@ class LocalPlanner:
             scan = LaserScan.from_lidar(scan)
         if scan.ranges.ndim != 1 or scan.ranges.size == 0:
             raise ValueError(f"scan ranges must be a non-empty 1-D array, got shape {scan.ranges.shape}")
-        args, _keep = cycle_arguments(scan.ranges, (scan.angle_min, scan.angle_increment, scan.range_min,
-                                                    scan.range_max), pose, velocity, goal, path)
+        args, _keep = cycle_arguments(
+            scan.ranges,
+            (scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max),
+            pose,
+            velocity,
+            goal,
+            path,
+        )
         result = ffi.new("appld_plan_result *")
         check(lib().appld_planner_plan_scan(self._handle, *args, result))
         self.last_result = plan_result_dict(result)
@@ -215,17 +249,28 @@ def cycle_arguments(ranges, geometry, pose, velocity, goal, path):
             path = np.asarray(path, dtype=np.float64)
         path_ptr = array_ptr(path, "path", shape=(None, 2))
         n_path = path.shape[0]
-    args = (c_scan, array_ptr(pose, "pose"), array_ptr(velocity, "velocity"), array_ptr(goal, "goal"),
-            path_ptr, n_path)
+    args = (
+        c_scan,
+        array_ptr(pose, "pose"),
+        array_ptr(velocity, "velocity"),
+        array_ptr(goal, "goal"),
+        path_ptr,
+        n_path,
+    )
     return args, (ranges, pose, velocity, goal, path)
 
 
 def plan_result_dict(result) -> dict:
     """A C appld_plan_result as a plain dict (validity, reason, work counters)."""
-    return {"valid": bool(result.valid), "goal_reached": bool(result.goal_reached),
-            "reason": ffi.string(result.reason).decode(),
-            "work": {f: getattr(result.work, f) for f in
-                     ("rollouts", "steps", "footprint_checks", "band_iterations", "bubbles")}}
+    return {
+        "valid": bool(result.valid),
+        "goal_reached": bool(result.goal_reached),
+        "reason": ffi.string(result.reason).decode(),
+        "work": {
+            f: getattr(result.work, f)
+            for f in ("rollouts", "steps", "footprint_checks", "band_iterations", "bubbles")
+        },
+    }
 
 
 def _vector(value, n: int, name: str) -> np.ndarray:
@@ -237,5 +282,15 @@ def _vector(value, n: int, name: str) -> np.ndarray:
     return np.ascontiguousarray(array)
 
 
-__all__ = ["ParamSpec", "planner_spec", "planner_kinds", "planner_preset", "param_vector", "LidarConfig", "LaserScan",
-           "World", "LocalPlanner", "DwaPlanner"]
+__all__ = [
+    "DwaPlanner",
+    "LaserScan",
+    "LidarConfig",
+    "LocalPlanner",
+    "ParamSpec",
+    "World",
+    "param_vector",
+    "planner_kinds",
+    "planner_preset",
+    "planner_spec",
+]

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from appld.native.binding import array_ptr, check, ffi, lib
 from appld.demonstration import Demonstration, StaticMap
+from appld.native.binding import array_ptr, check, ffi, lib
 from appld.native.planning import LidarConfig, LocalPlanner, World, _vector, param_vector
 
 OUTCOMES = ("success", "collision", "stuck", "timeout")
@@ -35,8 +35,17 @@ class RunConfig:
 
     def _c(self):
         c = ffi.new("appld_run_config *")
-        for name in ("odom_rate", "scan_rate", "controller_frequency", "epsilon", "time_limit",
-                     "goal_tolerance", "stuck_window", "stuck_distance", "jitter"):
+        for name in (
+            "odom_rate",
+            "scan_rate",
+            "controller_frequency",
+            "epsilon",
+            "time_limit",
+            "goal_tolerance",
+            "stuck_window",
+            "stuck_distance",
+            "jitter",
+        ):
             setattr(c, name, float(getattr(self, name)))
         c.seed = int(self.seed) & 0xFFFFFFFFFFFFFFFF
         return c
@@ -68,11 +77,22 @@ class RunResult:
 
     def to_demonstration(self, region_labels=None, region_names=None) -> Demonstration:
         return Demonstration(
-            scan_times=self.scan_times, ranges=self.ranges, angle_min=self.angle_min,
-            angle_increment=self.angle_increment, range_min=self.range_min, range_max=self.range_max,
-            odom_times=self.odom[:, 0], poses=self.odom[:, 1:4], velocities=self.odom[:, 4:6],
-            cmd_times=self.commands[:, 0], commands=self.commands[:, 1:3], goal=self.goal,
-            static_map=self.static_map, region_labels=region_labels, region_names=region_names)
+            scan_times=self.scan_times,
+            ranges=self.ranges,
+            angle_min=self.angle_min,
+            angle_increment=self.angle_increment,
+            range_min=self.range_min,
+            range_max=self.range_max,
+            odom_times=self.odom[:, 0],
+            poses=self.odom[:, 1:4],
+            velocities=self.odom[:, 4:6],
+            cmd_times=self.commands[:, 0],
+            commands=self.commands[:, 1:3],
+            goal=self.goal,
+            static_map=self.static_map,
+            region_labels=region_labels,
+            region_names=region_names,
+        )
 
 
 class Simulator:
@@ -107,8 +127,9 @@ class Simulator:
         """(pose (3,), velocity (2,), collided)."""
         pose, vel = np.empty(3), np.empty(2)
         collided = ffi.new("int32_t *")
-        check(lib().appld_sim_state(self._handle, array_ptr(pose, "pose"), array_ptr(vel, "velocity"),
-                                    collided))
+        check(
+            lib().appld_sim_state(self._handle, array_ptr(pose, "pose"), array_ptr(vel, "velocity"), collided)
+        )
         return pose, vel, bool(collided[0])
 
     def collides(self, pose) -> bool:
@@ -119,12 +140,16 @@ class Simulator:
 
     def scan(self, seed: int = 0) -> np.ndarray:
         ranges = np.empty(self.lidar.beams)
-        check(lib().appld_sim_scan(self._handle, int(seed) & 0xFFFFFFFFFFFFFFFF,
-                                   array_ptr(ranges, "ranges"), ranges.size))
+        check(
+            lib().appld_sim_scan(
+                self._handle, int(seed) & 0xFFFFFFFFFFFFFFFF, array_ptr(ranges, "ranges"), ranges.size
+            )
+        )
         return ranges
 
-    def run(self, planner: LocalPlanner, start, goal, config: RunConfig = RunConfig(),
-            region_params=None) -> RunResult:
+    def run(
+        self, planner: LocalPlanner, start, goal, config: RunConfig = RunConfig(), region_params=None
+    ) -> RunResult:
         """Drives from `start` to `goal` with `planner`. `region_params`, a list of
         parameter sets (mappings or vectors) indexed like the world spec's regions, makes
         every cycle use the set of the region under the robot."""
@@ -136,17 +161,28 @@ class Simulator:
             if self.spec is None:
                 raise ValueError("region_params needs a world spec with regions")
             if len(region_params) != len(self.spec.regions):
-                raise ValueError(f"region_params has {len(region_params)} sets for "
-                                 f"{len(self.spec.regions)} regions")
+                raise ValueError(
+                    f"region_params has {len(region_params)} sets for {len(self.spec.regions)} regions"
+                )
             grid = _region_grid(self.spec)
             matrix = np.ascontiguousarray(np.stack([param_vector(planner.kind, p) for p in region_params]))
             keep += [grid, matrix]
             region_map = array_ptr(grid, "region map", np.int32)
             params_ptr, n_regions = array_ptr(matrix, "region params"), matrix.shape[0]
         out = ffi.new("appld_run **")
-        check(lib().appld_sim_run(self._handle, planner._handle, array_ptr(start, "start"),
-                                  array_ptr(goal, "goal"), config._c(), region_map, params_ptr,
-                                  n_regions, out))
+        check(
+            lib().appld_sim_run(
+                self._handle,
+                planner._handle,
+                array_ptr(start, "start"),
+                array_ptr(goal, "goal"),
+                config._c(),
+                region_map,
+                params_ptr,
+                n_regions,
+                out,
+            )
+        )
         return self._result(out[0], goal)
 
     def _result(self, handle, goal) -> RunResult:
@@ -158,9 +194,18 @@ class Simulator:
         check(lib().appld_run_scan_geometry(run, *geometry))
         tables = [_table(run, k) for k in range(5)]
         static_map = self.spec.static_map() if self.spec is not None else None
-        return RunResult(OUTCOMES[outcome[0]], float(end[0]), tables[0], tables[1], tables[2][:, 0],
-                         tables[3], tables[4], *(float(g[0]) for g in geometry),
-                         goal=tuple(goal.tolist()), static_map=static_map)
+        return RunResult(
+            OUTCOMES[outcome[0]],
+            float(end[0]),
+            tables[0],
+            tables[1],
+            tables[2][:, 0],
+            tables[3],
+            tables[4],
+            *(float(g[0]) for g in geometry),
+            goal=tuple(goal.tolist()),
+            static_map=static_map,
+        )
 
 
 def _table(run, which: int) -> np.ndarray:

@@ -15,18 +15,24 @@ from __future__ import annotations
 
 import csv
 import json
-import math
 import os
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from appld.learn.replay import bc_loss, pieces_bc_loss
 from appld.native.planning import LocalPlanner, planner_spec
-from appld.learn.replay import bc_loss
 from appld.native.simulator import RunConfig, Simulator
 
 PENALTY = 60.0
+
+
+def trial_seed(seed: int, trial: int) -> int:
+    """The seed of closed-loop trial `trial` of an evaluation seeded `seed` (LiDAR noise and
+    compute jitter): the same trial gets the same seed in every cell, so policies are
+    compared on the same noise."""
+    return seed * 1000 + trial
 
 
 @dataclass
@@ -35,21 +41,26 @@ class Cell:
 
     policy: str
     region: str
-    times: list = field(default_factory=list)       # per trial, failures at the penalty
+    times: list = field(default_factory=list)  # per trial, failures at the penalty
     outcomes: list = field(default_factory=list)
-    losses: list = field(default_factory=list)       # per trial (empty for the demonstrator)
+    losses: list = field(default_factory=list)  # per trial (empty for the demonstrator)
 
     @property
     def failures(self) -> int:
         return sum(o != "success" for o in self.outcomes)
 
     def summary(self) -> dict:
-        out = {"policy": self.policy, "region": self.region, "trials": len(self.times),
-               "failures": self.failures, "outcomes": list(self.outcomes),
-               "time_mean": float(np.mean(self.times)) if self.times else None,
-               "time_std": float(np.std(self.times)) if self.times else None,
-               "loss_mean": float(np.mean(self.losses)) if self.losses else None,
-               "loss_std": float(np.std(self.losses)) if self.losses else None}
+        out = {
+            "policy": self.policy,
+            "region": self.region,
+            "trials": len(self.times),
+            "failures": self.failures,
+            "outcomes": list(self.outcomes),
+            "time_mean": float(np.mean(self.times)) if self.times else None,
+            "time_std": float(np.std(self.times)) if self.times else None,
+            "loss_mean": float(np.mean(self.losses)) if self.losses else None,
+            "loss_std": float(np.std(self.losses)) if self.losses else None,
+        }
         return out
 
 
@@ -72,17 +83,27 @@ class Evaluation:
                 s = c.summary()
                 loss = "N/A" if s["loss_mean"] is None else f"{s['loss_mean']:.4f}±{s['loss_std']:.4f}"
                 star = "*" if c.failures else ""
-                time = f"{star}{s['time_mean']:.2f}±{s['time_std']:.2f}" if c.policy != "Demonstration" \
+                time = (
+                    f"{star}{s['time_mean']:.2f}±{s['time_std']:.2f}"
+                    if c.policy != "Demonstration"
                     else f"{s['time_mean']:.2f}"
+                )
                 fails = "" if c.policy == "Demonstration" else f"{c.failures}/{len(c.times)}"
                 lines.append(f"  {c.policy:18s} {loss:>20s} {time:>18s} {fails:>9s}")
-        lines.append(f"(* = at least one failed trial; a failure counts as {self.penalty:.0f} s in a region "
-                     f"and as the time limit on the whole course)")
+        lines.append(
+            f"(* = at least one failed trial; a failure counts as {self.penalty:.0f} s in a region "
+            f"and as the time limit on the whole course)"
+        )
         return "\n".join(lines)
 
     def to_dict(self) -> dict:
-        return {"world": self.world, "planner": self.planner, "trials": self.trials, "penalty": self.penalty,
-                "cells": [c.summary() for c in self.cells]}
+        return {
+            "world": self.world,
+            "planner": self.planner,
+            "trials": self.trials,
+            "penalty": self.penalty,
+            "cells": [c.summary() for c in self.cells],
+        }
 
     def write(self, directory, stem="evaluation") -> tuple:
         os.makedirs(directory, exist_ok=True)
@@ -92,11 +113,23 @@ class Evaluation:
             json.dump(self.to_dict(), f, indent=1)
         with open(cpath, "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["region", "policy", "trials", "failures", "time_mean", "time_std", "loss_mean", "loss_std"])
+            w.writerow(
+                ["region", "policy", "trials", "failures", "time_mean", "time_std", "loss_mean", "loss_std"]
+            )
             for c in self.cells:
                 s = c.summary()
-                w.writerow([c.region, c.policy, s["trials"], s["failures"], s["time_mean"], s["time_std"],
-                            s["loss_mean"], s["loss_std"]])
+                w.writerow(
+                    [
+                        c.region,
+                        c.policy,
+                        s["trials"],
+                        s["failures"],
+                        s["time_mean"],
+                        s["time_std"],
+                        s["loss_mean"],
+                        s["loss_std"],
+                    ]
+                )
         return jpath, cpath
 
 
@@ -123,23 +156,35 @@ def _region_loss(demo, kind, policy_kind, params, model, span, seed, jitter):
     piece of the span, the θ of the context whose segment covers it."""
     if policy_kind == "fixed":
         return bc_loss(demo, kind, params, span, jitter=jitter, seed=seed)
-    total, count = 0.0, 0
-    for c in model.contexts:
-        for a, b in c.segments:
-            lo, hi = max(a, span[0]), min(b, span[1])
-            n = int(np.count_nonzero((demo.cmd_times >= lo) & (demo.cmd_times < hi)))
-            if n:
-                total += n * bc_loss(demo, kind, c.params, (lo, hi), jitter=jitter, seed=seed)
-                count += n
-    if count == 0:
+    pieces = [
+        (c.params, (max(a, span[0]), min(b, span[1])))
+        for c in model.contexts
+        for a, b in c.segments
+        if min(b, span[1]) > max(a, span[0])
+    ]
+    if not pieces:
         raise ValueError(f"the model's segments do not cover {span}")
-    return total / count
+    return pieces_bc_loss(demo, kind, pieces, jitter=jitter, seed=seed)
 
 
-def evaluate(world_spec, policies, *, model=None, model_path=None, demo=None, trials: int = 10, seed: int = 0,
-             planner: str | None = None, jitter: float = 0.1, penalty: float = PENALTY,
-             course_time_limit: float = 180.0, regions: bool = True, course: bool = True,
-             workers: int | None = None, progress: bool | None = None) -> Evaluation:
+def evaluate(
+    world_spec,
+    policies,
+    *,
+    model=None,
+    model_path=None,
+    demo=None,
+    trials: int = 10,
+    seed: int = 0,
+    planner: str | None = None,
+    jitter: float = 0.1,
+    penalty: float = PENALTY,
+    course_time_limit: float = 180.0,
+    regions: bool = True,
+    course: bool = True,
+    workers: int | None = None,
+    progress: bool | None = None,
+) -> Evaluation:
     """Runs every policy in every region of `world_spec` (and the whole course) for
     `trials` trials. `policies` lists "DEFAULT", "NO CONTEXT", "APPLD" (these two need
     `model`, and APPLD its file `model_path` for the C++ deployment) or (label, θ)
@@ -149,7 +194,9 @@ def evaluate(world_spec, policies, *, model=None, model_path=None, demo=None, tr
 
     if not isinstance(trials, int) or trials < 1:
         raise ValueError(f"trials must be a positive integer, got {trials!r}")
-    kind = planner or (model.planner if model is not None else ("eband" if world_spec.robot == "bwibot" else "dwa"))
+    kind = planner or (
+        model.planner if model is not None else ("eband" if world_spec.robot == "bwibot" else "dwa")
+    )
     planner_spec(kind)
     resolved = [_policy_params(p, model) for p in policies]
     if any(k == "model" for _, k, _ in resolved) and model_path is None:
@@ -162,16 +209,16 @@ def evaluate(world_spec, policies, *, model=None, model_path=None, demo=None, tr
         legs.append(("whole course", world_spec.start, world_spec.goal, course_time_limit, None))
 
     jobs = [(li, pi, t) for li in range(len(legs)) for pi in range(len(resolved)) for t in range(trials)]
-    sims = {}
 
     def run(job):
         li, pi, t = job
-        name, start, goal, limit, _ = legs[li]
-        label, pkind, params = resolved[pi]
+        _name, start, goal, limit, _ = legs[li]
+        _label, pkind, params = resolved[pi]
         sim = Simulator(world_spec)
-        config = RunConfig(time_limit=limit, jitter=jitter, seed=seed * 1000 + t)
+        config = RunConfig(time_limit=limit, jitter=jitter, seed=trial_seed(seed, t))
         if pkind == "model":
             from appld.native.deploy import run_model
+
             result = run_model(sim, model_path, start, goal, config)
         else:
             result = sim.run(LocalPlanner(params, kind=kind), start, goal, config)
@@ -180,6 +227,7 @@ def evaluate(world_spec, policies, *, model=None, model_path=None, demo=None, tr
     bar = None
     if progress or (progress is None and __import__("sys").stderr.isatty()):
         from tqdm import tqdm
+
         bar = tqdm(total=len(jobs), desc=f"evaluating in {world_spec.name}", unit="run", leave=False)
     results = {}
     with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
@@ -191,7 +239,7 @@ def evaluate(world_spec, policies, *, model=None, model_path=None, demo=None, tr
         bar.close()
 
     cells = []
-    for li, (name, start, goal, limit, region) in enumerate(legs):
+    for li, (name, _start, _goal, limit, region) in enumerate(legs):
         if region in spans or (region is None and demo is not None):
             demo_time = (spans[region][1] - spans[region][0]) if region in spans else demo.duration
             cells.append(Cell("Demonstration", name, [demo_time], ["success"], []))
@@ -202,7 +250,13 @@ def evaluate(world_spec, policies, *, model=None, model_path=None, demo=None, tr
                 cell.outcomes.append(r.outcome)
                 cell.times.append(r.time if r.success else limit)
                 if demo is not None and (region in spans or region is None):
-                    span = spans[region] if region is not None else (demo.scan_times[0], demo.cmd_times[-1] + 1e-6)
-                    cell.losses.append(_region_loss(demo, kind, pkind, params, model, span, seed * 1000 + t, jitter))
+                    span = (
+                        spans[region]
+                        if region is not None
+                        else (demo.scan_times[0], demo.cmd_times[-1] + 1e-6)
+                    )
+                    cell.losses.append(
+                        _region_loss(demo, kind, pkind, params, model, span, trial_seed(seed, t), jitter)
+                    )
             cells.append(cell)
     return Evaluation(world_spec.name, kind, trials, penalty, cells)

@@ -17,11 +17,10 @@ import json
 import os
 import time
 
-from appld.sim import human
 from appld.paper.evaluate import evaluate
 from appld.paper.report import loss_table, parameter_table, preset_rows
+from appld.sim import human, make_world
 from appld.tune import tune
-from appld.sim import make_world
 
 
 def _say(out, text=""):
@@ -29,8 +28,15 @@ def _say(out, text=""):
     out.write(text + "\n")
 
 
-def run_experiment(output_dir: str = "appld-output", *, trials: int = 10, max_evals: int = 60, seed: int = 0,
-                   workers: int | None = None, figures: bool = True) -> dict:
+def run_experiment(
+    output_dir: str = "appld-output",
+    *,
+    trials: int = 10,
+    max_evals: int = 60,
+    seed: int = 0,
+    workers: int | None = None,
+    figures: bool = True,
+) -> dict:
     """Runs both experiments; returns a summary dict (also written as summary.json)."""
     os.makedirs(output_dir, exist_ok=True)
     started = time.perf_counter()
@@ -44,26 +50,44 @@ def run_experiment(output_dir: str = "appld-output", *, trials: int = 10, max_ev
         model = tune(demo, "dwa", seed=seed, workers=workers, max_evals=max_evals)
         model_path = os.path.join(output_dir, "jackal_maze_model.json")
         model.save(model_path)
-        _say(out, f"{len(model.contexts)} contexts; {sum(model.report['evaluations'])} evaluations in "
-                  f"{model.report['wall_time']:.1f} s")
+        _say(
+            out,
+            f"{len(model.contexts)} contexts; {sum(model.report['evaluations'])} evaluations in "
+            f"{model.report['wall_time']:.1f} s",
+        )
         _say(out, "\nTable II — parameters")
         _say(out, parameter_table(model))
         _say(out, "\nBC loss per context (replayed on the demonstration)")
         _say(out, loss_table(model))
         clf = model.report.get("classifier") or {}
         if clf:
-            _say(out, f"context classifier: training accuracy {clf['train_accuracy']:.3f}, "
-                      f"held-out (time-blocked) {clf['heldout_accuracy']:.3f}")
-        ev = evaluate(spec, ["DEFAULT", "NO CONTEXT", "APPLD"], model=model, model_path=model_path, demo=demo,
-                      trials=trials, seed=seed, workers=workers)
+            _say(
+                out,
+                f"context classifier: training accuracy {clf['train_accuracy']:.3f}, "
+                f"held-out (time-blocked) {clf['heldout_accuracy']:.3f}",
+            )
+        ev = evaluate(
+            spec,
+            ["DEFAULT", "NO CONTEXT", "APPLD"],
+            model=model,
+            model_path=model_path,
+            demo=demo,
+            trials=trials,
+            seed=seed,
+            workers=workers,
+        )
         ev.write(output_dir, "jackal_maze_table3")
         _say(out, f"\nTable III — closed loop, {trials} trials per cell")
         _say(out, ev.table())
-        summary["jackal_maze"] = {"model": model_path, "evaluation": ev.to_dict(),
-                                  "losses": model.report["whole_demo_loss"]}
+        summary["jackal_maze"] = {
+            "model": model_path,
+            "evaluation": ev.to_dict(),
+            "losses": model.report["whole_demo_loss"],
+        }
         if figures:
-            summary["jackal_maze"]["figures"] = _figures(output_dir, "jackal_maze", spec, demo, model, model_path,
-                                                         seed)
+            summary["jackal_maze"]["figures"] = _figures(
+                output_dir, "jackal_maze", spec, demo, model, model_path, seed
+            )
 
         # --- BWI hallway, e-band -----------------------------------------------------
         hall = make_world("bwi_hallway", seed)
@@ -79,15 +103,24 @@ def run_experiment(output_dir: str = "appld-output", *, trials: int = 10, max_ev
         _say(out, parameter_table(hmodel, rows))
         _say(out, "\nBC loss")
         _say(out, loss_table(hmodel, columns))
-        summary["bwi_hallway"] = {"model": hpath, "contexts": len(hmodel.contexts),
-                                  "losses": {"DEFAULT": hmodel.contexts[0].default_loss,
-                                             **{label: whole for label, _, whole in columns},
-                                             "APPLD": hmodel.contexts[0].loss}}
+        summary["bwi_hallway"] = {
+            "model": hpath,
+            "contexts": len(hmodel.contexts),
+            "losses": {
+                "DEFAULT": hmodel.contexts[0].default_loss,
+                **{label: whole for label, _, whole in columns},
+                "APPLD": hmodel.contexts[0].loss,
+            },
+        }
         if figures:
-            summary["bwi_hallway"]["figures"] = _figures(output_dir, "bwi_hallway", hall, hdemo, hmodel, hpath,
-                                                         seed, runs=False)
+            summary["bwi_hallway"]["figures"] = _figures(
+                output_dir, "bwi_hallway", hall, hdemo, hmodel, hpath, seed, runs=False
+            )
         summary["wall_time"] = time.perf_counter() - started
-        _say(out, f"\nmain job finished in {summary['wall_time']:.0f} s; outputs in {os.path.abspath(output_dir)}")
+        _say(
+            out,
+            f"\nmain job finished in {summary['wall_time']:.0f} s; outputs in {os.path.abspath(output_dir)}",
+        )
     with open(os.path.join(output_dir, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
     return summary
@@ -96,8 +129,14 @@ def run_experiment(output_dir: str = "appld-output", *, trials: int = 10, max_ev
 def _figures(output_dir, name, spec, demo, model, model_path, seed, runs=True):
     from appld.paper.plots import plot_profiles, plot_top_view
 
-    paths = [plot_profiles(demo, model, os.path.join(output_dir, f"{name}_profiles.png"),
-                           title=f"{name}: demonstration, DEFAULT, no context and APPLD")]
+    paths = [
+        plot_profiles(
+            demo,
+            model,
+            os.path.join(output_dir, f"{name}_profiles.png"),
+            title=f"{name}: demonstration, DEFAULT, no context and APPLD",
+        )
+    ]
     closed = None
     if runs:
         from appld.native.deploy import run_model
@@ -106,11 +145,22 @@ def _figures(output_dir, name, spec, demo, model, model_path, seed, runs=True):
 
         config = RunConfig(time_limit=180.0, seed=seed)
         closed = {
-            "DEFAULT": Simulator(spec).run(LocalPlanner(None, kind=model.planner), spec.start, spec.goal, config),
-            "NO CONTEXT": Simulator(spec).run(LocalPlanner(model.no_context["params"], kind=model.planner),
-                                              spec.start, spec.goal, config),
+            "DEFAULT": Simulator(spec).run(
+                LocalPlanner(None, kind=model.planner), spec.start, spec.goal, config
+            ),
+            "NO CONTEXT": Simulator(spec).run(
+                LocalPlanner(model.no_context["params"], kind=model.planner), spec.start, spec.goal, config
+            ),
             "APPLD": run_model(Simulator(spec), model_path, spec.start, spec.goal, config),
         }
-    paths.append(plot_top_view(spec, os.path.join(output_dir, f"{name}_top_view.png"), demo=demo, runs=closed,
-                               model=model, title=f"{name}: demonstration and closed-loop paths"))
+    paths.append(
+        plot_top_view(
+            spec,
+            os.path.join(output_dir, f"{name}_top_view.png"),
+            demo=demo,
+            runs=closed,
+            model=model,
+            title=f"{name}: demonstration and closed-loop paths",
+        )
+    )
     return paths

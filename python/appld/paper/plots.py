@@ -13,8 +13,8 @@ import os
 
 import numpy as np
 
+from appld.demonstration import OCCUPIED, UNKNOWN
 from appld.extras import require
-
 from appld.learn.replay import replay
 
 DPI = 150
@@ -22,8 +22,18 @@ RANGE_CLIP = 10.0  # m; the heat map's colour scale tops out here (no return = t
 
 # the paper's colours (Fig. 3)
 DEMO_COLOUR, DEFAULT_COLOUR, NO_CONTEXT_COLOUR, APPLD_COLOUR = "black", "tab:red", "tab:orange", "tab:green"
-CONTEXT_COLOURS = ("tab:blue", "tab:purple", "tab:cyan", "tab:pink", "tab:olive", "tab:brown",
-                   "tab:gray", "gold", "navy", "teal")
+CONTEXT_COLOURS = (
+    "tab:blue",
+    "tab:purple",
+    "tab:cyan",
+    "tab:pink",
+    "tab:olive",
+    "tab:brown",
+    "tab:gray",
+    "gold",
+    "navy",
+    "teal",
+)
 OUTCOME_COLOURS = {"collision": "red", "stuck": "magenta", "timeout": "darkviolet"}
 
 
@@ -72,13 +82,15 @@ def _clipped_segments(demo, model):
     out = []
     for k, c in enumerate(model.contexts):
         for a, b in c.segments:
-            if np.any((demo.cmd_times >= a) & (demo.cmd_times < b)):
+            if demo.command_count(a, b):
                 out.append((k, float(a), float(b)))
     if not out:
         spans = ", ".join(f"{a:.1f}-{b:.1f}" for c in model.contexts for a, b in c.segments)
-        raise ValueError(f"the model's segments ({spans} s) hold none of the demonstration's commands "
-                         f"({demo.cmd_times[0]:.1f}-{demo.cmd_times[-1]:.1f} s); was the model tuned on "
-                         f"this demonstration?")
+        raise ValueError(
+            f"the model's segments ({spans} s) hold none of the demonstration's commands "
+            f"({demo.cmd_times[0]:.1f}-{demo.cmd_times[-1]:.1f} s); was the model tuned on "
+            f"this demonstration?"
+        )
     return sorted(out, key=lambda s: s[1])
 
 
@@ -87,8 +99,10 @@ def profiles(demo, model):
     (matched rows: command time, demonstrated v, ω, matched v, ω; BC loss). APPLD replays
     every context's parameters on its own segments and stitches them (time-sorted)."""
     report = model.report or {}
-    kwargs = {"epsilon": float(report.get("epsilon", 0.25)),
-              "weights": tuple(report.get("weights", (1.0, 1.0)))}
+    kwargs = {
+        "epsilon": float(report.get("epsilon", 0.25)),
+        "weights": tuple(report.get("weights", (1.0, 1.0))),
+    }
     segments = _clipped_segments(demo, model)
     out = {}
     for label, params in (("DEFAULT", model.default_params), ("NO CONTEXT", model.no_context["params"])):
@@ -151,8 +165,16 @@ def plot_profiles(demo, model, path, *, title=None, range_clip: float = RANGE_CL
     segments = [(k, a - t_ref, b - t_ref) for k, a, b in segments]
     a0 = np.degrees(demo.angle_min)
     a1 = np.degrees(demo.angle_min + demo.angle_increment * demo.ranges.shape[1])
-    im = ax_heat.imshow(image, aspect="auto", origin="lower", extent=(t0, t1, a0, a1), cmap="viridis",
-                        vmin=0.0, vmax=range_clip, interpolation="nearest")
+    im = ax_heat.imshow(
+        image,
+        aspect="auto",
+        origin="lower",
+        extent=(t0, t1, a0, a1),
+        cmap="viridis",
+        vmin=0.0,
+        vmax=range_clip,
+        interpolation="nearest",
+    )
     cax = ax_heat.inset_axes([1.01, 0.0, 0.015, 1.0])
     bar = fig.colorbar(im, cax=cax)
     bar.set_label(f"range (m), clipped at {range_clip:g}; no return = top")
@@ -166,10 +188,24 @@ def plot_profiles(demo, model, path, *, title=None, range_clip: float = RANGE_CL
             ax.axvline(b, color=colour, linestyle="--", linewidth=1.2, zorder=3)
     for k, a, b in segments:
         lo, hi = max(a, t0), min(b, t1)
-        ax_heat.text(0.5 * (lo + hi), a1 - 0.04 * (a1 - a0), model.contexts[k].name, ha="center", va="top",
-                     fontsize=10, color="black", zorder=4, clip_on=True,
-                     bbox=dict(boxstyle="round,pad=0.25", facecolor="white", alpha=0.85,
-                               edgecolor=_context_colour(k), linewidth=2))
+        ax_heat.text(
+            0.5 * (lo + hi),
+            a1 - 0.04 * (a1 - a0),
+            model.contexts[k].name,
+            ha="center",
+            va="top",
+            fontsize=10,
+            color="black",
+            zorder=4,
+            clip_on=True,
+            bbox=dict(
+                boxstyle="round,pad=0.25",
+                facecolor="white",
+                alpha=0.85,
+                edgecolor=_context_colour(k),
+                linewidth=2,
+            ),
+        )
         for ax in (ax_v, ax_w):
             ax.axvspan(lo, hi, color=_context_colour(k), alpha=0.07, linewidth=0, zorder=0)
 
@@ -177,9 +213,11 @@ def plot_profiles(demo, model, path, *, title=None, range_clip: float = RANGE_CL
     t_demo = demo.cmd_times - t_ref
     ax_v.plot(t_demo, demo.commands[:, 0], color=DEMO_COLOUR, linewidth=1.6, label="demonstration", zorder=5)
     ax_w.plot(t_demo, demo.commands[:, 1], color=DEMO_COLOUR, linewidth=1.6, zorder=5)
-    for label, colour, name in (("DEFAULT", DEFAULT_COLOUR, "DEFAULT"),
-                                ("NO CONTEXT", NO_CONTEXT_COLOUR, "APPLD (no context)"),
-                                ("APPLD", APPLD_COLOUR, "APPLD")):
+    for label, colour, name in (
+        ("DEFAULT", DEFAULT_COLOUR, "DEFAULT"),
+        ("NO CONTEXT", NO_CONTEXT_COLOUR, "APPLD (no context)"),
+        ("APPLD", APPLD_COLOUR, "APPLD"),
+    ):
         matched, loss = data[label]
         t, v, w = _with_gaps(matched[:, 0] - t_ref, matched[:, 3], matched[:, 4])
         ax_v.plot(t, v, color=colour, linewidth=1.1, alpha=0.9, label=f"{name} (BC {loss:.3f})", zorder=4)
@@ -193,8 +231,14 @@ def plot_profiles(demo, model, path, *, title=None, range_clip: float = RANGE_CL
     for ax in (ax_heat, ax_v):
         ax.tick_params(labelbottom=False)
     ax_heat.set_xlim(t0, t1)
-    fig.legend(*ax_v.get_legend_handles_labels(), loc="lower center", ncol=4, fontsize=9.5, frameon=False,
-               bbox_to_anchor=(0.5, 0.0))
+    fig.legend(
+        *ax_v.get_legend_handles_labels(),
+        loc="lower center",
+        ncol=4,
+        fontsize=9.5,
+        frameon=False,
+        bbox_to_anchor=(0.5, 0.0),
+    )
     fig.subplots_adjust(bottom=0.1)
     fig.suptitle(title or f"{model.planner.upper()}: laser scans, contexts and velocity profiles", y=0.93)
     return _save(fig, path)
@@ -239,9 +283,16 @@ def _coloured_path(ax, xy, labels, linestyle, linewidth=2.0):
     ends = np.concatenate([change, [len(xy) - 1]])
     for a, b in zip(starts, ends):
         k = int(labels[a])
-        piece = xy[a:b + 1]
-        ax.plot(piece[:, 0], piece[:, 1], color=_context_colour(k) if k >= 0 else "0.5", linewidth=linewidth,
-                linestyle=linestyle, solid_capstyle="round", zorder=4)
+        piece = xy[a : b + 1]
+        ax.plot(
+            piece[:, 0],
+            piece[:, 1],
+            color=_context_colour(k) if k >= 0 else "0.5",
+            linewidth=linewidth,
+            linestyle=linestyle,
+            solid_capstyle="round",
+            zorder=4,
+        )
 
 
 def _run_colour(label: str, j: int) -> str:
@@ -274,12 +325,20 @@ def plot_top_view(world_spec, path, *, demo=None, runs=None, model=None, title=N
 
     occ = np.asarray(world_spec.occupancy)
     shade = np.zeros(occ.shape)
-    shade[(occ > 0) & (occ <= 100)] = 0.65
-    shade[occ == 255] = 0.25
-    ax.imshow(shade, origin="lower", extent=world_spec.extent, cmap="Greys", vmin=0.0, vmax=1.0,
-              interpolation="nearest", zorder=0)
+    shade[(occ > 0) & (occ <= OCCUPIED)] = 0.65
+    shade[occ == UNKNOWN] = 0.25
+    ax.imshow(
+        shade,
+        origin="lower",
+        extent=world_spec.extent,
+        cmap="Greys",
+        vmin=0.0,
+        vmax=1.0,
+        interpolation="nearest",
+        zorder=0,
+    )
 
-    for k, reg in enumerate(world_spec.regions):
+    for reg in world_spec.regions:
         if reg.polygon is not None:
             patch = Polygon(reg.polygon, closed=True, fill=False)
         else:
@@ -288,9 +347,18 @@ def plot_top_view(world_spec, path, *, demo=None, runs=None, model=None, title=N
         patch.set(edgecolor="steelblue", linestyle=":", linewidth=1.3, zorder=1)
         ax.add_patch(patch)
         bx0, by0, bx1, by1 = reg.box
-        ax.text(bx0 + 0.15, by1 - 0.15, reg.name, ha="left", va="top", fontsize=10, color="steelblue",
-                fontweight="bold", zorder=6,
-                bbox=dict(boxstyle="round,pad=0.15", facecolor="white", alpha=0.7, edgecolor="none"))
+        ax.text(
+            bx0 + 0.15,
+            by1 - 0.15,
+            reg.name,
+            ha="left",
+            va="top",
+            fontsize=10,
+            color="steelblue",
+            fontweight="bold",
+            zorder=6,
+            bbox=dict(boxstyle="round,pad=0.15", facecolor="white", alpha=0.7, edgecolor="none"),
+        )
 
     handles = []
     if demo is not None:
@@ -303,13 +371,39 @@ def plot_top_view(world_spec, path, *, demo=None, runs=None, model=None, title=N
                     i = int(np.clip(np.searchsorted(demo.odom_times, a), 0, len(xy) - 1))
                     if a < demo.odom_times[0] - 1e-9 or a > demo.odom_times[-1]:
                         continue
-                    ax.plot(*xy[i], marker="o", markersize=8, color=_context_colour(k),
-                            markeredgecolor="black", zorder=7)
-                    ax.annotate(c.name, xy[i], xytext=(6, 6), textcoords="offset points", fontsize=8.5,
-                                zorder=8, bbox=dict(boxstyle="round,pad=0.15", facecolor=_context_colour(k),
-                                                    alpha=0.6, edgecolor="none"))
-            handles.append(Line2D([], [], linestyle="none", marker="o", color="white", markeredgecolor="black",
-                                  label="context start (demonstration)"))
+                    ax.plot(
+                        *xy[i],
+                        marker="o",
+                        markersize=8,
+                        color=_context_colour(k),
+                        markeredgecolor="black",
+                        zorder=7,
+                    )
+                    ax.annotate(
+                        c.name,
+                        xy[i],
+                        xytext=(6, 6),
+                        textcoords="offset points",
+                        fontsize=8.5,
+                        zorder=8,
+                        bbox=dict(
+                            boxstyle="round,pad=0.15",
+                            facecolor=_context_colour(k),
+                            alpha=0.6,
+                            edgecolor="none",
+                        ),
+                    )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    linestyle="none",
+                    marker="o",
+                    color="white",
+                    markeredgecolor="black",
+                    label="context start (demonstration)",
+                )
+            )
 
     styles = ["-", "--", "-.", ":"]
     contexts_seen, outcomes_seen = set(), set()
@@ -334,28 +428,65 @@ def plot_top_view(world_spec, path, *, demo=None, runs=None, model=None, title=N
             else:
                 ax.plot(xy[:, 0], xy[:, 1], color=colour, linewidth=1.8, linestyle="-", alpha=0.95, zorder=4)
             if r.outcome != "success":
-                ax.plot(*xy[-1], marker="X", markersize=14, markeredgewidth=1.2, markeredgecolor="black",
-                        color=OUTCOME_COLOURS.get(r.outcome, "red"), zorder=9)
+                ax.plot(
+                    *xy[-1],
+                    marker="X",
+                    markersize=14,
+                    markeredgewidth=1.2,
+                    markeredgecolor="black",
+                    color=OUTCOME_COLOURS.get(r.outcome, "red"),
+                    zorder=9,
+                )
                 outcomes_seen.add(r.outcome)
         n_ok = sum(r.outcome == "success" for r in items)
         text = f"{label} ({n_ok}/{len(items)} success)"
-        handles.append(Line2D([], [], color="0.3" if coloured else colour, linestyle=style, linewidth=2.0,
-                              label=text + (", coloured by context" if coloured else "")))
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color="0.3" if coloured else colour,
+                linestyle=style,
+                linewidth=2.0,
+                label=text + (", coloured by context" if coloured else ""),
+            )
+        )
     for k in sorted(contexts_seen):
         name = model.contexts[k].name if model is not None and k < len(model.contexts) else f"context {k}"
         handles.append(Line2D([], [], color=_context_colour(k), linewidth=3, label=name))
     for o in sorted(outcomes_seen):
-        handles.append(Line2D([], [], linestyle="none", marker="X", markersize=10, markeredgewidth=1.0,
-                              markeredgecolor="black", color=OUTCOME_COLOURS.get(o, "red"), label=f"run ended: {o}"))
+        handles.append(
+            Line2D(
+                [],
+                [],
+                linestyle="none",
+                marker="X",
+                markersize=10,
+                markeredgewidth=1.0,
+                markeredgecolor="black",
+                color=OUTCOME_COLOURS.get(o, "red"),
+                label=f"run ended: {o}",
+            )
+        )
 
     sx, sy = world_spec.start[:2]
     gx, gy = world_spec.goal[:2]
     ax.plot(sx, sy, marker="o", markersize=9, color="tab:blue", markeredgecolor="black", zorder=9)
     ax.plot(gx, gy, marker="*", markersize=16, color="gold", markeredgecolor="black", zorder=9)
-    handles += [Line2D([], [], linestyle="none", marker="o", color="tab:blue", markeredgecolor="black",
-                       label="start"),
-                Line2D([], [], linestyle="none", marker="*", markersize=12, color="gold",
-                       markeredgecolor="black", label="goal")]
+    handles += [
+        Line2D(
+            [], [], linestyle="none", marker="o", color="tab:blue", markeredgecolor="black", label="start"
+        ),
+        Line2D(
+            [],
+            [],
+            linestyle="none",
+            marker="*",
+            markersize=12,
+            color="gold",
+            markeredgecolor="black",
+            label="goal",
+        ),
+    ]
 
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
@@ -388,13 +519,21 @@ def plot_loss_bars(model, path, *, title=None) -> str:
     w = 0.27
     positive = rows[np.isfinite(rows) & (rows > 0)]
     floor = positive.min() / 3 if len(positive) else 1e-6
-    for j, (label, colour) in enumerate((("DEFAULT", DEFAULT_COLOUR), ("APPLD (no context)", NO_CONTEXT_COLOUR),
-                                         ("APPLD", APPLD_COLOUR))):
+    for j, (label, colour) in enumerate(
+        (("DEFAULT", DEFAULT_COLOUR), ("APPLD (no context)", NO_CONTEXT_COLOUR), ("APPLD", APPLD_COLOUR))
+    ):
         values = np.maximum(rows[:, j], floor)
         bars = ax.bar(x + (j - 1) * w, values, w, color=colour, label=label)
         for b, v in zip(bars, rows[:, j]):
-            ax.annotate(f"{v:.3g}", (b.get_x() + b.get_width() / 2, b.get_height()), xytext=(0, 2),
-                        textcoords="offset points", ha="center", va="bottom", fontsize=7)
+            ax.annotate(
+                f"{v:.3g}",
+                (b.get_x() + b.get_width() / 2, b.get_height()),
+                xytext=(0, 2),
+                textcoords="offset points",
+                ha="center",
+                va="bottom",
+                fontsize=7,
+            )
     ax.set_yscale("log")
     ax.set_xticks(x, names)
     ax.set_ylabel("BC loss")

@@ -4,10 +4,19 @@ from __future__ import annotations
 
 # The paper's one-letter column names (Table II for DWA, Table IV for e-band).
 SHORT_NAMES = {
-    "max_vel_x": "v", "max_vel_theta": "w", "vx_samples": "s", "vtheta_samples": "t",
-    "occdist_scale": "o", "pdist_scale": "p", "gdist_scale": "g", "inflation_radius": "i",
-    "max_vel_lin": "v", "max_vel_th": "w", "eband_internal_force_gain": "i",
-    "eband_external_force_gain": "e", "costmap_weight": "c",
+    "max_vel_x": "v",
+    "max_vel_theta": "w",
+    "vx_samples": "s",
+    "vtheta_samples": "t",
+    "occdist_scale": "o",
+    "pdist_scale": "p",
+    "gdist_scale": "g",
+    "inflation_radius": "i",
+    "max_vel_lin": "v",
+    "max_vel_th": "w",
+    "eband_internal_force_gain": "i",
+    "eband_external_force_gain": "e",
+    "costmap_weight": "c",
 }
 
 
@@ -33,17 +42,39 @@ def parameter_table(model, extra_rows=()) -> str:
 def loss_table(model, extra_columns=()) -> str:
     """BC loss per context (Table III's BC column): DEFAULT, (extra columns given as
     (label, [loss per context], whole-demo loss)), no context and APPLD."""
-    header = ["context", "segments (s)", "DEFAULT", *[label for label, _, _ in extra_columns],
-              "NO CONTEXT", "APPLD"]
+    header = [
+        "context",
+        "segments (s)",
+        "DEFAULT",
+        *[label for label, _, _ in extra_columns],
+        "NO CONTEXT",
+        "APPLD",
+    ]
     rows = []
     for k, c in enumerate(model.contexts):
         spans = ", ".join(f"{a:.1f}-{b:.1f}" for a, b in c.segments)
-        rows.append([c.name, spans, f"{c.default_loss:.4f}", *[f"{col[k]:.4f}" for _, col, _ in extra_columns],
-                     f"{c.no_context_loss:.4f}", f"{c.loss:.4f}"])
+        rows.append(
+            [
+                c.name,
+                spans,
+                f"{c.default_loss:.4f}",
+                *[f"{col[k]:.4f}" for _, col, _ in extra_columns],
+                f"{c.no_context_loss:.4f}",
+                f"{c.loss:.4f}",
+            ]
+        )
     whole = model.report.get("whole_demo_loss")
     if whole:
-        rows.append(["whole demo", "", f"{whole['default']:.4f}", *[f"{w:.4f}" for _, _, w in extra_columns],
-                     f"{whole['no_context']:.4f}", f"{whole['appld']:.4f}"])
+        rows.append(
+            [
+                "whole demo",
+                "",
+                f"{whole['default']:.4f}",
+                *[f"{w:.4f}" for _, _, w in extra_columns],
+                f"{whole['no_context']:.4f}",
+                f"{whole['appld']:.4f}",
+            ]
+        )
     return _render(header, rows)
 
 
@@ -52,8 +83,8 @@ def preset_rows(model, demo, epsilon=0.25, weights=(1.0, 1.0)):
     parameter-table rows and loss-table columns measured on `demo`."""
     import numpy as np
 
+    from appld.learn.replay import pieces_bc_loss
     from appld.native.planning import planner_preset
-    from appld.learn.replay import bc_loss
 
     rows, columns = [], []
     for name in ("expert",):
@@ -61,12 +92,11 @@ def preset_rows(model, demo, epsilon=0.25, weights=(1.0, 1.0)):
             params = planner_preset(model.planner, name)
         except ValueError:
             continue
-        per_context, counts = [], []
-        for c in model.contexts:
-            n = [np.count_nonzero((demo.cmd_times >= a) & (demo.cmd_times < b)) for a, b in c.segments]
-            losses = [bc_loss(demo, model.planner, params, seg, epsilon, weights) for seg in c.segments]
-            per_context.append(float(np.dot(losses, n) / sum(n)))
-            counts.append(sum(n))
+        per_context = [
+            pieces_bc_loss(demo, model.planner, [(params, seg) for seg in c.segments], epsilon, weights)
+            for c in model.contexts
+        ]
+        counts = [sum(demo.command_count(*seg) for seg in c.segments) for c in model.contexts]
         whole = float(np.dot(per_context, counts) / sum(counts))
         rows.append((name.upper(), params))
         columns.append((name.upper(), per_context, whole))
@@ -75,6 +105,9 @@ def preset_rows(model, demo, epsilon=0.25, weights=(1.0, 1.0)):
 
 def _render(header, rows) -> str:
     widths = [max(len(str(r[i])) for r in [header, *rows]) for i in range(len(header))]
-    line = lambda r: "  ".join(str(v).ljust(w) if i == 0 else str(v).rjust(w)
-                               for i, (v, w) in enumerate(zip(r, widths)))
+
+    def line(r):
+        cells = (str(v).ljust(w) if i == 0 else str(v).rjust(w) for i, (v, w) in enumerate(zip(r, widths)))
+        return "  ".join(cells)
+
     return "\n".join([line(header), "  ".join("-" * w for w in widths), *map(line, rows)])

@@ -12,6 +12,20 @@ from appld.sim.planted import PLANTED_DWA_PARAMS, planted
 from appld.sim.spec import BWIBOT_RADIUS, JACKAL_HALF_EXTENTS, OCCUPIED, RESOLUTION, Region, WorldSpec
 from appld.sim.worlds import WORLD_NAMES, make_world
 
-__all__ = ["BWIBOT_RADIUS", "HUMAN_STYLES", "JACKAL_HALF_EXTENTS", "OCCUPIED", "PLANTED_DWA_PARAMS",
-           "RESOLUTION", "WORLD_NAMES", "DemonstrationFailed", "HumanStyle", "Region", "WorldSpec",
-           "human", "make_world", "planted", "region_spans"]
+__all__ = [
+    "BWIBOT_RADIUS",
+    "HUMAN_STYLES",
+    "JACKAL_HALF_EXTENTS",
+    "OCCUPIED",
+    "PLANTED_DWA_PARAMS",
+    "RESOLUTION",
+    "WORLD_NAMES",
+    "DemonstrationFailed",
+    "HumanStyle",
+    "Region",
+    "WorldSpec",
+    "human",
+    "make_world",
+    "planted",
+    "region_spans",
+]

@@ -1,6 +1,6 @@
 """``barn_<i>``: A BARN benchmark world (Perille et al. 2020, MIT licence), read at run time from the
-    ``barn.npz`` given by the ``barn_path`` argument or the ``APPLD_BARN`` environment
-    variable (the data is not shipped with this package).
+``barn.npz`` given by the ``barn_path`` argument or the ``APPLD_BARN`` environment
+variable (the data is not shipped with this package).
 """
 
 from __future__ import annotations
@@ -11,11 +11,17 @@ import math
 import numpy as np
 
 from appld.demonstration import OCCUPIED
-from appld.sim.geometry import (RESOLUTION, ROUTE_STEP, Canvas, frozen, grid_clearance, heading,
-                                polyline_length, resample)
+from appld.sim.geometry import (
+    RESOLUTION,
+    ROUTE_STEP,
+    Canvas,
+    frozen,
+    grid_clearance,
+    heading,
+    polyline_length,
+    resample,
+)
 from appld.sim.spec import Region, WorldSpec
-
-
 
 BARN_COUNT = 300
 """Number of BARN worlds (barn_0 … barn_299)."""
@@ -34,11 +40,11 @@ def barn_world(index: int, path: str) -> WorldSpec:
     except (OSError, ValueError) as exc:
         raise ValueError(f"cannot read BARN data {path!r}: {exc}") from None
     o, po = d["cylinder_offsets"], d["path_offsets"]
-    cyl = d["cylinder_xy"][o[index]:o[index + 1]].astype(float)
+    cyl = d["cylinder_xy"][o[index] : o[index + 1]].astype(float)
     radius = float(d["cylinder_radius"])
     start = tuple(float(v) for v in d["start_pose"])
     goal_xy = tuple(float(v) for v in d["goal_xy"])
-    path_xy = d["path_xy"][po[index]:po[index + 1]].astype(float)
+    path_xy = d["path_xy"][po[index] : po[index + 1]].astype(float)
     # grid: the field plus room below (start) and above (goal), closed by a frame
     x0 = float(cyl[:, 0].min()) - radius - 0.5
     x1 = float(cyl[:, 0].max()) + radius + 0.5
@@ -48,8 +54,12 @@ def barn_world(index: int, path: str) -> WorldSpec:
     canvas = Canvas(x1 - x0, y1 - y0, origin=(x0, y0), fill=0)
     for cx, cy in cyl:
         # occupy every cell the disc overlaps
-        sl, gx, gy = canvas._window(cx - radius - RESOLUTION, cy - radius - RESOLUTION,
-                                    cx + radius + RESOLUTION, cy + radius + RESOLUTION)
+        sl, gx, gy = canvas._window(
+            cx - radius - RESOLUTION,
+            cy - radius - RESOLUTION,
+            cx + radius + RESOLUTION,
+            cy + radius + RESOLUTION,
+        )
         half = RESOLUTION / 2
         ddx = np.maximum(np.abs(gx - cx) - half, 0.0)
         ddy = np.maximum(np.abs(gy - cy) - half, 0.0)
@@ -70,9 +80,14 @@ def barn_world(index: int, path: str) -> WorldSpec:
     goal = (*goal_xy, heading(route[-2], route[-1]))
     box = (x0, y0, x0 + canvas.w * RESOLUTION, y0 + canvas.h * RESOLUTION)
     region = Region("barn", box, start, goal)
-    meta = {"barn_index": index, "cylinder_radius": radius, "cylinders": frozen(cyl),
-            "region_lengths": {"barn": polyline_length(route)},
-            # the benchmark's L (start → full stored path → goal), for T_opt = L / 2
-            "benchmark_path_length": polyline_length(np.vstack([[start[:2]], path_xy, [goal_xy]]))}
-    return WorldSpec(f"barn_{index}", canvas.occ, RESOLUTION, canvas.origin, start, goal,
-                     [region], route, "jackal", meta)
+    meta = {
+        "barn_index": index,
+        "cylinder_radius": radius,
+        "cylinders": frozen(cyl),
+        "region_lengths": {"barn": polyline_length(route)},
+        # the benchmark's L (start → full stored path → goal), for T_opt = L / 2
+        "benchmark_path_length": polyline_length(np.vstack([[start[:2]], path_xy, [goal_xy]])),
+    }
+    return WorldSpec(
+        f"barn_{index}", canvas.occ, RESOLUTION, canvas.origin, start, goal, [region], route, "jackal", meta
+    )

@@ -1,5 +1,5 @@
 """``bwi_hallway``: A straight 14 m office hallway, 2.2 m wide, with door recesses on both walls; one region;
-    the BWIBot (circular, radius 0.3 m).
+the BWIBot (circular, radius 0.3 m).
 """
 
 from __future__ import annotations
@@ -9,9 +9,8 @@ import functools
 from appld.sim.geometry import ROUTE_STEP, Canvas, resample
 from appld.sim.spec import Region, WorldSpec
 
-
 _HALL_LENGTH, _HALL_WIDTH, _HALL_MARGIN = 14.0, 2.2, 0.5
-_HALL_DOORS = ((2.5, 1), (5.0, -1), (7.8, 1), (10.2, -1), (12.0, 1))   # (centre x, wall side)
+_HALL_DOORS = ((2.5, 1), (5.0, -1), (7.8, 1), (10.2, -1), (12.0, 1))  # (centre x, wall side)
 _HALL_DOOR_WIDTH, _HALL_DOOR_DEPTH = 1.0, 0.3
 
 
@@ -36,6 +35,6 @@ def bwi_hallway() -> WorldSpec:
     route = resample([start[:2], goal[:2]], ROUTE_STEP)
     region = Region("hallway", (0.0, 0.0, width, height), start, goal)
     meta = {"region_lengths": {"hallway": goal[0] - start[0]}, "hallway_width": _HALL_WIDTH}
-    return WorldSpec("bwi_hallway", canvas.occ, canvas.res, canvas.origin, start, goal,
-                     [region], route, "bwibot", meta)
-
+    return WorldSpec(
+        "bwi_hallway", canvas.occ, canvas.res, canvas.origin, start, goal, [region], route, "bwibot", meta
+    )

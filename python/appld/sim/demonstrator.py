@@ -10,7 +10,6 @@ class DemonstrationFailed(RuntimeError):
     """A demonstrator collided or did not reach the goal within its time limit."""
 
 
-
 def labels_along(spec, x, y) -> np.ndarray:
     """Region of each point; points outside every region take the previous (or next) label."""
     labels = np.asarray(spec.region_at(np.asarray(x), np.asarray(y)), dtype=np.int64).copy()
@@ -22,7 +21,6 @@ def labels_along(spec, x, y) -> np.ndarray:
     first = int(np.argmax(valid))
     idx[idx < 0] = first
     return labels[idx]
-
 
 
 def region_spans(demo) -> dict:
@@ -40,8 +38,7 @@ def region_spans(demo) -> dict:
         t0 = float(demo.scan_times[s])
         t1 = float(demo.scan_times[starts[i + 1]]) if i + 1 < len(starts) else end
         name = names[labels[s]]
-        if name in spans:       # a region entered twice: keep the whole extent
+        if name in spans:  # a region entered twice: keep the whole extent
             t0 = spans[name][0]
         spans[name] = (t0, t1)
     return spans
-

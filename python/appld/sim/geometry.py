@@ -22,7 +22,6 @@ def frozen(a, dtype=np.float64):
     return a
 
 
-
 def point_in_polygon(x, y, poly) -> np.ndarray:
     """Even-odd rule, vectorised over points."""
     inside = np.zeros(np.broadcast(x, y).shape, dtype=bool)
@@ -139,7 +138,11 @@ class Canvas:
             sl, gx, gy = self._window(x0, y0, x1, y1)
             d = b - a
             L2 = float(d @ d)
-            t = np.zeros_like(gx) if L2 == 0 else np.clip(((gx - a[0]) * d[0] + (gy - a[1]) * d[1]) / L2, 0, 1)
+            t = (
+                np.zeros_like(gx)
+                if L2 == 0
+                else np.clip(((gx - a[0]) * d[0] + (gy - a[1]) * d[1]) / L2, 0, 1)
+            )
             dist = np.hypot(gx - a[0] - t * d[0], gy - a[1] - t * d[1])
             m = (dist <= ra + t * (rb - ra)) & (gx >= x0) & (gx <= x1) & (gy >= y0) & (gy <= y1)
             self.occ[sl][m] = 0
@@ -147,7 +150,9 @@ class Canvas:
     def fill_shape(self, shape, inflate):
         """Occupy the cells whose centre lies within ``inflate`` of a post shape."""
         bound = shape_bound(shape) + inflate
-        sl, gx, gy = self._window(shape["x"] - bound, shape["y"] - bound, shape["x"] + bound, shape["y"] + bound)
+        sl, gx, gy = self._window(
+            shape["x"] - bound, shape["y"] - bound, shape["x"] + bound, shape["y"] + bound
+        )
         m = shape_distance(shape, gx, gy) <= inflate
         self.occ[sl][m] = OCCUPIED
 
@@ -175,4 +180,3 @@ def grid_clearance(canvas, pts, max_r=1.0):
         occ = canvas.occ[sl] != 0
         out[i] = min(max_r, float(np.hypot(gx[occ] - x, gy[occ] - y).min())) if occ.any() else max_r
     return out
-

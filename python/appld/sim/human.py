@@ -21,8 +21,8 @@ import numpy as np
 from scipy.ndimage import distance_transform_edt, uniform_filter1d
 
 from appld.demonstration import Demonstration
-from appld.sim.demonstrator import DemonstrationFailed, labels_along
 from appld.native.simulator import Simulator
+from appld.sim.demonstrator import DemonstrationFailed, labels_along
 
 JOYSTICK_RATE = 50.0
 """Joystick and odometry rate of the human demonstrator (Hz)."""
@@ -32,8 +32,11 @@ SCAN_EVERY = 5
 
 _MASK64 = 0xFFFFFFFFFFFFFFFF
 
-
-
+# Salts of the demonstrator's independent random streams (ASCII tags), so that changing
+# how one stream is drawn never shifts another.
+_STREAM_OPERATOR = 0x4855  # "HU": reaction delay and hesitations
+_STREAM_JOYSTICK = 0x4E4F  # "NO": joystick noise
+_STREAM_SCAN = 0x5343  # "SC": LiDAR noise, one seed per scan
 
 
 @dataclass(frozen=True)
@@ -91,11 +94,23 @@ HUMAN_STYLES = {
     "jackal": HumanStyle(),
     # The BWIBot in an office hallway: a steady office pace in smooth straight lines, no
     # hurry and no hesitation (the paper's 17 s over 12 m).
-    "bwibot": HumanStyle(max_speed=0.75, speed_knots=(0.40, 0.45, 0.60, 0.70, 0.75, 0.75),
-                         pinch_speeds=(0.6, 0.75, 0.75), lateral_accel=0.5, brake=0.5, accel=0.6,
-                         lookahead=(0.8, 1.5), lookahead_gain=0.8, max_omega=1.0,
-                         noise_v=0.02, noise_omega=0.03, noise_tau=0.8, hesitation_rate=0.0,
-                         goal_decel=0.4, time_limit=60.0),
+    "bwibot": HumanStyle(
+        max_speed=0.75,
+        speed_knots=(0.40, 0.45, 0.60, 0.70, 0.75, 0.75),
+        pinch_speeds=(0.6, 0.75, 0.75),
+        lateral_accel=0.5,
+        brake=0.5,
+        accel=0.6,
+        lookahead=(0.8, 1.5),
+        lookahead_gain=0.8,
+        max_omega=1.0,
+        noise_v=0.02,
+        noise_omega=0.03,
+        noise_tau=0.8,
+        hesitation_rate=0.0,
+        goal_decel=0.4,
+        time_limit=60.0,
+    ),
 }
 """Default :class:`HumanStyle` per robot."""
 
@@ -139,13 +154,15 @@ class _RouteModel:
         kappa = np.concatenate([kappa[:1], kappa])
         # the largest curvature within ~0.5 m either side (a person sees the bend coming)
         win = max(1, int(round(0.5 / self.step)))
-        kappa_near = np.array([kappa[max(0, i - win):i + win + 1].max() for i in range(n)])
-        v = np.minimum.reduce([
-            np.interp(mean_ahead, style.clearance_knots, style.speed_knots),
-            np.interp(min_ahead, style.pinch_knots, style.pinch_speeds),
-            np.sqrt(style.lateral_accel / np.maximum(kappa_near, 1e-6)),
-            np.full(n, style.max_speed),
-        ])
+        kappa_near = np.array([kappa[max(0, i - win) : i + win + 1].max() for i in range(n)])
+        v = np.minimum.reduce(
+            [
+                np.interp(mean_ahead, style.clearance_knots, style.speed_knots),
+                np.interp(min_ahead, style.pinch_knots, style.pinch_speeds),
+                np.sqrt(style.lateral_accel / np.maximum(kappa_near, 1e-6)),
+                np.full(n, style.max_speed),
+            ]
+        )
         # brake ahead of slower stretches: v(s)² ≤ v(s')² + 2·b·(s' − s)
         for i in range(n - 2, -1, -1):
             v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2.0 * style.brake * (self.s[i + 1] - self.s[i])))
@@ -171,8 +188,9 @@ class _RouteModel:
         return np.interp(s, self.s, self.xy[:, 0]), np.interp(s, self.s, self.xy[:, 1])
 
 
-def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit: float | None = None,
-          **overrides) -> Demonstration:
+def human(
+    world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit: float | None = None, **overrides
+) -> Demonstration:
     """A human-like teleoperated demonstration of ``world_spec`` (a
     :class:`~appld.sim.WorldSpec`), driven by hand at the 50 Hz joystick rate.
 
@@ -188,7 +206,7 @@ def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit
         style = replace(style, **overrides)
     limit = float(style.time_limit if time_limit is None else time_limit)
     seed = int(seed)
-    rng = np.random.default_rng(_mix(seed, 0x4855))
+    rng = np.random.default_rng(_mix(seed, _STREAM_OPERATOR))
     route = _RouteModel(world_spec, style)
     sim = Simulator(world_spec)
     dt = 1.0 / JOYSTICK_RATE
@@ -201,9 +219,11 @@ def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit
     if style.hesitation_rate > 0:
         t = rng.exponential(1.0 / style.hesitation_rate)
         while t < limit:
-            hesitations.append((t, rng.uniform(*style.hesitation_duration), rng.uniform(*style.hesitation_depth)))
+            hesitations.append(
+                (t, rng.uniform(*style.hesitation_duration), rng.uniform(*style.hesitation_depth))
+            )
             t += hesitations[-1][1] + rng.exponential(1.0 / style.hesitation_rate)
-    noise_rng = np.random.default_rng(_mix(seed, 0x4E4F))
+    noise_rng = np.random.default_rng(_mix(seed, _STREAM_JOYSTICK))
     a = math.exp(-dt / style.noise_tau)
     b = math.sqrt(1.0 - a * a)
     noise = np.zeros(2)
@@ -211,20 +231,22 @@ def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit
     stick_a = math.exp(-dt / style.stick_tau) if style.stick_tau > 0 else 0.0
 
     odom, cmds, scan_rows, scan_times = [], [], [], []
-    history = []          # perceived states (pose, velocity) per tick
-    index = 0             # route progress of the perceived state
+    history = []  # perceived states (pose, velocity) per tick
+    index = 0  # route progress of the perceived state
     stopped_at = None
     k = 0
     while True:
         t = k * dt
         pose, vel, collided = sim.state
         if collided:
-            raise DemonstrationFailed(f"human demonstrator collided in {world_spec.name!r} at t={t:.2f} s, "
-                                      f"pose ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.2f})")
+            raise DemonstrationFailed(
+                f"human demonstrator collided in {world_spec.name!r} at t={t:.2f} s, "
+                f"pose ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.2f})"
+            )
         odom.append((t, *pose, *vel))
         if k % SCAN_EVERY == 0:
             scan_times.append(t)
-            scan_rows.append(sim.scan(_mix(seed, 0x5343, k)))
+            scan_rows.append(sim.scan(_mix(seed, _STREAM_SCAN, k)))
         history.append((pose, vel))
 
         # --- what the operator perceives: the state delay_ticks ago
@@ -234,22 +256,26 @@ def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit
         d_goal = math.hypot(goal[0] - x, goal[1] - y)
         true_goal = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
 
-        if stopped_at is None and (d_goal < style.stop_distance or
-                                   (index >= len(route.xy) - 1 and d_goal < 0.3)):
+        if stopped_at is None and (
+            d_goal < style.stop_distance or (index >= len(route.xy) - 1 and d_goal < 0.3)
+        ):
             stopped_at = t
         if stopped_at is not None:
             target = np.zeros(2)
         else:
             v_ref = float(route.speed[index])
             v_ref = min(v_ref, float(np.interp(route.clearance(x, y), style.robot_knots, style.robot_speeds)))
-            v_ref = min(v_ref, math.sqrt(2.0 * style.goal_decel * max(d_goal - 0.5 * style.stop_distance, 0.0)) + 0.05)
+            v_ref = min(
+                v_ref, math.sqrt(2.0 * style.goal_decel * max(d_goal - 0.5 * style.stop_distance, 0.0)) + 0.05
+            )
             for h0, hd, depth in hesitations:
                 if h0 <= t < h0 + hd:
                     v_ref *= 1.0 - (1.0 - depth) * math.sin(math.pi * (t - h0) / hd)
                     break
             v_now = max(float(history[max(0, k - delay_ticks)][1][0]), 0.0)
-            lookahead = min(max(style.lookahead[0] + style.lookahead_gain * v_now, style.lookahead[0]),
-                            style.lookahead[1])
+            lookahead = min(
+                max(style.lookahead[0] + style.lookahead_gain * v_now, style.lookahead[0]), style.lookahead[1]
+            )
             if d_goal < lookahead:
                 tx, ty = goal[0], goal[1]
             else:
@@ -263,7 +289,9 @@ def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit
             curv = 2.0 * math.sin(alpha) / dist
             omega = max(-style.max_omega, min(style.max_omega, max(v_ref, 0.25) * curv))
             noise = a * noise + b * noise_rng.standard_normal(2)
-            target = np.array([v_ref * (1.0 + style.noise_v * noise[0]), omega + style.noise_omega * noise[1]])
+            target = np.array(
+                [v_ref * (1.0 + style.noise_v * noise[0]), omega + style.noise_omega * noise[1]]
+            )
         # the hand on the stick: first-order lag and limited acceleration
         new = stick_a * stick + (1.0 - stick_a) * target
         dv = max(-3.0 * style.accel * dt, min(style.accel * dt, new[0] - stick[0]))
@@ -277,9 +305,11 @@ def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit
                 raise DemonstrationFailed(f"human demonstrator stopped {true_goal:.2f} m from the goal")
             break
         if t >= limit:
-            raise DemonstrationFailed(f"human demonstrator did not reach the goal of {world_spec.name!r} "
-                                      f"within {limit:g} s (at ({pose[0]:.2f}, {pose[1]:.2f}), "
-                                      f"{true_goal:.2f} m from the goal)")
+            raise DemonstrationFailed(
+                f"human demonstrator did not reach the goal of {world_spec.name!r} "
+                f"within {limit:g} s (at ({pose[0]:.2f}, {pose[1]:.2f}), "
+                f"{true_goal:.2f} m from the goal)"
+            )
         sim.step(stick, dt)
         k += 1
 
@@ -290,11 +320,22 @@ def human(world_spec, seed: int = 0, style: HumanStyle | None = None, time_limit
     scan_idx = np.searchsorted(odom[:, 0], scan_times)
     labels = labels_along(world_spec, odom[scan_idx, 1], odom[scan_idx, 2])
     return Demonstration(
-        scan_times=scan_times, ranges=np.array(scan_rows), angle_min=lidar.angle_min,
-        angle_increment=lidar.angle_increment, range_min=lidar.range_min, range_max=lidar.range_max,
-        odom_times=odom[:, 0], poses=odom[:, 1:4], velocities=odom[:, 4:6],
-        cmd_times=cmds[:, 0], commands=cmds[:, 1:3], goal=goal,
-        static_map=world_spec.static_map(), region_labels=labels, region_names=world_spec.region_names())
+        scan_times=scan_times,
+        ranges=np.array(scan_rows),
+        angle_min=lidar.angle_min,
+        angle_increment=lidar.angle_increment,
+        range_min=lidar.range_min,
+        range_max=lidar.range_max,
+        odom_times=odom[:, 0],
+        poses=odom[:, 1:4],
+        velocities=odom[:, 4:6],
+        cmd_times=cmds[:, 0],
+        commands=cmds[:, 1:3],
+        goal=goal,
+        static_map=world_spec.static_map(),
+        region_labels=labels,
+        region_names=world_spec.region_names(),
+    )
 
 
 def _labels(spec, x, y) -> np.ndarray:
@@ -308,4 +349,3 @@ def _labels(spec, x, y) -> np.ndarray:
     first = int(np.argmax(valid))
     idx[idx < 0] = first
     return labels[idx]
-

@@ -1,13 +1,13 @@
 """``jackal_maze``, the paper's maze (§IV-A).
 
-    The paper's maze (§IV-A): four areas along one course, laid out as a U so the grid stays
-    small (24.5 m × 16 m, 490 × 320 cells).  (1) *curve*: a pathway between sinusoidal walls,
-    1.6–2.0 m wide, five bends; (2) *obstacle*: a 7 m × 8.5 m field of 10–19 seeded round and
-    square posts with every passage between posts (and between a post and a wall, or the post
-    is pushed into the wall) ≥ 1.0 m,
-    crossed by a route planned through it; (3) *corridor*: 0.95 m wide, with a 90° bend and an
-    S-jog; (4) *open*: an 11.5 m × 10.5 m empty hall with the goal at its far end.  The whole
-    world is closed by walls (every cell not carved out is occupied).
+The paper's maze (§IV-A): four areas along one course, laid out as a U so the grid stays
+small (24.5 m × 16 m, 490 × 320 cells).  (1) *curve*: a pathway between sinusoidal walls,
+1.6–2.0 m wide, five bends; (2) *obstacle*: a 7 m × 8.5 m field of 10–19 seeded round and
+square posts with every passage between posts (and between a post and a wall, or the post
+is pushed into the wall) ≥ 1.0 m,
+crossed by a route planned through it; (3) *corridor*: 0.95 m wide, with a 90° bend and an
+S-jog; (4) *open*: an 11.5 m × 10.5 m empty hall with the goal at its far end.  The whole
+world is closed by walls (every cell not carved out is occupied).
 """
 
 from __future__ import annotations
@@ -18,31 +18,40 @@ import math
 import numpy as np
 
 from appld.demonstration import OCCUPIED
-from appld.sim.geometry import (ROUTE_STEP, Canvas, arc_line_path, chaikin, grid_clearance, heading,
-                                polyline_length, resample, shape_bound, shape_distance)
+from appld.sim.geometry import (
+    ROUTE_STEP,
+    Canvas,
+    arc_line_path,
+    chaikin,
+    grid_clearance,
+    heading,
+    polyline_length,
+    resample,
+    shape_bound,
+    shape_distance,
+)
 from appld.sim.spec import Region, WorldSpec
-
 
 # Layout (metres).  Grid 24.5 × 16, origin (0, 0).
 _MAZE_SIZE = (24.5, 16.0)
-_CURVE_BOX = (0.0, 0.0, 17.0, 4.5)        # region boxes (touching end to end along the route)
+_CURVE_BOX = (0.0, 0.0, 17.0, 4.5)  # region boxes (touching end to end along the route)
 _FIELD_BOX = (17.0, 0.0, 24.5, 9.0)
 _CORRIDOR_BOX = (12.0, 9.0, 24.5, 16.0)
 _OPEN_BOX = (0.0, 4.5, 12.0, 16.0)
-_FIELD_FREE = (17.0, 0.5, 24.0, 9.0)      # carved free area of the obstacle field
-_OPEN_FREE = (0.5, 5.0, 12.0, 15.5)       # carved free area of the open space
+_FIELD_FREE = (17.0, 0.5, 24.0, 9.0)  # carved free area of the obstacle field
+_OPEN_FREE = (0.5, 5.0, 12.0, 15.5)  # carved free area of the open space
 _CURVE_MID_Y, _CURVE_AMP, _CURVE_WAVELENGTH, _CURVE_HALF_PERIODS = 2.25, 0.75, 6.0, 5
 _CURVE_WAVE_X0 = 1.5
 _MAZE_START_X = 1.2
-_CURVE_BACK_X = 0.5                        # back wall behind the start
-_CORRIDOR_X = 20.5                         # corridor mouth on the field's top wall
+_CURVE_BACK_X = 0.5  # back wall behind the start
+_CORRIDOR_X = 20.5  # corridor mouth on the field's top wall
 _CORRIDOR_WIDTH = 0.95
 _OPEN_GOAL = (2.0, 12.5)
-_POST_GAP = 1.0                            # minimum passage between posts / post and wall
-_POST_SPACING = 1.8                        # hexagonal lattice of candidate post sites
+_POST_GAP = 1.0  # minimum passage between posts / post and wall
+_POST_SPACING = 1.8  # hexagonal lattice of candidate post sites
 _POST_JITTER = 0.18
 _POST_DROP = 0.1
-_FIELD_CLEARANCE = 0.45                    # required clearance of the route through the field
+_FIELD_CLEARANCE = 0.45  # required clearance of the route through the field
 
 
 @functools.lru_cache(maxsize=32)
@@ -64,8 +73,10 @@ def _curve_width(x):
 
 
 def _corridor_centerline():
-    path, heading = arc_line_path(
-        _CORRIDOR_X, _FIELD_FREE[3], math.pi / 2,
+    path, _heading = arc_line_path(
+        _CORRIDOR_X,
+        _FIELD_FREE[3],
+        math.pi / 2,
         [("S", 1.5), ("L", 90, 1.0), ("S", 2.0), ("L", 30, 1.5), ("S", 1.0), ("R", 30, 1.5)],
     )
     x_end, y_end = path[-1]
@@ -84,8 +95,12 @@ def _sample_posts(rng, entry, exit_):
     for i in range(int((fy1 - fy0) / row_step) + 2):
         shift = 0.5 * _POST_SPACING * (i % 2)
         for j in range(int((fx1 - fx0) / _POST_SPACING) + 2):
-            centres.append((fx0 + px0 + shift + j * _POST_SPACING - _POST_SPACING / 2,
-                            fy0 + py0 + i * row_step - row_step / 2))
+            centres.append(
+                (
+                    fx0 + px0 + shift + j * _POST_SPACING - _POST_SPACING / 2,
+                    fy0 + py0 + i * row_step - row_step / 2,
+                )
+            )
     posts = []
     for cx, cy in centres:
         # draw every random number for every lattice site so the stream does not depend on
@@ -97,8 +112,7 @@ def _sample_posts(rng, entry, exit_):
         angle = rng.uniform(0, math.pi / 2)
         if not keep:
             continue
-        s = {"kind": kind, "x": cx + jx, "y": cy + jy,
-             "r": size, "h": size * 0.85, "a": angle}
+        s = {"kind": kind, "x": cx + jx, "y": cy + jy, "r": size, "h": size * 0.85, "a": angle}
         b = shape_bound(s)
         if not (fx0 <= s["x"] <= fx1 and fy0 <= s["y"] <= fy1):
             continue
@@ -177,7 +191,7 @@ def _field_route(posts, entry, exit_):
     gx, gy = np.meshgrid(xs, ys)
     clear = _field_clearance(posts, gx, gy)
     free = clear >= _FIELD_CLEARANCE
-    cost = 1.0 + 3.0 * np.clip(1.0 - clear, 0.0, None)   # prefer the middle of passages
+    cost = 1.0 + 3.0 * np.clip(1.0 - clear, 0.0, None)  # prefer the middle of passages
     a = (int(round((entry[1] - ys[0]) / step)), int(round((entry[0] - xs[0]) / step)))
     b = (int(round((exit_[1] - ys[0]) / step)), int(round((exit_[0] - xs[0]) / step)))
     if not (free[a] and free[b]):
@@ -196,10 +210,11 @@ def _jackal_maze(seed: int) -> WorldSpec:
 
     # (1) curve: carve the sinusoidal pathway, clipped to its region
     curve_line = _curve_centerline()
-    canvas.carve_tube(curve_line, _curve_width(curve_line[:, 0]) / 2.0,
-                      clip=(_CURVE_BACK_X,) + _CURVE_BOX[1:])
+    canvas.carve_tube(
+        curve_line, _curve_width(curve_line[:, 0]) / 2.0, clip=(_CURVE_BACK_X,) + _CURVE_BOX[1:]
+    )
     curve_route = resample(curve_line[curve_line[:, 0] >= _MAZE_START_X - 1e-9], ROUTE_STEP)
-    field_entry = tuple(curve_route[-1])                     # (17, 3) on the field's left wall
+    field_entry = tuple(curve_route[-1])  # (17, 3) on the field's left wall
 
     # (3) corridor and (4) open space
     corridor_line = _corridor_centerline()
@@ -212,7 +227,7 @@ def _jackal_maze(seed: int) -> WorldSpec:
     field_exit = np.array([_CORRIDOR_X, _FIELD_FREE[3]])
     inner_exit = field_exit - [0.0, 1.0]
     field_canvas = None
-    for attempt in range(50):
+    for _attempt in range(50):
         posts = _sample_posts(rng, inner_entry, inner_exit)
         raw = _field_route(posts, inner_entry, inner_exit)
         if raw is None:
@@ -223,9 +238,12 @@ def _jackal_maze(seed: int) -> WorldSpec:
             trial.fill_shape(p, inflate=canvas.res / 2)
         # a human-like line: the medial Dijkstra path, thinned to ~0.6 m and corner-cut
         coarse = resample(raw, 0.6)
-        skeleton = np.vstack([[field_entry, field_entry + np.array([0.5, 0.0])], coarse,
-                              [field_exit - [0.0, 0.5], field_exit]])
-        candidates = [chaikin(skeleton, it) for it in (4, 3, 2)] + [np.vstack([[field_entry], raw, [field_exit]])]
+        skeleton = np.vstack(
+            [[field_entry, field_entry + np.array([0.5, 0.0])], coarse, [field_exit - [0.0, 0.5], field_exit]]
+        )
+        candidates = [chaikin(skeleton, it) for it in (4, 3, 2)] + [
+            np.vstack([[field_entry], raw, [field_exit]])
+        ]
         for cand in candidates:
             field_route = resample(cand, ROUTE_STEP)
             inside = field_route[:, 0] > _FIELD_FREE[0] + 0.3
@@ -241,7 +259,7 @@ def _jackal_maze(seed: int) -> WorldSpec:
 
     corridor_route = resample(corridor_line, ROUTE_STEP)
     open_entry = corridor_route[-1]
-    gx, gy = _OPEN_GOAL
+    gx, _gy = _OPEN_GOAL
     span = open_entry[0] - gx
     t = np.linspace(0, 1, 2001)[:, None]
     h00, h10, h01, h11 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2, t**3 - t**2
@@ -253,8 +271,12 @@ def _jackal_maze(seed: int) -> WorldSpec:
     canvas.occ[0, :] = canvas.occ[-1, :] = OCCUPIED
     canvas.occ[:, 0] = canvas.occ[:, -1] = OCCUPIED
 
-    pieces = [("curve", _CURVE_BOX, curve_route), ("obstacle", _FIELD_BOX, field_route),
-              ("corridor", _CORRIDOR_BOX, corridor_route), ("open", _OPEN_BOX, open_route)]
+    pieces = [
+        ("curve", _CURVE_BOX, curve_route),
+        ("obstacle", _FIELD_BOX, field_route),
+        ("corridor", _CORRIDOR_BOX, corridor_route),
+        ("open", _OPEN_BOX, open_route),
+    ]
     route = np.vstack([pieces[0][2]] + [p[2][1:] for p in pieces[1:]])
     # region k spans route vertices bounds[k]..bounds[k+1]; poses face along the route
     # (central difference at the shared boundary vertices, so touching regions agree exactly)
@@ -264,8 +286,10 @@ def _jackal_maze(seed: int) -> WorldSpec:
         a, b = route[max(i - 1, 0)], route[min(i + 1, len(route) - 1)]
         return (*route[i], heading(a, b))
 
-    regions = [Region(name, box, pose_at(bounds[k]), pose_at(bounds[k + 1]))
-               for k, (name, box, _) in enumerate(pieces)]
+    regions = [
+        Region(name, box, pose_at(bounds[k]), pose_at(bounds[k + 1]))
+        for k, (name, box, _) in enumerate(pieces)
+    ]
     meta = {
         "region_lengths": {name: polyline_length(piece) for name, _, piece in pieces},
         "corridor_width": _CORRIDOR_WIDTH,
@@ -274,6 +298,15 @@ def _jackal_maze(seed: int) -> WorldSpec:
         "post_gap": _POST_GAP,
         "seed": seed,
     }
-    return WorldSpec("jackal_maze", canvas.occ, canvas.res, canvas.origin, regions[0].start,
-                     regions[-1].goal, regions, route, "jackal", meta)
-
+    return WorldSpec(
+        "jackal_maze",
+        canvas.occ,
+        canvas.res,
+        canvas.origin,
+        regions[0].start,
+        regions[-1].goal,
+        regions,
+        route,
+        "jackal",
+        meta,
+    )

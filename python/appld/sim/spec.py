@@ -16,8 +16,8 @@ to that region.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Mapping
 
 import numpy as np
 
@@ -201,4 +201,3 @@ class WorldSpec:
         from appld.demonstration import StaticMap
 
         return StaticMap(self.occupancy, self.resolution, np.array(self.origin))
-

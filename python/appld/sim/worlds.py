@@ -34,8 +34,6 @@ WORLD_NAMES = ("jackal_maze", "bwi_hallway")
 """Names of the built-in worlds; BARN worlds are named ``barn_0`` … ``barn_299`` in addition."""
 
 
-
-
 def make_world(name: str, seed: int = 0, barn_path: str | os.PathLike | None = None) -> WorldSpec:
     """Build the world ``name`` (one of :data:`WORLD_NAMES` or ``barn_<i>``) from ``seed``.
 
@@ -61,4 +59,3 @@ def make_world(name: str, seed: int = 0, barn_path: str | os.PathLike | None = N
         return barn_world(index, os.fspath(path))
     known = ", ".join(WORLD_NAMES) + f", barn_0 … barn_{BARN_COUNT - 1} (with APPLD_BARN)"
     raise ValueError(f"unknown world {name!r}; known worlds: {known}")
-

@@ -47,8 +47,8 @@ std::vector<Point2> readPath(const double* path_xy, int64_t n_path) {
 
 void setError(const std::string& message) { last_error = message; }
 
-CycleArgs readCycle(const appld_scan* scan, const double* pose3, const double* velocity2, const double* goal3,
-                    const double* path_xy, int64_t n_path) {
+CycleArgs readCycle(const appld_scan* scan, const double* pose3, const double* velocity2,
+                    const double* goal3, const double* path_xy, int64_t n_path) {
   requireNonNull(velocity2, "velocity");
   CycleArgs a;
   a.scan = readScan(scan);
@@ -135,7 +135,8 @@ void appld_lidar_default(appld_lidar_config* out) {
   appld::capi::lidarFields(*out, c, appld::capi::copyToC);
 }
 
-int appld_lidar_geometry(const appld_lidar_config* lidar, double* angle_min_out, double* angle_increment_out) {
+int appld_lidar_geometry(const appld_lidar_config* lidar, double* angle_min_out,
+                         double* angle_increment_out) {
   return guarded([&] {
     requireNonNull(lidar, "lidar");
     appld::LidarConfig c;
@@ -152,7 +153,8 @@ int appld_world_create(const uint8_t* cells, int32_t width, int32_t height, doub
     requireNonNull(out, "out");
     if (width <= 0 || height <= 0) throw appld::Error("world: width and height must be positive");
     std::vector<std::uint8_t> v(cells, cells + static_cast<std::size_t>(width) * height);
-    *out = new appld_world{appld::World(std::move(v), width, height, resolution, {origin_x, origin_y})};
+    *out = new appld_world{
+        appld::World(std::move(v), width, height, resolution, {origin_x, origin_y})};
   });
 }
 
@@ -200,9 +202,11 @@ int appld_planner_plan_scan(appld_planner* planner, const appld_scan* scan, cons
   return guarded([&] {
     requireNonNull(planner, "planner");
     requireNonNull(out, "out");
-    const appld::capi::CycleArgs a = appld::capi::readCycle(scan, pose3, velocity2, goal3, path_xy, n_path);
+    const appld::capi::CycleArgs a =
+        appld::capi::readCycle(scan, pose3, velocity2, goal3, path_xy, n_path);
     appld::capi::writePlanResult(
-        appld::planFromScan(*planner->planner, a.scan, a.pose, a.velocity, a.goal, a.givenPath()), out);
+        appld::planFromScan(*planner->planner, a.scan, a.pose, a.velocity, a.goal, a.givenPath()),
+        out);
   });
 }
 

@@ -56,11 +56,12 @@ const appld::ModelContext& contextOf(const appld::Model& m, int32_t context) {
 }
 
 // One of the model's theta (spec order) into the caller's n values.
-void copyParams(const appld::Model& m, const std::vector<double>& p, double* values_out, int64_t n) {
+void copyParams(const appld::Model& m, const std::vector<double>& p, double* values_out,
+                int64_t n) {
   requireNonNull(values_out, "values_out");
   if (n != static_cast<int64_t>(p.size())) {
-    throw appld::Error("values_out has " + std::to_string(n) + " entries, the " + m.planner + " planner has " +
-                       std::to_string(p.size()) + " parameters");
+    throw appld::Error("values_out has " + std::to_string(n) + " entries, the " + m.planner +
+                       " planner has " + std::to_string(p.size()) + " parameters");
   }
   std::memcpy(values_out, p.data(), sizeof(double) * p.size());
 }
@@ -126,7 +127,8 @@ int appld_model_scan_geometry(const appld_model* model, double* angle_min, doubl
   });
 }
 
-int appld_model_context_params(const appld_model* model, int32_t context, double* values_out, int64_t n) {
+int appld_model_context_params(const appld_model* model, int32_t context, double* values_out,
+                               int64_t n) {
   return guarded([&] {
     const appld::Model& m = modelOf(model);
     copyParams(m, contextOf(m, context).params, values_out, n);
@@ -162,13 +164,14 @@ int appld_model_feature_spec(const appld_model* model, int32_t* bins_out, double
   });
 }
 
-int appld_model_predict_scans(const appld_model* model, const double* ranges, int64_t n_scans, int32_t beams,
-                              int32_t* contexts_out) {
+int appld_model_predict_scans(const appld_model* model, const double* ranges, int64_t n_scans,
+                              int32_t beams, int32_t* contexts_out) {
   return guarded([&] {
     const appld::Model& m = modelOf(model);
     if (beams != m.scan.beams) {
-      throw appld::Error("the scans have " + std::to_string(beams) + " beams, the model was trained on " +
-                         std::to_string(m.scan.beams) + "-beam scans");
+      throw appld::Error("the scans have " + std::to_string(beams) +
+                         " beams, the model was trained on " + std::to_string(m.scan.beams) +
+                         "-beam scans");
     }
     const std::size_t n = rowCount(n_scans, "n_scans");
     if (n == 0) return;
@@ -176,17 +179,19 @@ int appld_model_predict_scans(const appld_model* model, const double* ranges, in
     requireNonNull(contexts_out, "contexts_out");
     std::vector<double> features(static_cast<std::size_t>(m.feature_spec.bins));
     for (std::size_t i = 0; i < n; ++i) {
-      contexts_out[i] = appld::predictScan(m, ranges + i * static_cast<std::size_t>(beams), features.data());
+      contexts_out[i] =
+          appld::predictScan(m, ranges + i * static_cast<std::size_t>(beams), features.data());
     }
   });
 }
 
-int appld_model_predict_features(const appld_model* model, const double* features, int64_t n, int32_t bins,
-                                 int32_t* contexts_out) {
+int appld_model_predict_features(const appld_model* model, const double* features, int64_t n,
+                                 int32_t bins, int32_t* contexts_out) {
   return guarded([&] {
     const appld::Model& m = modelOf(model);
     if (bins != m.feature_spec.bins) {
-      throw appld::Error("the features have " + std::to_string(bins) + " bins, the model's feature spec has " +
+      throw appld::Error("the features have " + std::to_string(bins) +
+                         " bins, the model's feature spec has " +
                          std::to_string(m.feature_spec.bins));
     }
     const std::size_t rows = rowCount(n, "n");
@@ -196,11 +201,12 @@ int appld_model_predict_features(const appld_model* model, const double* feature
     const std::size_t cols = static_cast<std::size_t>(bins);
     for (std::size_t i = 0; i < rows * cols; ++i) {
       if (!std::isfinite(features[i])) {
-        throw appld::Error("features[" + std::to_string(i / cols) + "][" + std::to_string(i % cols) +
-                           "] is not finite");
+        throw appld::Error("features[" + std::to_string(i / cols) + "][" +
+                           std::to_string(i % cols) + "] is not finite");
       }
     }
-    for (std::size_t i = 0; i < rows; ++i) contexts_out[i] = appld::predictFeatures(m, features + i * cols);
+    for (std::size_t i = 0; i < rows; ++i)
+      contexts_out[i] = appld::predictFeatures(m, features + i * cols);
   });
 }
 
@@ -218,14 +224,16 @@ int appld_mode_filter(const int32_t* predictions, int64_t n, int32_t window, int
     std::vector<int> codes(count);
     for (std::size_t i = 0; i < count; ++i) {
       if (predictions[i] < 0) {
-        throw appld::Error("predictions[" + std::to_string(i) + "] is " + std::to_string(predictions[i]) +
+        throw appld::Error("predictions[" + std::to_string(i) + "] is " +
+                           std::to_string(predictions[i]) +
                            ": a prediction must be a context index >= 0");
       }
       const auto [it, added] = code_of.emplace(predictions[i], static_cast<int>(value_of.size()));
       if (added) value_of.push_back(predictions[i]);
       codes[i] = it->second;
     }
-    for (std::size_t i = 0; i < count; ++i) out[i] = value_of[static_cast<std::size_t>(filter.update(codes[i]))];
+    for (std::size_t i = 0; i < count; ++i)
+      out[i] = value_of[static_cast<std::size_t>(filter.update(codes[i]))];
   });
 }
 
@@ -246,8 +254,8 @@ int appld_adaptive_reset(appld_adaptive* adaptive) {
   });
 }
 
-int appld_adaptive_classify(appld_adaptive* adaptive, const double* ranges, int64_t n, int32_t* raw_context,
-                            int32_t* filtered_context) {
+int appld_adaptive_classify(appld_adaptive* adaptive, const double* ranges, int64_t n,
+                            int32_t* raw_context, int32_t* filtered_context) {
   return guarded([&] {
     requireNonNull(adaptive, "adaptive");
     requireNonNull(ranges, "ranges");
@@ -257,7 +265,8 @@ int appld_adaptive_classify(appld_adaptive* adaptive, const double* ranges, int6
   });
 }
 
-int appld_adaptive_state(const appld_adaptive* adaptive, int32_t* context_out, int64_t* switches_out) {
+int appld_adaptive_state(const appld_adaptive* adaptive, int32_t* context_out,
+                         int64_t* switches_out) {
   return guarded([&] {
     requireNonNull(adaptive, "adaptive");
     if (context_out) *context_out = adaptive->planner.context();
@@ -266,27 +275,30 @@ int appld_adaptive_state(const appld_adaptive* adaptive, int32_t* context_out, i
 }
 
 int appld_adaptive_plan_scan(appld_adaptive* adaptive, const appld_scan* scan, const double* pose3,
-                             const double* velocity2, const double* goal3, const double* path_xy, int64_t n_path,
-                             appld_plan_result* out, int32_t* context_out) {
+                             const double* velocity2, const double* goal3, const double* path_xy,
+                             int64_t n_path, appld_plan_result* out, int32_t* context_out) {
   return guarded([&] {
     requireNonNull(adaptive, "adaptive");
     requireNonNull(out, "out");
-    const appld::capi::CycleArgs a = appld::capi::readCycle(scan, pose3, velocity2, goal3, path_xy, n_path);
-    appld::capi::writePlanResult(adaptive->planner.planScan(a.scan, a.pose, a.velocity, a.goal, a.givenPath()), out);
+    const appld::capi::CycleArgs a =
+        appld::capi::readCycle(scan, pose3, velocity2, goal3, path_xy, n_path);
+    appld::capi::writePlanResult(
+        adaptive->planner.planScan(a.scan, a.pose, a.velocity, a.goal, a.givenPath()), out);
     if (context_out) *context_out = adaptive->planner.context();
   });
 }
 
-int appld_sim_run_model(appld_sim* sim, const appld_model* model, const double* start3, const double* goal3,
-                        const appld_run_config* config, appld_run** out) {
+int appld_sim_run_model(appld_sim* sim, const appld_model* model, const double* start3,
+                        const double* goal3, const appld_run_config* config, appld_run** out) {
   return guarded([&] {
     requireNonNull(sim, "sim");
     const appld::Model& m = modelOf(model);
     requireNonNull(out, "out");
     const int beams = sim->sim.robot().lidar.beams;
     if (beams != m.scan.beams) {
-      throw appld::Error("the simulator's LiDAR has " + std::to_string(beams) + " beams, the model was trained on " +
-                         std::to_string(m.scan.beams) + "-beam scans");
+      throw appld::Error("the simulator's LiDAR has " + std::to_string(beams) +
+                         " beams, the model was trained on " + std::to_string(m.scan.beams) +
+                         "-beam scans");
     }
     const appld::Pose2D start = readPose(start3, "start");
     const appld::Pose2D goal = readPose(goal3, "goal");
@@ -299,7 +311,8 @@ int appld_sim_run_model(appld_sim* sim, const appld_model* model, const double* 
     std::vector<double> last;
     const appld::ParameterPolicy policy = [&](const appld::CycleInputs& in, appld::LocalPlanner&) {
       const std::vector<double>& r = in.scan->ranges;
-      const bool seen = r.size() == last.size() && std::memcmp(r.data(), last.data(), sizeof(double) * r.size()) == 0;
+      const bool seen = r.size() == last.size() &&
+                        std::memcmp(r.data(), last.data(), sizeof(double) * r.size()) == 0;
       if (!seen || adaptive.context() < 0) {
         last = in.scan->ranges;
         adaptive.update(*in.scan);

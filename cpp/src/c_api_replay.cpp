@@ -45,7 +45,8 @@ appld::DemonstrationData readDemo(const appld_demo& d) {
   out.commands = copyArray(d.commands, d.n_cmds * 2, "commands");
   out.goal = appld::capi::readPose(d.goal3, "goal");
   if (d.map != nullptr) {
-    if (d.map_width <= 0 || d.map_height <= 0) throw appld::Error("demonstration: static map is empty");
+    if (d.map_width <= 0 || d.map_height <= 0)
+      throw appld::Error("demonstration: static map is empty");
     out.map.assign(d.map, d.map + static_cast<std::size_t>(d.map_width) * d.map_height);
     out.map_width = d.map_width;
     out.map_height = d.map_height;
@@ -71,8 +72,10 @@ appld::ReplayOptions readOptions(const appld_replay_options* o) {
   appld::ReplayOptions out;
   if (o == nullptr) return out;
   replayOptionFields(*o, out, appld::capi::copyFromC);
-  if (!(out.weight_v >= 0.0) || !(out.weight_omega >= 0.0)) throw appld::Error("replay: weights must be >= 0");
-  if (!(out.controller_frequency > 0.0)) throw appld::Error("replay: controller_frequency must be positive");
+  if (!(out.weight_v >= 0.0) || !(out.weight_omega >= 0.0))
+    throw appld::Error("replay: weights must be >= 0");
+  if (!(out.controller_frequency > 0.0))
+    throw appld::Error("replay: controller_frequency must be positive");
   if (!(out.compute.jitter >= 0.0)) throw appld::Error("replay: jitter must be >= 0");
   return out;
 }
@@ -87,7 +90,8 @@ void appld_replay_options_default(appld_replay_options* out) {
   replayOptionFields(*out, d, appld::capi::copyToC);
 }
 
-int appld_replay_cache_create(const appld_demo* demo, const char* planner_kind, appld_replay_cache** out) {
+int appld_replay_cache_create(const appld_demo* demo, const char* planner_kind,
+                              appld_replay_cache** out) {
   return guarded([&] {
     requireNonNull(demo, "demo");
     requireNonNull(planner_kind, "planner_kind");
@@ -113,7 +117,8 @@ int appld_bc_loss(const appld_replay_cache* cache, appld_planner* planner,
     requireNonNull(cache, "cache");
     requireNonNull(planner, "planner");
     requireNonNull(loss_out, "loss_out");
-    const appld::ReplayResult r = appld::replay(cache->cache, appld::capi::plannerOf(planner), readOptions(options));
+    const appld::ReplayResult r =
+        appld::replay(cache->cache, appld::capi::plannerOf(planner), readOptions(options));
     *loss_out = r.loss;
     if (work_out != nullptr) *work_out = appld::capi::toC(r.work);
   });
@@ -125,7 +130,8 @@ int appld_replay_run(const appld_replay_cache* cache, appld_planner* planner,
     requireNonNull(cache, "cache");
     requireNonNull(planner, "planner");
     requireNonNull(out, "out");
-    *out = new appld_replay_result{appld::replay(cache->cache, appld::capi::plannerOf(planner), readOptions(options))};
+    *out = new appld_replay_result{
+        appld::replay(cache->cache, appld::capi::plannerOf(planner), readOptions(options))};
   });
 }
 
@@ -151,13 +157,15 @@ int appld_replay_result_rows(const appld_replay_result* result, int32_t which, i
   });
 }
 
-int appld_replay_result_copy(const appld_replay_result* result, int32_t which, double* out, int64_t rows) {
+int appld_replay_result_copy(const appld_replay_result* result, int32_t which, double* out,
+                             int64_t rows) {
   return guarded([&] {
     requireNonNull(result, "result");
     requireNonNull(out, "out");
     const appld::ReplayResult& r = result->result;
     if (which == APPLD_REPLAY_CYCLES) {
-      if (rows != static_cast<int64_t>(r.cycle_start.size())) throw appld::Error("row count mismatch");
+      if (rows != static_cast<int64_t>(r.cycle_start.size()))
+        throw appld::Error("row count mismatch");
       for (std::size_t i = 0; i < r.cycle_start.size(); ++i) {
         out[4 * i] = r.cycle_start[i];
         out[4 * i + 1] = r.publish[i];

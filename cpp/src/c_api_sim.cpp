@@ -74,12 +74,14 @@ int appld_sim_step(appld_sim* sim, const double* cmd2, double dt) {
   });
 }
 
-int appld_sim_state(const appld_sim* sim, double* pose3_out, double* velocity2_out, int32_t* collided_out) {
+int appld_sim_state(const appld_sim* sim, double* pose3_out, double* velocity2_out,
+                    int32_t* collided_out) {
   return guarded([&] {
     requireNonNull(sim, "sim");
     const appld::Pose2D& p = sim->sim.pose();
     if (pose3_out) pose3_out[0] = p.x, pose3_out[1] = p.y, pose3_out[2] = p.theta;
-    if (velocity2_out) velocity2_out[0] = sim->sim.velocity().v, velocity2_out[1] = sim->sim.velocity().omega;
+    if (velocity2_out)
+      velocity2_out[0] = sim->sim.velocity().v, velocity2_out[1] = sim->sim.velocity().omega;
     if (collided_out) *collided_out = sim->sim.collided() ? 1 : 0;
   });
 }
@@ -153,7 +155,8 @@ int appld_sim_run(appld_sim* sim, appld_planner* planner, const double* start3, 
         return static_cast<int>(k);
       };
     }
-    *out = new appld_run{appld::runClosedLoop(sim->sim, p, readPose(start3, "start"), readPose(goal3, "goal"),
+    *out = new appld_run{appld::runClosedLoop(sim->sim, p, readPose(start3, "start"),
+                                              readPose(goal3, "goal"),
                                               appld::capi::readRunConfig(config), policy)};
   });
 }
@@ -166,19 +169,31 @@ int appld_run_outcome(const appld_run* run, int32_t* outcome_out, double* time_o
   });
 }
 
-int appld_run_table_shape(const appld_run* run, int32_t which, int64_t* rows_out, int64_t* cols_out) {
+int appld_run_table_shape(const appld_run* run, int32_t which, int64_t* rows_out,
+                          int64_t* cols_out) {
   return guarded([&] {
     requireNonNull(run, "run");
     requireNonNull(rows_out, "rows_out");
     requireNonNull(cols_out, "cols_out");
     const appld::ClosedLoopResult& r = run->result;
     switch (which) {
-      case APPLD_RUN_ODOM: *rows_out = static_cast<int64_t>(r.odom_times.size()), *cols_out = 6; break;
-      case APPLD_RUN_COMMANDS: *rows_out = static_cast<int64_t>(r.cmd_times.size()), *cols_out = 3; break;
-      case APPLD_RUN_SCAN_TIMES: *rows_out = static_cast<int64_t>(r.scan_times.size()), *cols_out = 1; break;
-      case APPLD_RUN_RANGES: *rows_out = static_cast<int64_t>(r.scan_times.size()), *cols_out = r.beams; break;
-      case APPLD_RUN_CYCLES: *rows_out = static_cast<int64_t>(r.cycle_start.size()), *cols_out = 5; break;
-      default: throw appld::Error("unknown run table " + std::to_string(which));
+      case APPLD_RUN_ODOM:
+        *rows_out = static_cast<int64_t>(r.odom_times.size()), *cols_out = 6;
+        break;
+      case APPLD_RUN_COMMANDS:
+        *rows_out = static_cast<int64_t>(r.cmd_times.size()), *cols_out = 3;
+        break;
+      case APPLD_RUN_SCAN_TIMES:
+        *rows_out = static_cast<int64_t>(r.scan_times.size()), *cols_out = 1;
+        break;
+      case APPLD_RUN_RANGES:
+        *rows_out = static_cast<int64_t>(r.scan_times.size()), *cols_out = r.beams;
+        break;
+      case APPLD_RUN_CYCLES:
+        *rows_out = static_cast<int64_t>(r.cycle_start.size()), *cols_out = 5;
+        break;
+      default:
+        throw appld::Error("unknown run table " + std::to_string(which));
     }
   });
 }
@@ -188,7 +203,8 @@ int appld_run_table_copy(const appld_run* run, int32_t which, double* out, int64
     requireNonNull(run, "run");
     requireNonNull(out, "out");
     int64_t rows = 0, cols = 0;
-    if (appld_run_table_shape(run, which, &rows, &cols) != APPLD_OK) throw appld::Error(appld_last_error());
+    if (appld_run_table_shape(run, which, &rows, &cols) != APPLD_OK)
+      throw appld::Error(appld_last_error());
     if (n_values != rows * cols) throw appld::Error("output buffer has the wrong size");
     const appld::ClosedLoopResult& r = run->result;
     for (int64_t i = 0; i < rows; ++i) {
@@ -202,10 +218,15 @@ int appld_run_table_copy(const appld_run* run, int32_t which, double* out, int64
         case APPLD_RUN_COMMANDS:
           row[0] = r.cmd_times[i], row[1] = r.commands[2 * i], row[2] = r.commands[2 * i + 1];
           break;
-        case APPLD_RUN_SCAN_TIMES: row[0] = r.scan_times[i]; break;
-        case APPLD_RUN_RANGES: std::memcpy(row, r.ranges.data() + i * cols, sizeof(double) * cols); break;
+        case APPLD_RUN_SCAN_TIMES:
+          row[0] = r.scan_times[i];
+          break;
+        case APPLD_RUN_RANGES:
+          std::memcpy(row, r.ranges.data() + i * cols, sizeof(double) * cols);
+          break;
         case APPLD_RUN_CYCLES:
-          row[0] = r.cycle_start[i], row[1] = r.publish[i], row[2] = r.out_v[i], row[3] = r.out_omega[i];
+          row[0] = r.cycle_start[i], row[1] = r.publish[i], row[2] = r.out_v[i],
+          row[3] = r.out_omega[i];
           row[4] = r.cycle_context[i];
           break;
       }

@@ -60,8 +60,8 @@ struct CycleArgs {
 
   const std::vector<Point2>* givenPath() const { return path.empty() ? nullptr : &path; }
 };
-CycleArgs readCycle(const appld_scan* scan, const double* pose3, const double* velocity2, const double* goal3,
-                    const double* path_xy, int64_t n_path);
+CycleArgs readCycle(const appld_scan* scan, const double* pose3, const double* velocity2,
+                    const double* goal3, const double* path_xy, int64_t n_path);
 void writePlanResult(const PlanResult& r, appld_plan_result* out);
 
 inline appld_work toC(const PlannerWork& w) {

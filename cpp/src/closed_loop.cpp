@@ -12,10 +12,14 @@ namespace appld {
 
 const char* outcomeName(Outcome outcome) {
   switch (outcome) {
-    case Outcome::Success: return "success";
-    case Outcome::Collision: return "collision";
-    case Outcome::Stuck: return "stuck";
-    case Outcome::Timeout: return "timeout";
+    case Outcome::Success:
+      return "success";
+    case Outcome::Collision:
+      return "collision";
+    case Outcome::Stuck:
+      return "stuck";
+    case Outcome::Timeout:
+      return "timeout";
   }
   return "unknown";
 }
@@ -44,11 +48,14 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
   if (!(config.odom_rate > 0) || !(config.scan_rate > 0) || !(config.controller_frequency > 0)) {
     throw Error("closed loop: rates must be positive");
   }
-  if (!(config.time_limit > 0) || !(config.epsilon > 0)) throw Error("closed loop: time_limit and epsilon must be positive");
-  const int ticks_per_scan = std::max(1, static_cast<int>(std::lround(config.odom_rate / config.scan_rate)));
+  if (!(config.time_limit > 0) || !(config.epsilon > 0))
+    throw Error("closed loop: time_limit and epsilon must be positive");
+  const int ticks_per_scan =
+      std::max(1, static_cast<int>(std::lround(config.odom_rate / config.scan_rate)));
   const double dt = 1.0 / config.odom_rate;
   const World& world = sim.world();
-  const Costmap world_map(world.cells(), world.width(), world.height(), world.resolution(), world.origin());
+  const Costmap world_map(world.cells(), world.width(), world.height(), world.resolution(),
+                          world.origin());
   const double r_in = planner.footprint().inscribedRadius();
   const NavigationFunction nav(world_map, {goal.x, goal.y}, globalPlannerFor(r_in));
 
@@ -104,8 +111,11 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
         out.scan_times.push_back(tick_time);
         out.ranges.insert(out.ranges.end(), latest_scan.ranges.begin(), latest_scan.ranges.end());
         out.beams = static_cast<int>(latest_scan.ranges.size());
-        out.scan_geometry = {latest_scan.angle_min, latest_scan.angle_increment,
-                             latest_scan.range_min, latest_scan.range_max, {}};
+        out.scan_geometry = {latest_scan.angle_min,
+                             latest_scan.angle_increment,
+                             latest_scan.range_min,
+                             latest_scan.range_max,
+                             {}};
         rolling.update(latest_scan, p);
         frame = std::make_unique<Frame>();
         frame->costmap = rolling.snapshot();
@@ -118,12 +128,15 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
         }
       }
       history.push_back({tick_time, {p.x, p.y}});
-      while (!history.empty() && history.front().first < tick_time - config.stuck_window) history.pop_front();
+      while (!history.empty() && history.front().first < tick_time - config.stuck_window)
+        history.pop_front();
       ++tick;
       if (sim.collided()) return finish(Outcome::Collision), out;
-      if (std::hypot(p.x - goal.x, p.y - goal.y) <= config.goal_tolerance) return finish(Outcome::Success), out;
+      if (std::hypot(p.x - goal.x, p.y - goal.y) <= config.goal_tolerance)
+        return finish(Outcome::Success), out;
       if (tick_time >= config.stuck_window && !history.empty() &&
-          std::hypot(p.x - history.front().second.x, p.y - history.front().second.y) < config.stuck_distance) {
+          std::hypot(p.x - history.front().second.x, p.y - history.front().second.y) <
+              config.stuck_distance) {
         return finish(Outcome::Stuck), out;
       }
       if (tick_time >= config.time_limit) return finish(Outcome::Timeout), out;

@@ -31,13 +31,15 @@ double standardNormal(std::uint64_t& state) {
 ControllerSchedule::ControllerSchedule(double start, double frequency, const ComputeModel& model,
                                        std::uint64_t seed)
     : start_(start), period_(1.0 / frequency), model_(model), rng_state_(seed) {
-  if (!(frequency > 0.0) || !std::isfinite(frequency)) throw Error("controller frequency must be positive");
+  if (!(frequency > 0.0) || !std::isfinite(frequency))
+    throw Error("controller frequency must be positive");
   if (!std::isfinite(start)) throw Error("schedule start time is not finite");
 }
 
 double ControllerSchedule::finishCycle(const PlannerWork& work) {
   double c = model_.seconds(work);
-  if (model_.jitter > 0.0) c *= std::max(kMinJitterFactor, 1.0 + model_.jitter * standardNormal(rng_state_));
+  if (model_.jitter > 0.0)
+    c *= std::max(kMinJitterFactor, 1.0 + model_.jitter * standardNormal(rng_state_));
   const double publish = start_ + c;
   start_ = std::max(start_ + period_, publish);
   return publish;

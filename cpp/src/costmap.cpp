@@ -6,8 +6,12 @@ namespace appld {
 
 Costmap::Costmap(std::vector<std::uint8_t> lethal, int width, int height, double resolution,
                  Point2 origin)
-    : lethal_(std::move(lethal)), width_(width), height_(height), resolution_(resolution),
-      inv_resolution_(1.0 / resolution), origin_(origin) {
+    : lethal_(std::move(lethal)),
+      width_(width),
+      height_(height),
+      resolution_(resolution),
+      inv_resolution_(1.0 / resolution),
+      origin_(origin) {
   if (!(resolution > 0.0)) throw Error("costmap: resolution must be positive");
   distance_ = distanceField(lethal_, width, height, resolution);
 }

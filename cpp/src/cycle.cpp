@@ -45,7 +45,8 @@ PlanResult planFromScan(LocalPlanner& planner, const LaserScan& scan, const Pose
                         const std::vector<Point2>* path, const CostmapConfig& costmap) {
   if (!finitePose(pose)) throw Error("pose is not finite");
   if (!finitePose(goal)) throw Error("goal is not finite");
-  if (!std::isfinite(velocity.v) || !std::isfinite(velocity.omega)) throw Error("velocity is not finite");
+  if (!std::isfinite(velocity.v) || !std::isfinite(velocity.omega))
+    throw Error("velocity is not finite");
   const Costmap map = costmapFromScan(scan, pose, costmap);
   const double r_in = planner.footprint().inscribedRadius();
   std::vector<Point2> planned;

@@ -57,7 +57,8 @@ std::vector<Point2> Footprint::at(const Pose2D& pose) const {
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   std::vector<Point2> out;
   out.reserve(polygon_.size());
-  for (const Point2& p : polygon_) out.push_back({pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y});
+  for (const Point2& p : polygon_)
+    out.push_back({pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y});
   return out;
 }
 

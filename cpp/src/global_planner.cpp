@@ -42,9 +42,11 @@ bool snapToFree(const Costmap& map, const std::vector<std::uint8_t>& blocked, in
 NavigationFunction::NavigationFunction(const Costmap& map, const Point2& goal,
                                        const GlobalPlannerConfig& config)
     : map_(&map), config_(config), goal_(goal) {
-  if (!std::isfinite(goal.x) || !std::isfinite(goal.y)) throw Error("global planner: goal is not finite");
+  if (!std::isfinite(goal.x) || !std::isfinite(goal.y))
+    throw Error("global planner: goal is not finite");
   int gx, gy;
-  if (!map.worldToCell(goal.x, goal.y, gx, gy)) throw Error("global planner: goal lies outside the map");
+  if (!map.worldToCell(goal.x, goal.y, gx, gy))
+    throw Error("global planner: goal lies outside the map");
 
   const InflationModel inflation(config.inflation, map.resolution());
   const std::size_t n = static_cast<std::size_t>(map.width()) * map.height();
@@ -56,7 +58,8 @@ NavigationFunction::NavigationFunction(const Costmap& map, const Point2& goal,
     cell_cost[i] = static_cast<float>(config.neutral_cost + config.cost_factor * inflation.cost(d));
   }
   const int snap = static_cast<int>(std::ceil(config.snap_radius / map.resolution()));
-  if (!snapToFree(map, blocked_, gx, gy, snap)) throw Error("global planner: the goal is inside an obstacle");
+  if (!snapToFree(map, blocked_, gx, gy, snap))
+    throw Error("global planner: the goal is inside an obstacle");
 
   const float inf = std::numeric_limits<float>::infinity();
   potential_.assign(n, inf);
@@ -94,12 +97,15 @@ NavigationFunction::NavigationFunction(const Costmap& map, const Point2& goal,
 }
 
 std::vector<Point2> NavigationFunction::pathFrom(const Point2& start) const {
-  if (!std::isfinite(start.x) || !std::isfinite(start.y)) throw Error("global planner: start is not finite");
+  if (!std::isfinite(start.x) || !std::isfinite(start.y))
+    throw Error("global planner: start is not finite");
   const Costmap& map = *map_;
   int sx, sy;
-  if (!map.worldToCell(start.x, start.y, sx, sy)) throw Error("global planner: start lies outside the map");
+  if (!map.worldToCell(start.x, start.y, sx, sy))
+    throw Error("global planner: start lies outside the map");
   const int snap = static_cast<int>(std::ceil(config_.snap_radius / map.resolution()));
-  if (!snapToFree(map, blocked_, sx, sy, snap)) throw Error("global planner: the robot is inside an obstacle");
+  if (!snapToFree(map, blocked_, sx, sy, snap))
+    throw Error("global planner: the robot is inside an obstacle");
   int i = static_cast<int>(map.index(sx, sy));
   if (!std::isfinite(potential_[i])) throw Error("global planner: the goal is unreachable");
   std::vector<Point2> path{start};

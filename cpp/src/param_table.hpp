@@ -22,14 +22,19 @@ struct ParamField {
 };
 
 template <typename P>
-constexpr ParamField<P> realParam(const char* name, double P::*member, double default_value, double lower,
-                                  double upper) {
+constexpr ParamField<P> realParam(const char* name, double P::*member, double default_value,
+                                  double lower, double upper) {
   return {name, member, nullptr, default_value, lower, upper};
 }
 
 template <typename P>
-constexpr ParamField<P> intParam(const char* name, int P::*member, int default_value, int lower, int upper) {
-  return {name, nullptr, member, static_cast<double>(default_value), static_cast<double>(lower),
+constexpr ParamField<P> intParam(const char* name, int P::*member, int default_value, int lower,
+                                 int upper) {
+  return {name,
+          nullptr,
+          member,
+          static_cast<double>(default_value),
+          static_cast<double>(lower),
           static_cast<double>(upper)};
 }
 
@@ -56,7 +61,8 @@ void assignFields(P& p, const ParamField<P> (&fields)[N], const double* values) 
 
 // `values` checked against `spec` (the table's), as a P.
 template <typename P, std::size_t N>
-P fromValues(const ParamField<P> (&fields)[N], const std::vector<ParamSpec>& spec, const std::vector<double>& values) {
+P fromValues(const ParamField<P> (&fields)[N], const std::vector<ParamSpec>& spec,
+             const std::vector<double>& values) {
   validateParams(spec, values);
   P p;
   assignFields(p, fields, values.data());

@@ -36,7 +36,8 @@ int newestAtOrBefore(const std::vector<double>& times, double t) {
 Costmap globalMap(const DemonstrationData& d, const std::vector<Pose2D>& scan_poses) {
   if (!d.map.empty()) {
     std::vector<std::uint8_t> lethal(d.map.size());
-    for (std::size_t i = 0; i < d.map.size(); ++i) lethal[i] = d.map[i] >= kOccupiedCell && d.map[i] != kUnknownCell;
+    for (std::size_t i = 0; i < d.map.size(); ++i)
+      lethal[i] = d.map[i] >= kOccupiedCell && d.map[i] != kUnknownCell;
     return Costmap(std::move(lethal), d.map_width, d.map_height, d.map_resolution, d.map_origin);
   }
   // costmap_2d's default resolution. The grid reaches `margin` past every pose and the
@@ -76,12 +77,14 @@ void DemonstrationData::validate() const {
   require(angle_increment > 0.0 && std::isfinite(angle_min), "scan angles are invalid");
   require(range_max > range_min && range_min >= 0.0, "need 0 <= range_min < range_max");
   require(poses.size() == odom_times.size() * 3, "poses do not hold odom_times x 3 values");
-  require(velocities.size() == odom_times.size() * 2, "velocities do not hold odom_times x 2 values");
+  require(velocities.size() == odom_times.size() * 2,
+          "velocities do not hold odom_times x 2 values");
   require(commands.size() == cmd_times.size() * 2, "commands do not hold cmd_times x 2 values");
   for (double v : poses) require(std::isfinite(v), "a pose is not finite");
   for (double v : velocities) require(std::isfinite(v), "a velocity is not finite");
   for (double v : commands) require(std::isfinite(v), "a command is not finite");
-  require(std::isfinite(goal.x) && std::isfinite(goal.y) && std::isfinite(goal.theta), "goal is not finite");
+  require(std::isfinite(goal.x) && std::isfinite(goal.y) && std::isfinite(goal.theta),
+          "goal is not finite");
   if (!map.empty()) {
     require(map_width > 0 && map_height > 0 &&
                 map.size() == static_cast<std::size_t>(map_width) * map_height,
@@ -90,7 +93,8 @@ void DemonstrationData::validate() const {
   }
 }
 
-ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius, const CostmapConfig& config)
+ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius,
+                         const CostmapConfig& config)
     : data_(std::move(data)), inscribed_radius_(inscribed_radius) {
   data_.validate();
   const std::size_t n = data_.scan_times.size();
@@ -101,7 +105,8 @@ ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius, const 
     scan_poses[f] = {data_.poses[3 * o], data_.poses[3 * o + 1], data_.poses[3 * o + 2]};
   }
   const Costmap global = globalMap(data_, scan_poses);
-  const NavigationFunction nav(global, {data_.goal.x, data_.goal.y}, globalPlannerFor(inscribed_radius));
+  const NavigationFunction nav(global, {data_.goal.x, data_.goal.y},
+                               globalPlannerFor(inscribed_radius));
 
   RollingCostmap rolling(config);
   LaserScan scan;
@@ -121,7 +126,8 @@ ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius, const 
     } catch (const Error&) {
       frame.has_path = false;  // the planner gets no path and halts, as move_base would
     }
-    if (frame.has_path) frame.maps = computePathDistanceMaps(frame.costmap, frame.path, inscribed_radius);
+    if (frame.has_path)
+      frame.maps = computePathDistanceMaps(frame.costmap, frame.path, inscribed_radius);
     frames_.push_back(std::move(frame));
   }
 }
@@ -140,9 +146,11 @@ std::size_t ReplayCache::memoryBytes() const {
   return bytes;
 }
 
-std::vector<int> matchOutputs(const std::vector<double>& cmd_times, const std::vector<double>& start,
-                              const std::vector<double>& publish, double epsilon) {
-  if (start.size() != publish.size()) throw Error("action matching: start and publish differ in length");
+std::vector<int> matchOutputs(const std::vector<double>& cmd_times,
+                              const std::vector<double>& start, const std::vector<double>& publish,
+                              double epsilon) {
+  if (start.size() != publish.size())
+    throw Error("action matching: start and publish differ in length");
   std::vector<double> fresh_publish;
   std::vector<int> fresh_index;
   for (std::size_t j = 0; j < publish.size(); ++j) {
@@ -212,7 +220,8 @@ ReplayResult replay(const ReplayCache& cache, LocalPlanner& planner, const Repla
     result.omega.push_back(r.cmd.omega);
   }
 
-  const std::vector<int> match = matchOutputs(result.cmd_time, result.cycle_start, result.publish, options.epsilon);
+  const std::vector<int> match =
+      matchOutputs(result.cmd_time, result.cycle_start, result.publish, options.epsilon);
   const std::size_t k0 = static_cast<std::size_t>(first - d.cmd_times.begin());
   double total = 0.0;
   result.matched_v.resize(match.size());

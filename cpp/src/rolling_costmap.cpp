@@ -48,7 +48,8 @@ void RollingCostmap::rollTo(const Pose2D& pose) {
 void RollingCostmap::clearRay(double x0, double y0, double x1, double y1) {
   // Walks the cells from the sensor to just before the end point, clearing them.
   const double res = config_.resolution;
-  const double ox = static_cast<double>(origin_cx_) * res, oy = static_cast<double>(origin_cy_) * res;
+  const double ox = static_cast<double>(origin_cx_) * res,
+               oy = static_cast<double>(origin_cy_) * res;
   int cx = static_cast<int>(std::floor((x0 - ox) / res));
   int cy = static_cast<int>(std::floor((y0 - oy) / res));
   const int ex = static_cast<int>(std::floor((x1 - ox) / res));
@@ -77,7 +78,8 @@ void RollingCostmap::update(const LaserScan& scan, const Pose2D& pose) {
   }
   rollTo(pose);
   const double res = config_.resolution;
-  const double ox = static_cast<double>(origin_cx_) * res, oy = static_cast<double>(origin_cy_) * res;
+  const double ox = static_cast<double>(origin_cx_) * res,
+               oy = static_cast<double>(origin_cy_) * res;
   const std::size_t n = scan.ranges.size();
   // Clear first, then mark, so a return always survives its own scan's rays.
   for (std::size_t i = 0; i < n; ++i) {
@@ -106,7 +108,8 @@ void RollingCostmap::update(const LaserScan& scan, const Pose2D& pose) {
 
 Costmap RollingCostmap::snapshot() const {
   const double res = config_.resolution;
-  return Costmap(lethal_, cells_x_, cells_y_, res, {static_cast<double>(origin_cx_) * res, static_cast<double>(origin_cy_) * res});
+  return Costmap(lethal_, cells_x_, cells_y_, res,
+                 {static_cast<double>(origin_cx_) * res, static_cast<double>(origin_cy_) * res});
 }
 
 Costmap costmapFromScan(const LaserScan& scan, const Pose2D& pose, const CostmapConfig& config) {

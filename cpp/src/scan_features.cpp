@@ -9,10 +9,11 @@ namespace appld {
 void scanFeatures(const double* ranges, int beams, double range_min, double range_max,
                   const ScanFeatureSpec& spec, double* out) {
   if (spec.bins < 1) throw Error("scan features: bins must be at least 1");
-  if (!(spec.clip > 0.0) || !std::isfinite(spec.clip)) throw Error("scan features: clip must be positive");
+  if (!(spec.clip > 0.0) || !std::isfinite(spec.clip))
+    throw Error("scan features: clip must be positive");
   if (beams < spec.bins) {
-    throw Error("scan features: " + std::to_string(spec.bins) + " bins need at least as many beams, the scan has " +
-                std::to_string(beams));
+    throw Error("scan features: " + std::to_string(spec.bins) +
+                " bins need at least as many beams, the scan has " + std::to_string(beams));
   }
   for (int b = 0; b < spec.bins; ++b) {
     const int lo = static_cast<int>(static_cast<long long>(b) * beams / spec.bins);

@@ -20,7 +20,8 @@ RobotModel RobotModel::byName(const std::string& name) {
   throw Error("unknown robot '" + name + "' (known: jackal, bwibot)");
 }
 
-Simulator::Simulator(World world, RobotModel robot) : world_(std::move(world)), robot_(std::move(robot)) {
+Simulator::Simulator(World world, RobotModel robot)
+    : world_(std::move(world)), robot_(std::move(robot)) {
   distance_ = distanceField(world_.cells(), world_.width(), world_.height(), world_.resolution());
 }
 
@@ -47,7 +48,8 @@ bool Simulator::collides(const Pose2D& pose) const {
   for (std::size_t i = 0; i < v.size(); ++i) {
     const Point2& a = v[i];
     const Point2& b = v[(i + 1) % v.size()];
-    const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / (0.25 * res))));
+    const int n =
+        std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / (0.25 * res))));
     for (int k = 0; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;
       if (world_.occupiedAt(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y))) return true;
@@ -58,7 +60,8 @@ bool Simulator::collides(const Pose2D& pose) const {
 
 void Simulator::step(const Velocity& command, double dt) {
   if (!(dt >= 0.0) || !std::isfinite(dt)) throw Error("simulator: dt must be a finite number >= 0");
-  if (!std::isfinite(command.v) || !std::isfinite(command.omega)) throw Error("simulator: command is not finite");
+  if (!std::isfinite(command.v) || !std::isfinite(command.omega))
+    throw Error("simulator: command is not finite");
   const RobotLimits& L = robot_.limits;
   const Velocity target{std::clamp(command.v, -L.max_v, L.max_v),
                         std::clamp(command.omega, -L.max_omega, L.max_omega)};
@@ -71,7 +74,8 @@ void Simulator::step(const Velocity& command, double dt) {
       continue;
     }
     velocity_.v += std::clamp(target.v - velocity_.v, -L.acc_v * h, L.acc_v * h);
-    velocity_.omega += std::clamp(target.omega - velocity_.omega, -L.acc_omega * h, L.acc_omega * h);
+    velocity_.omega +=
+        std::clamp(target.omega - velocity_.omega, -L.acc_omega * h, L.acc_omega * h);
     Pose2D next = pose_;
     // Exact arc integration of a constant (v, omega) over the sub-step.
     if (std::fabs(velocity_.omega) > 1e-9) {
@@ -92,6 +96,8 @@ void Simulator::step(const Velocity& command, double dt) {
   }
 }
 
-LaserScan Simulator::scan(std::uint64_t seed) const { return castScan(world_, pose_, robot_.lidar, seed); }
+LaserScan Simulator::scan(std::uint64_t seed) const {
+  return castScan(world_, pose_, robot_.lidar, seed);
+}
 
 }  // namespace appld

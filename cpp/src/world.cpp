@@ -16,7 +16,8 @@ World::World(std::vector<std::uint8_t> occupied, int width, int height, double r
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
     throw Error("world: resolution must be a positive finite number of metres per cell");
   }
-  if (!std::isfinite(origin.x) || !std::isfinite(origin.y)) throw Error("world: origin is not finite");
+  if (!std::isfinite(origin.x) || !std::isfinite(origin.y))
+    throw Error("world: origin is not finite");
   if (cells_.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
     throw Error("world: occupancy has " + std::to_string(cells_.size()) + " cells, expected " +
                 std::to_string(static_cast<long long>(width) * height));

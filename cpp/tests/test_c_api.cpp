@@ -46,7 +46,8 @@ TEST(CApi, PlanFromScanOpenSpace) {
   EXPECT_EQ(r.valid, 1);
   EXPECT_NEAR(r.v, 0.5, 1e-9);
   const double nan_pose[3] = {NAN, 0, 0};
-  EXPECT_EQ(appld_planner_plan_scan(p, &scan, nan_pose, vel, goal, nullptr, 0, &r), APPLD_ERR_INVALID);
+  EXPECT_EQ(appld_planner_plan_scan(p, &scan, nan_pose, vel, goal, nullptr, 0, &r),
+            APPLD_ERR_INVALID);
   EXPECT_NE(std::string(appld_last_error()).find("pose"), std::string::npos);
   appld_planner_destroy(p);
 }
@@ -69,13 +70,15 @@ TEST(CApi, UnreachableGoalIsInvalidNamingTheProblem) {
   std::vector<double> ranges(lidar.beams);
   const double pose[3] = {0, 0, 0}, vel[2] = {0, 0}, goal[3] = {4, 0, 0};
   ASSERT_EQ(appld_world_scan(world, pose, &lidar, 0, ranges.data(), lidar.beams), APPLD_OK);
-  appld_scan scan{-0.5 * lidar.fov, lidar.fov / (lidar.beams - 1), lidar.range_min, lidar.range_max,
-                  ranges.data(), lidar.beams};
+  appld_scan scan{-0.5 * lidar.fov, lidar.fov / (lidar.beams - 1),
+                  lidar.range_min,  lidar.range_max,
+                  ranges.data(),    lidar.beams};
   appld_planner* p = nullptr;
   ASSERT_EQ(appld_planner_create("dwa", &p), APPLD_OK);
   appld_plan_result r;
   EXPECT_EQ(appld_planner_plan_scan(p, &scan, pose, vel, goal, nullptr, 0, &r), APPLD_ERR_INVALID);
-  EXPECT_NE(std::string(appld_last_error()).find("unreachable"), std::string::npos) << appld_last_error();
+  EXPECT_NE(std::string(appld_last_error()).find("unreachable"), std::string::npos)
+      << appld_last_error();
   appld_planner_destroy(p);
   appld_world_destroy(world);
 }
@@ -115,15 +118,16 @@ TEST(CApi, DefaultsAreTheCppOnes) {
   // Field by field, so a field list that pairs the wrong members shows.
   appld_run_config run;
   appld_run_config_default(&run);
-  EXPECT_EQ((std::vector<double>{run.odom_rate, run.scan_rate, run.controller_frequency, run.epsilon, run.time_limit,
-                                 run.goal_tolerance, run.stuck_window, run.stuck_distance, run.jitter}),
+  EXPECT_EQ((std::vector<double>{run.odom_rate, run.scan_rate, run.controller_frequency,
+                                 run.epsilon, run.time_limit, run.goal_tolerance, run.stuck_window,
+                                 run.stuck_distance, run.jitter}),
             (std::vector<double>{50.0, 10.0, 20.0, 0.25, 60.0, 0.35, 10.0, 0.15, 0.0}));
   EXPECT_EQ(run.seed, 0u);
   appld_replay_options replay;
   appld_replay_options_default(&replay);
   const appld::ReplayOptions r;
-  EXPECT_EQ((std::vector<double>{replay.t0, replay.t1, replay.epsilon, replay.weight_v, replay.weight_omega,
-                                 replay.controller_frequency, replay.jitter}),
+  EXPECT_EQ((std::vector<double>{replay.t0, replay.t1, replay.epsilon, replay.weight_v,
+                                 replay.weight_omega, replay.controller_frequency, replay.jitter}),
             (std::vector<double>{r.t0, r.t1, 0.25, 1.0, 1.0, 20.0, 0.0}));
   EXPECT_EQ(replay.seed, 0u);
 }
@@ -142,7 +146,8 @@ TEST(CApi, RunConfigIsReadFieldByField) {
   c.time_limit = 0.5;
   const double start[3] = {1, 2.5, 0}, goal[3] = {4, 2.5, 0};
   appld_run* run = nullptr;
-  ASSERT_EQ(appld_sim_run(sim, p, start, goal, &c, nullptr, nullptr, 0, &run), APPLD_OK) << appld_last_error();
+  ASSERT_EQ(appld_sim_run(sim, p, start, goal, &c, nullptr, nullptr, 0, &run), APPLD_OK)
+      << appld_last_error();
   int32_t outcome = -1;
   double t = 0.0;
   ASSERT_EQ(appld_run_outcome(run, &outcome, &t), APPLD_OK);

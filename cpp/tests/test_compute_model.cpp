@@ -22,8 +22,8 @@ TEST(ComputeModel, JackalDefaultsFitThePeriodDenseSamplingDoesNot) {
 }
 
 TEST(ComputeModel, MonotoneInSamplingDensity) {
-  scenes::Frame f(scenes::costmap([](double x, double y) { return std::hypot(x - 1.5, y) < 0.2; }), {0, 0},
-                  {4.0, 0.0, 0.0});
+  scenes::Frame f(scenes::costmap([](double x, double y) { return std::hypot(x - 1.5, y) < 0.2; }),
+                  {0, 0}, {4.0, 0.0, 0.0});
   appld::dwa::DwaPlanner dwa;
   const appld::ComputeModel model;
   double prev = 0.0;

@@ -70,7 +70,8 @@ TEST(DeployAdaptive, PlansWithTheContextsTheta) {
   // The same cycle through a plain planner with context 1's theta gives the same command.
   auto plain = appld::makePlanner("dwa");
   plain->setParams(p.model().contexts[1].params);
-  const appld::PlanResult q = appld::planFromScan(*plain, scan8(true), {0, 0, 0}, {0.2, 0}, {3, 0, 0});
+  const appld::PlanResult q =
+      appld::planFromScan(*plain, scan8(true), {0, 0, 0}, {0.2, 0}, {3, 0, 0});
   EXPECT_EQ(r.cmd.v, q.cmd.v);
   EXPECT_EQ(r.cmd.omega, q.cmd.omega);
 }
@@ -107,11 +108,13 @@ TEST(DeployCApi, ModelAccessorsClassifyAndErrors) {
   EXPECT_EQ(appld_adaptive_classify(a, wide.data(), 720, &raw, &filtered), APPLD_ERR_INVALID);
   EXPECT_NE(std::string(appld_last_error()).find("8-beam"), std::string::npos);
 
-  appld_scan s{near.angle_min, near.angle_increment, near.range_min, near.range_max, near.ranges.data(), 8};
+  appld_scan s{near.angle_min, near.angle_increment, near.range_min,
+               near.range_max, near.ranges.data(),   8};
   const double pose[3] = {0, 0, 0}, vel[2] = {0.2, 0}, goal[3] = {3, 0, 0};
   appld_plan_result r;
   int32_t ctx = -1;
-  ASSERT_EQ(appld_adaptive_plan_scan(a, &s, pose, vel, goal, nullptr, 0, &r, &ctx), APPLD_OK) << appld_last_error();
+  ASSERT_EQ(appld_adaptive_plan_scan(a, &s, pose, vel, goal, nullptr, 0, &r, &ctx), APPLD_OK)
+      << appld_last_error();
   EXPECT_EQ(ctx, 1);
   int64_t switches = -1;
   ASSERT_EQ(appld_adaptive_state(a, &ctx, &switches), APPLD_OK);

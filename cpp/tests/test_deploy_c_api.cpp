@@ -25,7 +25,8 @@ bool errorMentions(const std::string& word) {
 
 std::vector<int32_t> modeFilter(const std::vector<int32_t>& predictions, int32_t window) {
   std::vector<int32_t> out(predictions.size(), -9);
-  EXPECT_EQ(appld_mode_filter(predictions.data(), static_cast<int64_t>(predictions.size()), window, out.data()),
+  EXPECT_EQ(appld_mode_filter(predictions.data(), static_cast<int64_t>(predictions.size()), window,
+                              out.data()),
             APPLD_OK)
       << appld_last_error();
   return out;
@@ -76,7 +77,8 @@ TEST(DeployCApi, PredictsScansAndFeaturesThroughTheClassifier) {
   scans[3 * 8 + 2] = 2.1;
   scans[4 * 8 + 5] = 0.5;  // the second sector
   std::vector<int32_t> contexts(5, -1);
-  ASSERT_EQ(appld_model_predict_scans(m, scans.data(), 5, 8, contexts.data()), APPLD_OK) << appld_last_error();
+  ASSERT_EQ(appld_model_predict_scans(m, scans.data(), 5, 8, contexts.data()), APPLD_OK)
+      << appld_last_error();
   EXPECT_EQ(contexts, (std::vector<int32_t>{1, 0, 1, 0, 0}));
   // The adaptive planner's raw prediction agrees scan by scan.
   appld_adaptive* a = nullptr;
@@ -90,8 +92,10 @@ TEST(DeployCApi, PredictsScansAndFeaturesThroughTheClassifier) {
 
   // hidden = relu(1 - f0), logit = hidden - 0.5: context 1 iff f0 < 0.5 (0.5 itself: z = 0).
   const double features[] = {0.4, 1.0, 0.6, 0.1, 0.5, 0.0};
-  ASSERT_EQ(appld_model_predict_features(m, features, 3, 2, contexts.data()), APPLD_OK) << appld_last_error();
-  EXPECT_EQ(std::vector<int32_t>(contexts.begin(), contexts.begin() + 3), (std::vector<int32_t>{1, 0, 0}));
+  ASSERT_EQ(appld_model_predict_features(m, features, 3, 2, contexts.data()), APPLD_OK)
+      << appld_last_error();
+  EXPECT_EQ(std::vector<int32_t>(contexts.begin(), contexts.begin() + 3),
+            (std::vector<int32_t>{1, 0, 0}));
   EXPECT_EQ(appld_model_predict_scans(m, scans.data(), 0, 8, nullptr), APPLD_OK);
   EXPECT_EQ(appld_model_predict_features(m, nullptr, 0, 2, nullptr), APPLD_OK);
   appld_model_destroy(m);
@@ -118,14 +122,16 @@ TEST(DeployCApi, PredictionInputErrorsNameTheNumbers) {
   std::vector<double> scans(720, INFINITY);
   int32_t context = -1;
   EXPECT_EQ(appld_model_predict_scans(m, scans.data(), 1, 720, &context), APPLD_ERR_INVALID);
-  EXPECT_TRUE(errorMentions("the scans have 720 beams, the model was trained on 8-beam scans")) << appld_last_error();
+  EXPECT_TRUE(errorMentions("the scans have 720 beams, the model was trained on 8-beam scans"))
+      << appld_last_error();
   EXPECT_EQ(appld_model_predict_scans(m, scans.data(), -1, 8, &context), APPLD_ERR_INVALID);
   EXPECT_TRUE(errorMentions("n_scans is negative"));
   EXPECT_EQ(appld_model_predict_scans(m, nullptr, 1, 8, &context), APPLD_ERR_INVALID);
   EXPECT_TRUE(errorMentions("ranges is NULL"));
   const double features[] = {0.5, 0.5, NAN, 0.5, 0.5, 0.5};
   EXPECT_EQ(appld_model_predict_features(m, features, 2, 3, &context), APPLD_ERR_INVALID);
-  EXPECT_TRUE(errorMentions("the features have 3 bins, the model's feature spec has 2")) << appld_last_error();
+  EXPECT_TRUE(errorMentions("the features have 3 bins, the model's feature spec has 2"))
+      << appld_last_error();
   int32_t out[3];
   EXPECT_EQ(appld_model_predict_features(m, features, 3, 2, out), APPLD_ERR_INVALID);
   EXPECT_TRUE(errorMentions("features[1][0] is not finite")) << appld_last_error();
@@ -136,7 +142,8 @@ TEST(DeployCApi, PredictionInputErrorsNameTheNumbers) {
 
 TEST(DeployCApi, ModeFilterOverASequence) {
   // Window 3: a tie keeps the active context; 2 of 3 switches.
-  EXPECT_EQ(modeFilter({0, 1, 1, 2, 2, 0, 2, 1}, 3), (std::vector<int32_t>{0, 0, 1, 1, 2, 2, 2, 2}));
+  EXPECT_EQ(modeFilter({0, 1, 1, 2, 2, 0, 2, 1}, 3),
+            (std::vector<int32_t>{0, 0, 1, 1, 2, 2, 2, 2}));
   // Window 2: at [1, 2] the active 0 is not tied, so the most recent of the tie wins.
   EXPECT_EQ(modeFilter({0, 0, 1, 2}, 2), (std::vector<int32_t>{0, 0, 0, 2}));
   EXPECT_EQ(modeFilter({4, 5, 6}, 1), (std::vector<int32_t>{4, 5, 6}));

@@ -30,7 +30,8 @@ struct Reference {
     int best = 0;
     for (const auto& kv : counts) best = std::max(best, kv.second);
     std::vector<int> tied;
-    for (const auto& kv : counts) if (kv.second == best) tied.push_back(kv.first);
+    for (const auto& kv : counts)
+      if (kv.second == best) tied.push_back(kv.first);
     if (tied.size() == 1) {
       active = tied[0];
     } else if (std::find(tied.begin(), tied.end(), active) == tied.end()) {
@@ -57,10 +58,10 @@ TEST(DeployModeFilter, PConsecutivePredictionsSwitch) {
   std::vector<int> in(p, 0);
   in.insert(in.end(), p, 1);
   const std::vector<int> out = run(p, in);
-  EXPECT_EQ(out[p], 0);       // the first 1 alone does not switch
+  EXPECT_EQ(out[p], 0);  // the first 1 alone does not switch
   EXPECT_EQ(out[p + 1], 0);
-  EXPECT_EQ(out[p + 2], 1);   // 3 of the last 5: a strict majority
-  EXPECT_EQ(out.back(), 1);   // after p consecutive, certainly switched
+  EXPECT_EQ(out[p + 2], 1);  // 3 of the last 5: a strict majority
+  EXPECT_EQ(out.back(), 1);  // after p consecutive, certainly switched
 }
 
 TEST(DeployModeFilter, TieKeepsTheActiveContext) {

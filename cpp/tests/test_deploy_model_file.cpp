@@ -39,10 +39,10 @@ std::string errorWithout(const std::string& pointer) {
   return errorOf(j);
 }
 
-#define EXPECT_ERROR_MENTIONS(expr, word)                                   \
-  do {                                                                      \
-    const std::string msg_ = (expr);                                        \
-    EXPECT_NE(msg_.find(word), std::string::npos) << "message: " << msg_;   \
+#define EXPECT_ERROR_MENTIONS(expr, word)                                 \
+  do {                                                                    \
+    const std::string msg_ = (expr);                                      \
+    EXPECT_NE(msg_.find(word), std::string::npos) << "message: " << msg_; \
   } while (0)
 
 }  // namespace
@@ -66,7 +66,8 @@ TEST(DeployModelFile, ReadsTheModel) {
 }
 
 TEST(DeployModelFile, MissingFieldsAreNamed) {
-  for (const char* key : {"window", "scan", "contexts", "classifier", "feature_spec", "planner", "param_names"}) {
+  for (const char* key :
+       {"window", "scan", "contexts", "classifier", "feature_spec", "planner", "param_names"}) {
     json j = deploy_test::smallModel();
     j.erase(key);
     EXPECT_ERROR_MENTIONS(errorOf(j), key);
@@ -133,9 +134,10 @@ TEST(DeployModelFile, SingleContextHasNoClassifierAndNonFiniteLossesAreFine) {
   j["contexts"][0]["name"] = "NaN -Infinity";  // not a number literal inside a string
   std::string text = j.dump();
   // As Python's json writes them.
-  for (const auto& [key, literal] : {std::pair<std::string, std::string>{"\"no_context_loss\":0.3", "NaN"},
-                                     {"\"default_loss\":0.2", "Infinity"},
-                                     {"\"loss\":0.4", "-Infinity"}}) {
+  for (const auto& [key, literal] :
+       {std::pair<std::string, std::string>{"\"no_context_loss\":0.3", "NaN"},
+        {"\"default_loss\":0.2", "Infinity"},
+        {"\"loss\":0.4", "-Infinity"}}) {
     ASSERT_NE(text.find(key), std::string::npos) << key;
     text.replace(text.find(key), key.size(), key.substr(0, key.find(':') + 1) + literal);
   }
@@ -179,14 +181,19 @@ TEST(DeployModelFile, DefaultAndNoContextThetaAreChecked) {
 TEST(DeployModelFile, SegmentsAndLossesAreChecked) {
   const char* segments = "/contexts/1/segments";
   const std::string where = "contexts[1].segments";
-  EXPECT_ERROR_MENTIONS(errorWith(segments, json::array()), where + " must be a non-empty list of [t0, t1]");
-  EXPECT_ERROR_MENTIONS(errorWith(segments, json::parse("[[1.0]]")), where + "[0] must be a [t0, t1] pair");
-  EXPECT_ERROR_MENTIONS(errorWith(segments, json::parse("[[0, 1], [3, 2]]")), where + "[1] must have t0 < t1");
-  EXPECT_ERROR_MENTIONS(errorWith(segments, json::parse(R"([["a", 1]])")), where + "[0][0] must be a number");
+  EXPECT_ERROR_MENTIONS(errorWith(segments, json::array()),
+                        where + " must be a non-empty list of [t0, t1]");
+  EXPECT_ERROR_MENTIONS(errorWith(segments, json::parse("[[1.0]]")),
+                        where + "[0] must be a [t0, t1] pair");
+  EXPECT_ERROR_MENTIONS(errorWith(segments, json::parse("[[0, 1], [3, 2]]")),
+                        where + "[1] must have t0 < t1");
+  EXPECT_ERROR_MENTIONS(errorWith(segments, json::parse(R"([["a", 1]])")),
+                        where + "[0][0] must be a number");
   for (const std::string loss : {"loss", "default_loss", "no_context_loss"}) {
     const std::string pointer = "/contexts/1/" + loss;
     EXPECT_ERROR_MENTIONS(errorWithout(pointer), "missing field 'contexts[1]." + loss + "'");
-    EXPECT_ERROR_MENTIONS(errorWith(pointer.c_str(), true), "contexts[1]." + loss + " must be a number");
+    EXPECT_ERROR_MENTIONS(errorWith(pointer.c_str(), true),
+                          "contexts[1]." + loss + " must be a number");
   }
 }
 
@@ -196,7 +203,8 @@ TEST(DeployModelFile, UnknownKeysAndNonIntegersAreNamed) {
   EXPECT_ERROR_MENTIONS(errorWith("/classifier/feature_spec/scale", 1),
                         "classifier.feature_spec has unknown keys 'scale'");
   EXPECT_ERROR_MENTIONS(errorWith("/window", 3.0), "window must be an integer");
-  EXPECT_ERROR_MENTIONS(errorWith("/feature_spec/bins", 2.0), "feature_spec.bins must be an integer");
+  EXPECT_ERROR_MENTIONS(errorWith("/feature_spec/bins", 2.0),
+                        "feature_spec.bins must be an integer");
   EXPECT_EQ(errorWith("/version", 1.0), "");  // Python's loader compares with ==
   EXPECT_ERROR_MENTIONS(errorWith("/version", 2), "unsupported model version");
 }

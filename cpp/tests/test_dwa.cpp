@@ -19,10 +19,11 @@ TEST(TrajectoryGenerator, StepCountKeepsRosQuirk) {
 TEST(TrajectoryGenerator, RolloutEndPose) {
   const appld::dwa::TrajectoryGenerator gen{DwaFixedConfig()};
   appld::Pose2D last;
-  const int n = gen.rollout({0, 0, 0}, {0.5, 0.0}, 0.5, 0.0, [&](const appld::Pose2D& p, double, double) {
-    last = p;
-    return true;
-  });
+  const int n =
+      gen.rollout({0, 0, 0}, {0.5, 0.0}, 0.5, 0.0, [&](const appld::Pose2D& p, double, double) {
+        last = p;
+        return true;
+      });
   EXPECT_EQ(n, 50);
   // Poses are recorded before each move: 49 moves of 0.5 m/s * 0.04 s.
   EXPECT_NEAR(last.x, 0.98, 1e-9);
@@ -108,7 +109,8 @@ TEST(Dwa, BoxedInGivesZeroCommand) {
 
 TEST(Dwa, MoreSamplesNeverReduceRolloutsScored) {
   scenes::Frame f(scenes::costmap([](double x, double y) {
-                    return std::fmod(std::fabs(x * 3.1 + y * 1.7), 1.3) < 0.05 && std::hypot(x, y) > 0.8;
+                    return std::fmod(std::fabs(x * 3.1 + y * 1.7), 1.3) < 0.05 &&
+                           std::hypot(x, y) > 0.8;
                   }),
                   {0, 0}, {3.0, 1.0, 0.0});
   DwaPlanner dwa;

@@ -18,7 +18,8 @@ namespace {
 BubbleSizer sizerFor(double weight = 10.0) {
   const EbandFixedConfig c;
   const appld::InflationModel infl(
-      {appld::Footprint::circle(0.3).inscribedRadius(), c.inflation_radius, c.cost_scaling_factor}, 0.05);
+      {appld::Footprint::circle(0.3).inscribedRadius(), c.inflation_radius, c.cost_scaling_factor},
+      0.05);
   return BubbleSizer(infl, weight);
 }
 
@@ -34,7 +35,8 @@ std::vector<Point2> polyline(const std::vector<Point2>& corners) {
   for (std::size_t i = 0; i + 1 < corners.size(); ++i) {
     const Point2 a = corners[i], b = corners[i + 1];
     const int n = static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / 0.05));
-    for (int k = 0; k < n; ++k) out.push_back({a.x + (b.x - a.x) * k / n, a.y + (b.y - a.y) * k / n});
+    for (int k = 0; k < n; ++k)
+      out.push_back({a.x + (b.x - a.x) * k / n, a.y + (b.y - a.y) * k / n});
   }
   out.push_back(corners.back());
   return out;
@@ -58,7 +60,7 @@ TEST(BubbleSizer, CostToExpansion) {
   const double r_in = appld::Footprint::circle(0.3).inscribedRadius();
   const double e = s.expansion(map, {0.575, 0.025});  // cell centre 0.45 m from the wall cells
   EXPECT_NEAR(e, 0.45 - r_in, 0.01);
-  EXPECT_EQ(s.expansion(map, {0.9, 0.0}), 0.0);         // inscribed
+  EXPECT_EQ(s.expansion(map, {0.9, 0.0}), 0.0);                // inscribed
   EXPECT_EQ(s.expansion(map, {50.0, 0.0}), s.maxExpansion());  // outside the grid: cost 1
 }
 
@@ -75,7 +77,8 @@ TEST(EbandBand, RefineThinsDensePathAndFillsSparseOne) {
   auto sparse = bubblesAlong({{-2, 0}, {2, 0}}, opt);
   ASSERT_TRUE(opt.refine(sparse));
   EXPECT_GT(sparse.size(), 2u);
-  for (std::size_t i = 1; i < sparse.size(); ++i) EXPECT_TRUE(opt.overlap(sparse[i - 1], sparse[i]));
+  for (std::size_t i = 1; i < sparse.size(); ++i)
+    EXPECT_TRUE(opt.overlap(sparse[i - 1], sparse[i]));
 }
 
 TEST(EbandBand, GapThroughWallCannotBeFilled) {
@@ -91,7 +94,8 @@ TEST(EbandBand, GapThroughWallCannotBeFilled) {
 TEST(EbandBand, OptimisationPushesBubbleAwayFromObstacle) {
   // A post just left of a straight path; the band should bend right, away from it.
   const Point2 post{0.0, 0.5};
-  const auto map = scenes::costmap([&](double x, double y) { return std::hypot(x - post.x, y - post.y) < 0.1; });
+  const auto map =
+      scenes::costmap([&](double x, double y) { return std::hypot(x - post.x, y - post.y) < 0.1; });
   const BubbleSizer sizer = sizerFor();
   const EbandFixedConfig config;
   BandOptimizer opt(config, sizer, map, 1.0, 2.0);
@@ -99,7 +103,8 @@ TEST(EbandBand, OptimisationPushesBubbleAwayFromObstacle) {
   ASSERT_TRUE(opt.refine(band));
   auto closest = [&](const std::vector<Bubble>& b) {
     double best = 1e9;
-    for (const Bubble& q : b) best = std::min(best, std::hypot(q.center.x - post.x, q.center.y - post.y));
+    for (const Bubble& q : b)
+      best = std::min(best, std::hypot(q.center.x - post.x, q.center.y - post.y));
     return best;
   };
   const double before = closest(band);

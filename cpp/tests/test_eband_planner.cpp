@@ -15,7 +15,8 @@ namespace {
 std::vector<Point2> line(Point2 a, Point2 b, double step = 0.05) {
   std::vector<Point2> out;
   const int n = static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y) / step));
-  for (int k = 0; k <= n; ++k) out.push_back({a.x + (b.x - a.x) * k / n, a.y + (b.y - a.y) * k / n});
+  for (int k = 0; k <= n; ++k)
+    out.push_back({a.x + (b.x - a.x) * k / n, a.y + (b.y - a.y) * k / n});
   return out;
 }
 
@@ -43,7 +44,8 @@ TEST(EbandPlanner, RegisteredWithSpecAndExpertPreset) {
   EXPECT_EQ(spec[0].name, "max_vel_lin");
   EXPECT_EQ(spec[4].name, "costmap_weight");
   EXPECT_EQ(appld::defaultParams(spec), (std::vector<double>{0.75, 1.0, 1.0, 2.0, 10.0}));
-  EXPECT_EQ(appld::eband::expertParams().toVector(), (std::vector<double>{0.5, 0.5, 3.0, 2.0, 15.0}));
+  EXPECT_EQ(appld::eband::expertParams().toVector(),
+            (std::vector<double>{0.5, 0.5, 3.0, 2.0, 15.0}));
   auto p = appld::makePlanner("eband");
   EXPECT_EQ(p->kind(), "eband");
   EXPECT_NO_THROW(p->setParams(appld::eband::expertParams().toVector()));
@@ -97,11 +99,13 @@ TEST(EbandPlanner, BadInputGivesZeroCommandAndReason) {
   expectRejected(r, "path outside");
   EXPECT_STREQ(r.reason, "global path does not enter the local costmap");
   // A path through a wall.
-  Scene wall{scenes::costmap([](double x, double) { return std::fabs(x - 1.0) < 0.1; }), line({0, 0}, {3, 0}),
+  Scene wall{scenes::costmap([](double x, double) { return std::fabs(x - 1.0) < 0.1; }),
+             line({0, 0}, {3, 0}),
              {3.0, 0.0, 0.0}};
   expectRejected(planner.plan(wall.view(), {0, 0, 0}, {0, 0}), "path through wall");
   // A robot standing in inscribed space.
-  Scene tight{scenes::costmap([](double, double y) { return std::fabs(y - 0.2) < 0.05; }), line({0, 0}, {3, 0}),
+  Scene tight{scenes::costmap([](double, double y) { return std::fabs(y - 0.2) < 0.05; }),
+              line({0, 0}, {3, 0}),
               {3.0, 0.0, 0.0}};
   expectRejected(planner.plan(tight.view(), {0, 0, 0}, {0, 0}), "robot in collision");
   // Non-finite pose; then a good frame still works (no stale state).
@@ -143,8 +147,11 @@ TEST(EbandPlanner, NewPathRebuildsBand) {
 }
 
 TEST(EbandPlanner, ResetGivesIdenticalOutputs) {
-  Scene s{scenes::costmap([](double x, double y) { return std::fabs(y) > 1.0 || std::hypot(x - 1.0, y - 0.4) < 0.15; }),
-          line({-2, 0}, {4, 0}), {4.0, 0.0, 0.0}};
+  Scene s{scenes::costmap([](double x, double y) {
+            return std::fabs(y) > 1.0 || std::hypot(x - 1.0, y - 0.4) < 0.15;
+          }),
+          line({-2, 0}, {4, 0}),
+          {4.0, 0.0, 0.0}};
   EbandPlanner planner;
   auto run = [&]() {
     std::vector<double> out;
@@ -168,8 +175,11 @@ TEST(EbandPlanner, ResetGivesIdenticalOutputs) {
 TEST(EbandPlanner, ClosedLoopPassesPostAndReachesGoal) {
   // A post 0.4 m off the path in a hallway; a unicycle follows the commands at 10 Hz.
   const Point2 post{1.0, 0.5};
-  Scene s{scenes::costmap([&](double x, double y) { return std::fabs(y) > 1.2 || std::hypot(x - post.x, y - post.y) < 0.1; }),
-          line({-3, 0}, {3, 0}), {3.0, 0.0, 0.0}};
+  Scene s{scenes::costmap([&](double x, double y) {
+            return std::fabs(y) > 1.2 || std::hypot(x - post.x, y - post.y) < 0.1;
+          }),
+          line({-3, 0}, {3, 0}),
+          {3.0, 0.0, 0.0}};
   EbandPlanner planner;
   Pose2D pose{-3, 0, 0};
   bool reached = false;

@@ -42,5 +42,6 @@ TEST(GlobalPlanner, UnreachableGoalIsAClearError) {
   } catch (const appld::Error& e) {
     EXPECT_NE(std::string(e.what()).find("unreachable"), std::string::npos);
   }
-  EXPECT_THROW(appld::planGlobalPath(wallMap(false), {1.0, 1.0}, {30.0, 1.0}, config), appld::Error);
+  EXPECT_THROW(appld::planGlobalPath(wallMap(false), {1.0, 1.0}, {30.0, 1.0}, config),
+               appld::Error);
 }

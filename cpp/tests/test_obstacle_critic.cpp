@@ -22,7 +22,8 @@ double referenceCost(const appld::Costmap& map, const appld::Footprint& fp,
   for (std::size_t i = 0; i < verts.size(); ++i)
     if (!map.worldToCell(verts[i].x, verts[i].y, vx[i], vy[i])) return -1;
   for (std::size_t e = 0; e < verts.size(); ++e) {
-    const int x0 = vx[e], y0 = vy[e], x1 = vx[(e + 1) % verts.size()], y1 = vy[(e + 1) % verts.size()];
+    const int x0 = vx[e], y0 = vy[e], x1 = vx[(e + 1) % verts.size()],
+              y1 = vy[(e + 1) % verts.size()];
     const int dx = std::abs(x1 - x0), dy = std::abs(y1 - y0);
     const int sx = x1 >= x0 ? 1 : -1, sy = y1 >= y0 ? 1 : -1;
     int x = x0, y = y0;
@@ -36,9 +37,15 @@ double referenceCost(const appld::Costmap& map, const appld::Footprint& fp,
       num += add;
       if (num >= den) {
         num -= den;
-        if (xm) y += sy; else x += sx;
+        if (xm)
+          y += sy;
+        else
+          x += sx;
       }
-      if (xm) x += sx; else y += sy;
+      if (xm)
+        x += sx;
+      else
+        y += sy;
     }
   }
   return worst;
@@ -68,16 +75,17 @@ TEST(ObstacleCritic, ShortcutsGiveTheReferenceAnswerAlongRollouts) {
       appld::dwa::RolloutObstacleState state;
       double ref = 0.0;
       bool ref_legal = true, legal = true;
-      gen.rollout(start, {0.3, 0.0}, speed(rng), turn(rng), [&](const appld::Pose2D& p, double c, double s) {
-        const double r = referenceCost(map, fp, infl, p);
-        std::size_t cell;
-        const bool ok = critic.visit(map, p, c, s, state, cell);
-        EXPECT_EQ(ok, r >= 0) << "pose " << p.x << "," << p.y << "," << p.theta;
-        if (r < 0) ref_legal = false;
-        if (!ok) legal = false;
-        ref = std::max(ref, r);
-        return ok && r >= 0;
-      });
+      gen.rollout(start, {0.3, 0.0}, speed(rng), turn(rng),
+                  [&](const appld::Pose2D& p, double c, double s) {
+                    const double r = referenceCost(map, fp, infl, p);
+                    std::size_t cell;
+                    const bool ok = critic.visit(map, p, c, s, state, cell);
+                    EXPECT_EQ(ok, r >= 0) << "pose " << p.x << "," << p.y << "," << p.theta;
+                    if (r < 0) ref_legal = false;
+                    if (!ok) legal = false;
+                    ref = std::max(ref, r);
+                    return ok && r >= 0;
+                  });
       ++compared;
       if (!ref_legal) {
         ++illegal;

@@ -56,7 +56,8 @@ void checkSpace(const std::vector<appld::ParamSpec>& spec) {
   }
   std::vector<double> short_v = v;
   short_v.pop_back();
-  EXPECT_NE(errorOf(spec, short_v).find("expected " + std::to_string(spec.size())), std::string::npos);
+  EXPECT_NE(errorOf(spec, short_v).find("expected " + std::to_string(spec.size())),
+            std::string::npos);
 }
 
 }  // namespace
@@ -65,14 +66,15 @@ TEST(ParamSpace, DwaTableDrivesSpecDefaultsAndVectors) {
   const auto& spec = appld::dwa::dwaParamSpec();
   ASSERT_EQ(spec.size(), 8u);
   checkSpace<appld::dwa::DwaParams>(spec);
-  EXPECT_EQ(appld::dwa::DwaParams().toVector(), (std::vector<double>{0.5, 1.57, 6, 20, 0.1, 0.75, 1.0, 0.30}));
+  EXPECT_EQ(appld::dwa::DwaParams().toVector(),
+            (std::vector<double>{0.5, 1.57, 6, 20, 0.1, 0.75, 1.0, 0.30}));
   EXPECT_TRUE(spec[2].integer && spec[3].integer);
   // Each name's value lands in its own member.
   const std::vector<double> v = interior(spec);
   const auto p = appld::dwa::DwaParams::fromVector(v);
   EXPECT_EQ((std::vector<double>{p.max_vel_x, p.max_vel_theta, static_cast<double>(p.vx_samples),
-                                 static_cast<double>(p.vtheta_samples), p.occdist_scale, p.pdist_scale, p.gdist_scale,
-                                 p.inflation_radius}),
+                                 static_cast<double>(p.vtheta_samples), p.occdist_scale,
+                                 p.pdist_scale, p.gdist_scale, p.inflation_radius}),
             v);
 }
 
@@ -80,10 +82,11 @@ TEST(ParamSpace, EbandTableDrivesSpecDefaultsAndVectors) {
   const auto& spec = appld::eband::ebandParamSpec();
   ASSERT_EQ(spec.size(), 5u);
   checkSpace<appld::eband::EbandParams>(spec);
-  EXPECT_EQ(appld::eband::EbandParams().toVector(), (std::vector<double>{0.75, 1.0, 1.0, 2.0, 10.0}));
+  EXPECT_EQ(appld::eband::EbandParams().toVector(),
+            (std::vector<double>{0.75, 1.0, 1.0, 2.0, 10.0}));
   const std::vector<double> v = interior(spec);
   const auto p = appld::eband::EbandParams::fromVector(v);
-  EXPECT_EQ((std::vector<double>{p.max_vel_lin, p.max_vel_th, p.eband_internal_force_gain, p.eband_external_force_gain,
-                                 p.costmap_weight}),
+  EXPECT_EQ((std::vector<double>{p.max_vel_lin, p.max_vel_th, p.eband_internal_force_gain,
+                                 p.eband_external_force_gain, p.costmap_weight}),
             v);
 }

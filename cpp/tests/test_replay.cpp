@@ -96,14 +96,16 @@ TEST(ActionMatching, StaleOutputsNeverMatch) {
 
 TEST(ClosedLoop, RoomRunReachesTheGoal) {
   const auto& r = roomRun().result;
-  EXPECT_EQ(r.outcome, appld::Outcome::Success) << appld::outcomeName(r.outcome) << " at " << r.time;
+  EXPECT_EQ(r.outcome, appld::Outcome::Success)
+      << appld::outcomeName(r.outcome) << " at " << r.time;
   EXPECT_GT(r.time, 10.0);  // 10 m at <= 0.5 m/s
   EXPECT_LT(r.time, 35.0);
 }
 
 TEST(Replay, ClosedLoopRunReplayedWithItsOwnParamsHasZeroLoss) {
   const RoomRun& run = roomRun();
-  const appld::ReplayCache cache(fromRun(run.result, run.world, run.goal), appld::Footprint::jackal().inscribedRadius());
+  const appld::ReplayCache cache(fromRun(run.result, run.world, run.goal),
+                                 appld::Footprint::jackal().inscribedRadius());
   appld::dwa::DwaPlanner dwa;
   const auto own = appld::replay(cache, dwa, {});
   EXPECT_LT(own.loss, 1e-12);
@@ -116,7 +118,8 @@ TEST(Replay, ClosedLoopRunReplayedWithItsOwnParamsHasZeroLoss) {
 
 TEST(Replay, LateOutputsGiveZeroMatchedCommands) {
   const RoomRun& run = roomRun();
-  const appld::ReplayCache cache(fromRun(run.result, run.world, run.goal), appld::Footprint::jackal().inscribedRadius());
+  const appld::ReplayCache cache(fromRun(run.result, run.world, run.goal),
+                                 appld::Footprint::jackal().inscribedRadius());
   appld::dwa::DwaPlanner dwa;
   appld::ReplayOptions options;
   options.compute.base = 0.3;  // every cycle takes longer than epsilon
@@ -129,7 +132,8 @@ TEST(Replay, LateOutputsGiveZeroMatchedCommands) {
 
 TEST(Replay, TwoThreadsOnOneCacheMatchOneThread) {
   const RoomRun& run = roomRun();
-  const appld::ReplayCache cache(fromRun(run.result, run.world, run.goal), appld::Footprint::jackal().inscribedRadius());
+  const appld::ReplayCache cache(fromRun(run.result, run.world, run.goal),
+                                 appld::Footprint::jackal().inscribedRadius());
   std::vector<std::vector<double>> thetas;
   for (int k = 0; k < 4; ++k) {
     appld::dwa::DwaParams p;

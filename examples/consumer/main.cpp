@@ -59,10 +59,11 @@ int robotLoop(const char* model_path) {
   appld::Velocity velocity{};
   const double dt = 0.1;  // one cycle per scan at 10 Hz
   for (int k = 0; k < 40; ++k) {
-    const appld::LaserScan scan = appld::castScan(world, pose, lidar, static_cast<std::uint64_t>(k));
+    const appld::LaserScan scan =
+        appld::castScan(world, pose, lidar, static_cast<std::uint64_t>(k));
     const appld::PlanResult r = planner.planScan(scan, pose, velocity, goal);
-    std::printf("cycle %2d x=%.2f y=%.2f context=%d (raw %d) cmd v=%.3f omega=%.3f\n", k, pose.x, pose.y,
-                planner.context(), planner.rawContext(), r.cmd.v, r.cmd.omega);
+    std::printf("cycle %2d x=%.2f y=%.2f context=%d (raw %d) cmd v=%.3f omega=%.3f\n", k, pose.x,
+                pose.y, planner.context(), planner.rawContext(), r.cmd.v, r.cmd.omega);
     if (r.goal_reached || std::hypot(goal.x - pose.x, goal.y - pose.y) < 0.3) break;
     // Odometry of an ideal differential drive following the command for one cycle.
     velocity = r.cmd;

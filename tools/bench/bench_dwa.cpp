@@ -69,7 +69,8 @@ int main() {
     int vx, vt;
     double max_v;
   };
-  const Case cases[] = {{"defaults (6 x 20, 0.5 m/s)", 6, 20, 0.5}, {"dense (20 x 60, 2.0 m/s)", 20, 60, 2.0}};
+  const Case cases[] = {{"defaults (6 x 20, 0.5 m/s)", 6, 20, 0.5},
+                        {"dense (20 x 60, 2.0 m/s)", 20, 60, 2.0}};
   double plan_defaults = 0.0;
   for (const Case& c : cases) {
     appld::dwa::DwaParams p;
@@ -84,7 +85,8 @@ int main() {
         [&] {
           rolling.update(scan, pose);
           const appld::Costmap m = rolling.snapshot();
-          const auto mg = appld::computePathDistanceMaps(m, path, dwa.footprint().inscribedRadius());
+          const auto mg =
+              appld::computePathDistanceMaps(m, path, dwa.footprint().inscribedRadius());
           appld::PlanningFrame f = frame;
           f.costmap = &m;
           f.maps = &mg;
@@ -92,9 +94,11 @@ int main() {
         },
         300);
     if (c.vx == 6) plan_defaults = plan_us;
-    std::printf("%-28s planning %8.1f us   whole cycle %8.1f us   rollouts %lld steps %lld  cmd (%.2f, %.2f)\n",
-                c.name, plan_us, cycle_us, static_cast<long long>(last.work.rollouts),
-                static_cast<long long>(last.work.steps), last.cmd.v, last.cmd.omega);
+    std::printf(
+        "%-28s planning %8.1f us   whole cycle %8.1f us   rollouts %lld steps %lld  cmd (%.2f, "
+        "%.2f)\n",
+        c.name, plan_us, cycle_us, static_cast<long long>(last.work.rollouts),
+        static_cast<long long>(last.work.steps), last.cmd.v, last.cmd.omega);
   }
   std::printf("targets: planning <= 100 us at defaults (%.2fx of target), whole cycle <= 2000 us\n",
               plan_defaults / 100.0);

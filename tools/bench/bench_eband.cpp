@@ -75,11 +75,13 @@ int main(int argc, char** argv) {
     w = {};
     invalid = 0;
     const double us = run(planner, map, fresh, cycles, w, invalid);
-    std::printf("%-28s %8.1f us/cycle  (bubbles %.1f, passes %.1f, moves %.1f, lookups %.1f, invalid %d/%d)\n",
-                fresh ? "new path every cycle:" : "persistent band:", us,
-                static_cast<double>(w.bubbles) / cycles, static_cast<double>(w.band_iterations) / cycles,
-                static_cast<double>(w.steps) / cycles, static_cast<double>(w.footprint_checks) / cycles,
-                invalid, cycles);
+    std::printf(
+        "%-28s %8.1f us/cycle  (bubbles %.1f, passes %.1f, moves %.1f, lookups %.1f, invalid "
+        "%d/%d)\n",
+        fresh ? "new path every cycle:" : "persistent band:", us,
+        static_cast<double>(w.bubbles) / cycles, static_cast<double>(w.band_iterations) / cycles,
+        static_cast<double>(w.steps) / cycles, static_cast<double>(w.footprint_checks) / cycles,
+        invalid, cycles);
   }
   return 0;
 }

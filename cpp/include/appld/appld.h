@@ -27,7 +27,7 @@ extern "C" {
  * so that codes compiled against earlier headers keep their meaning. */
 enum {
   APPLD_OK = 0,
-  APPLD_ERR_INVALID = 1,  /* the message names the argument or what it makes impossible */
+  APPLD_ERR_INVALID = 1, /* the message names the argument or what it makes impossible */
   APPLD_ERR_INTERNAL = 3
 };
 
@@ -71,7 +71,7 @@ typedef struct {
 typedef struct {
   double v;
   double omega;
-  int valid;          /* 0: zero command, `reason` says why */
+  int valid; /* 0: zero command, `reason` says why */
   int goal_reached;
   const char* reason; /* static string, never freed */
   appld_work work;
@@ -111,23 +111,36 @@ int appld_planner_plan_scan(appld_planner* planner, const appld_scan* scan, cons
                             int64_t n_path, appld_plan_result* out);
 /* A demonstration's arrays (row-major float64; map uint8, may be NULL). */
 typedef struct {
-  const double* scan_times; int64_t n_scans;
-  const double* ranges; int32_t beams;
-  double angle_min; double angle_increment; double range_min; double range_max;
-  const double* odom_times; int64_t n_odom;
-  const double* poses;       /* n_odom x 3 */
-  const double* velocities;  /* n_odom x 2 */
-  const double* cmd_times; int64_t n_cmds;
-  const double* commands;    /* n_cmds x 2 */
+  const double* scan_times;
+  int64_t n_scans;
+  const double* ranges;
+  int32_t beams;
+  double angle_min;
+  double angle_increment;
+  double range_min;
+  double range_max;
+  const double* odom_times;
+  int64_t n_odom;
+  const double* poses;      /* n_odom x 3 */
+  const double* velocities; /* n_odom x 2 */
+  const double* cmd_times;
+  int64_t n_cmds;
+  const double* commands; /* n_cmds x 2 */
   const double* goal3;
-  const uint8_t* map; int32_t map_width; int32_t map_height;
-  double map_resolution; double map_origin_x; double map_origin_y;
+  const uint8_t* map;
+  int32_t map_width;
+  int32_t map_height;
+  double map_resolution;
+  double map_origin_x;
+  double map_origin_y;
 } appld_demo;
 
 typedef struct {
-  double t0; double t1;
+  double t0;
+  double t1;
   double epsilon;
-  double weight_v; double weight_omega;
+  double weight_v;
+  double weight_omega;
   double controller_frequency;
   double jitter;
   uint64_t seed;
@@ -137,8 +150,8 @@ typedef struct appld_replay_cache appld_replay_cache;
 typedef struct appld_replay_result appld_replay_result;
 
 enum {
-  APPLD_REPLAY_CYCLES = 0,   /* n x 4: cycle start, publish time, v, omega */
-  APPLD_REPLAY_MATCHED = 1   /* k x 3: command time, matched v, matched omega */
+  APPLD_REPLAY_CYCLES = 0, /* n x 4: cycle start, publish time, v, omega */
+  APPLD_REPLAY_MATCHED = 1 /* k x 3: command time, matched v, matched omega */
 };
 
 void appld_replay_options_default(appld_replay_options* out);
@@ -168,18 +181,24 @@ typedef struct appld_sim appld_sim;
 typedef struct appld_run appld_run;
 
 typedef struct {
-  double odom_rate; double scan_rate; double controller_frequency; double epsilon;
-  double time_limit; double goal_tolerance; double stuck_window; double stuck_distance;
+  double odom_rate;
+  double scan_rate;
+  double controller_frequency;
+  double epsilon;
+  double time_limit;
+  double goal_tolerance;
+  double stuck_window;
+  double stuck_distance;
   double jitter;
   uint64_t seed;
 } appld_run_config;
 
 enum {
-  APPLD_RUN_ODOM = 0,      /* m x 6: t, x, y, yaw, v, omega */
-  APPLD_RUN_COMMANDS = 1,  /* k x 3: t, v, omega at the wheels, per odometry tick */
-  APPLD_RUN_SCAN_TIMES = 2,/* n x 1 */
-  APPLD_RUN_RANGES = 3,    /* n x beams */
-  APPLD_RUN_CYCLES = 4     /* p x 5: cycle start, publish, v, omega, context */
+  APPLD_RUN_ODOM = 0,       /* m x 6: t, x, y, yaw, v, omega */
+  APPLD_RUN_COMMANDS = 1,   /* k x 3: t, v, omega at the wheels, per odometry tick */
+  APPLD_RUN_SCAN_TIMES = 2, /* n x 1 */
+  APPLD_RUN_RANGES = 3,     /* n x beams */
+  APPLD_RUN_CYCLES = 4      /* p x 5: cycle start, publish, v, omega, context */
 };
 
 int appld_sim_create(const appld_world* world, const char* robot, appld_sim** out);
@@ -211,7 +230,8 @@ int appld_sim_run(appld_sim* sim, appld_planner* planner, const double* start3, 
                   const appld_run_config* config, const int32_t* region_map,
                   const double* region_params, int32_t n_regions, appld_run** out);
 int appld_run_outcome(const appld_run* run, int32_t* outcome_out, double* time_out);
-int appld_run_table_shape(const appld_run* run, int32_t which, int64_t* rows_out, int64_t* cols_out);
+int appld_run_table_shape(const appld_run* run, int32_t which, int64_t* rows_out,
+                          int64_t* cols_out);
 int appld_run_table_copy(const appld_run* run, int32_t which, double* out, int64_t n_values);
 int appld_run_scan_geometry(const appld_run* run, double* angle_min, double* angle_increment,
                             double* range_min, double* range_max);

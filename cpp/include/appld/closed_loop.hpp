@@ -49,12 +49,12 @@ using ParameterPolicy = std::function<int(const CycleInputs&, LocalPlanner&)>;
 
 struct ClosedLoopResult {
   Outcome outcome = Outcome::Timeout;
-  double time = 0.0;  // when the run ended
+  double time = 0.0;                                  // when the run ended
   std::vector<double> odom_times, poses, velocities;  // m, m x 3, m x 2
   std::vector<double> cmd_times, commands;            // at odometry ticks: the wheels' command
   std::vector<double> scan_times, ranges;             // n, n x beams
   int beams = 0;
-  LaserScan scan_geometry;                             // angles and limits (ranges empty)
+  LaserScan scan_geometry;  // angles and limits (ranges empty)
   std::vector<double> cycle_start, publish, out_v, out_omega;
   std::vector<int> cycle_context;
 };

@@ -26,9 +26,7 @@ class APPLD_API Costmap {
   const std::vector<std::uint8_t>& lethal() const { return lethal_; }
   const std::vector<float>& distance() const { return distance_; }
 
-  bool inBounds(int cx, int cy) const {
-    return cx >= 0 && cy >= 0 && cx < width_ && cy < height_;
-  }
+  bool inBounds(int cx, int cy) const { return cx >= 0 && cy >= 0 && cx < width_ && cy < height_; }
   // Like costmap_2d's worldToMap: false when the point lies outside the grid.
   bool worldToCell(double x, double y, int& cx, int& cy) const {
     // Multiplying by the inverse keeps divisions out of the planners' inner loops.

@@ -3,11 +3,11 @@
 #pragma once
 
 #if defined(_WIN32)
-#  if defined(APPLD_BUILDING_LIBRARY)
-#    define APPLD_API __declspec(dllexport)
-#  else
-#    define APPLD_API __declspec(dllimport)
-#  endif
+#if defined(APPLD_BUILDING_LIBRARY)
+#define APPLD_API __declspec(dllexport)
 #else
-#  define APPLD_API __attribute__((visibility("default")))
+#define APPLD_API __declspec(dllimport)
+#endif
+#else
+#define APPLD_API __attribute__((visibility("default")))
 #endif

@@ -50,7 +50,6 @@ APPLD_API GlobalPlannerConfig globalPlannerFor(double inscribed_radius);
 
 // One-shot form: the path from `start` to `goal`.
 APPLD_API std::vector<Point2> planGlobalPath(const Costmap& costmap, const Point2& start,
-                                             const Point2& goal,
-                                             const GlobalPlannerConfig& config);
+                                             const Point2& goal, const GlobalPlannerConfig& config);
 
 }  // namespace appld

@@ -25,7 +25,7 @@ struct PlanningFrame {
 struct PlanResult {
   Velocity cmd;
   PlannerWork work;
-  bool valid = false;          // false: zero command, `reason` says why
+  bool valid = false;  // false: zero command, `reason` says why
   bool goal_reached = false;
   const char* reason = "";
 };

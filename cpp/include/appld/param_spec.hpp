@@ -20,7 +20,8 @@ struct ParamSpec {
 
 // Throws appld::Error naming the parameter when a value is missing, not finite,
 // outside its bounds, or not a whole number for an integer parameter.
-APPLD_API void validateParams(const std::vector<ParamSpec>& spec, const std::vector<double>& values);
+APPLD_API void validateParams(const std::vector<ParamSpec>& spec,
+                              const std::vector<double>& values);
 
 APPLD_API std::vector<double> defaultParams(const std::vector<ParamSpec>& spec);
 

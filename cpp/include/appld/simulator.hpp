@@ -14,10 +14,10 @@
 namespace appld {
 
 struct RobotLimits {
-  double max_v = 2.0;        // m/s (Jackal top speed)
-  double max_omega = 4.0;    // rad/s
-  double acc_v = 4.0;        // m/s^2
-  double acc_omega = 8.0;    // rad/s^2
+  double max_v = 2.0;      // m/s (Jackal top speed)
+  double max_omega = 4.0;  // rad/s
+  double acc_v = 4.0;      // m/s^2
+  double acc_omega = 8.0;  // rad/s^2
 };
 
 struct APPLD_API RobotModel {

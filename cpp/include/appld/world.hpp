@@ -22,9 +22,7 @@ class APPLD_API World {
   Point2 origin() const { return origin_; }
   const std::vector<std::uint8_t>& cells() const { return cells_; }
 
-  bool inBounds(int cx, int cy) const {
-    return cx >= 0 && cy >= 0 && cx < width_ && cy < height_;
-  }
+  bool inBounds(int cx, int cy) const { return cx >= 0 && cy >= 0 && cx < width_ && cy < height_; }
   // Outside the grid counts as occupied: the world is closed.
   bool occupiedCell(int cx, int cy) const {
     return !inBounds(cx, cy) || cells_[static_cast<std::size_t>(cy) * width_ + cx] != 0;

@@ -20,7 +20,8 @@ AdaptivePlanner::AdaptivePlanner(std::shared_ptr<const Model> model)
   planner_->setParams(model_->contexts[0].params);
 }
 
-AdaptivePlanner::AdaptivePlanner(const Model& model) : AdaptivePlanner(std::make_shared<const Model>(model)) {}
+AdaptivePlanner::AdaptivePlanner(const Model& model)
+    : AdaptivePlanner(std::make_shared<const Model>(model)) {}
 
 void AdaptivePlanner::reset() {
   planner_->reset();
@@ -37,8 +38,8 @@ int AdaptivePlanner::update(const LaserScan& scan) {
 int AdaptivePlanner::update(const double* ranges, int beams) {
   const Model& m = *model_;
   if (beams != m.scan.beams) {
-    throw Error("adaptive planner: the scan has " + std::to_string(beams) + " beams, the model was trained on " +
-                std::to_string(m.scan.beams) + "-beam scans");
+    throw Error("adaptive planner: the scan has " + std::to_string(beams) +
+                " beams, the model was trained on " + std::to_string(m.scan.beams) + "-beam scans");
   }
   if (ranges == nullptr) throw Error("adaptive planner: ranges is NULL");
   const int raw = predictScan(m, ranges, features_.data());
@@ -52,8 +53,9 @@ int AdaptivePlanner::update(const double* ranges, int beams) {
   return now;
 }
 
-PlanResult AdaptivePlanner::planScan(const LaserScan& scan, const Pose2D& pose, const Velocity& velocity,
-                                     const Pose2D& goal, const std::vector<Point2>* path,
+PlanResult AdaptivePlanner::planScan(const LaserScan& scan, const Pose2D& pose,
+                                     const Velocity& velocity, const Pose2D& goal,
+                                     const std::vector<Point2>* path,
                                      const CostmapConfig& costmap) {
   update(scan);
   return planFromScan(*this, scan, pose, velocity, goal, path, costmap);

@@ -36,7 +36,8 @@ ContextClassifier::ContextClassifier(MlpWeights weights) : w_(std::move(weights)
     throw Error("classifier: classes must be distinct");
   }
   if (w_.output == MlpOutput::Logistic && k != 2) {
-    throw Error("classifier: a logistic output needs exactly two classes, got " + std::to_string(k));
+    throw Error("classifier: a logistic output needs exactly two classes, got " +
+                std::to_string(k));
   }
   if (w_.output == MlpOutput::Softmax && k == 2) {
     throw Error("classifier: two classes need a logistic output, not softmax");
@@ -51,7 +52,8 @@ ContextClassifier::ContextClassifier(MlpWeights weights) : w_(std::move(weights)
                   " rows (the previous layer's width), got " + std::to_string(l.inputs));
     }
     if (l.outputs < 1) throw Error("classifier: " + name + " has no columns");
-    if (l.weights.size() != static_cast<std::size_t>(l.inputs) * static_cast<std::size_t>(l.outputs)) {
+    if (l.weights.size() !=
+        static_cast<std::size_t>(l.inputs) * static_cast<std::size_t>(l.outputs)) {
       throw Error("classifier: " + name + " has the wrong number of weights");
     }
     if (l.bias.size() != static_cast<std::size_t>(l.outputs)) {
@@ -64,8 +66,8 @@ ContextClassifier::ContextClassifier(MlpWeights weights) : w_(std::move(weights)
   }
   const int out_width = w_.output == MlpOutput::Logistic ? 1 : static_cast<int>(k);
   if (width != out_width) {
-    throw Error("classifier: the output layer must have " + std::to_string(out_width) + " columns for " +
-                std::to_string(k) + " classes, got " + std::to_string(width));
+    throw Error("classifier: the output layer must have " + std::to_string(out_width) +
+                " columns for " + std::to_string(k) + " classes, got " + std::to_string(width));
   }
 }
 

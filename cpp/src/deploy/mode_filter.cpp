@@ -6,7 +6,8 @@
 namespace appld {
 
 ModeFilter::ModeFilter(int window) : window_(window) {
-  if (window < 1) throw Error("mode filter: window must be at least 1, got " + std::to_string(window));
+  if (window < 1)
+    throw Error("mode filter: window must be at least 1, got " + std::to_string(window));
   ring_.assign(static_cast<std::size_t>(window), 0);
 }
 
@@ -18,8 +19,9 @@ void ModeFilter::reset() {
 }
 
 int ModeFilter::update(int prediction) {
-  if (prediction < 0) throw Error("mode filter: a prediction must be a context index >= 0, got " +
-                                  std::to_string(prediction));
+  if (prediction < 0)
+    throw Error("mode filter: a prediction must be a context index >= 0, got " +
+                std::to_string(prediction));
   if (static_cast<std::size_t>(prediction) >= counts_.size()) {
     counts_.resize(static_cast<std::size_t>(prediction) + 1, 0);
   }

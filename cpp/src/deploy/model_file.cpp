@@ -40,8 +40,10 @@ std::string markNonFinite(const std::string& text) {
     const char c = text[i];
     if (in_string) {
       out += c;
-      if (c == '\\' && i + 1 < text.size()) out += text[++i];
-      else if (c == '"') in_string = false;
+      if (c == '\\' && i + 1 < text.size())
+        out += text[++i];
+      else if (c == '"')
+        in_string = false;
       continue;
     }
     if (c == '"') in_string = true;
@@ -82,7 +84,8 @@ class Reader {
 
   const json& field(const json& obj, const std::string& key, const std::string& where) const {
     const std::string name = where.empty() ? key : where + "." + key;
-    if (!obj.is_object()) fail((where.empty() ? std::string("the model") : where) + " must be an object");
+    if (!obj.is_object())
+      fail((where.empty() ? std::string("the model") : where) + " must be an object");
     const auto it = obj.find(key);
     if (it == obj.end()) fail("missing field '" + name + "'");
     return *it;
@@ -122,7 +125,8 @@ class Reader {
   }
 
   // An object with no keys but `known` (Python's loader rejects unknown ones).
-  void onlyKeys(const json& obj, std::initializer_list<const char*> known, const std::string& name) const {
+  void onlyKeys(const json& obj, std::initializer_list<const char*> known,
+                const std::string& name) const {
     std::string unknown;
     for (const auto& item : obj.items()) {
       bool ok = false;
@@ -136,7 +140,8 @@ class Reader {
     if (!v.is_array()) fail(name + " must be a list of numbers");
     std::vector<double> out;
     out.reserve(v.size());
-    for (std::size_t i = 0; i < v.size(); ++i) out.push_back(number(v[i], name + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < v.size(); ++i)
+      out.push_back(number(v[i], name + "[" + std::to_string(i) + "]"));
     return out;
   }
 
@@ -182,7 +187,8 @@ std::vector<double> params(const Reader& rd, const json& v, const std::string& n
   if (!exact) {
     std::string got;
     for (const auto& item : v.items()) got += (got.empty() ? "" : ", ") + item.key();
-    rd.fail(name + " must hold exactly the parameters " + want + "; got " + (got.empty() ? "none" : got));
+    rd.fail(name + " must hold exactly the parameters " + want + "; got " +
+            (got.empty() ? "none" : got));
   }
   std::vector<double> out;
   for (const ParamSpec& p : spec) out.push_back(rd.number(v[p.name], name + "." + p.name));
@@ -211,8 +217,8 @@ ContextClassifier classifier(const Reader& rd, const json& c, std::size_t n_cont
   const std::string w = "classifier";
   if (!c.is_object()) rd.fail("classifier must be an object (or null for a single context)");
   rd.onlyKeys(c,
-              {"format", "version", "feature_spec", "n_features", "classes", "activation", "output_activation",
-               "scaler_mean", "scaler_scale", "coefs", "intercepts"},
+              {"format", "version", "feature_spec", "n_features", "classes", "activation",
+               "output_activation", "scaler_mean", "scaler_scale", "coefs", "intercepts"},
               w);
   if (rd.string(rd.field(c, "format", w), "classifier.format") != kClassifierFormat) {
     rd.fail(std::string("classifier.format must be '") + kClassifierFormat + "'");
@@ -223,7 +229,8 @@ ContextClassifier classifier(const Reader& rd, const json& c, std::size_t n_cont
   const json& cs = rd.field(c, "feature_spec", w);
   if (!cs.is_null()) {
     const ScanFeatureSpec s = featureSpec(rd, cs, "classifier.feature_spec");
-    if (s.bins != fspec.bins || s.clip != fspec.clip) rd.fail("classifier.feature_spec differs from feature_spec");
+    if (s.bins != fspec.bins || s.clip != fspec.clip)
+      rd.fail("classifier.feature_spec differs from feature_spec");
   }
   const int nf = rd.integer(rd.field(c, "n_features", w), "classifier.n_features");
   if (nf != fspec.bins) {
@@ -238,38 +245,45 @@ ContextClassifier classifier(const Reader& rd, const json& c, std::size_t n_cont
     if (!classes[i].is_number_integer()) rd.fail("classifier.classes must be a list of integers");
     const int k = rd.integer(classes[i], "classifier.classes[" + std::to_string(i) + "]");
     if (k < 0 || static_cast<std::size_t>(k) >= n_contexts || seen[static_cast<std::size_t>(k)]) {
-      rd.fail("classifier.classes must be the contexts 0.." + std::to_string(n_contexts - 1) + " (each once)");
+      rd.fail("classifier.classes must be the contexts 0.." + std::to_string(n_contexts - 1) +
+              " (each once)");
     }
     seen[static_cast<std::size_t>(k)] = true;
     m.classes.push_back(k);
   }
   if (m.classes.size() != n_contexts) {
-    rd.fail("classifier.classes must be the contexts 0.." + std::to_string(n_contexts - 1) + " (each once)");
+    rd.fail("classifier.classes must be the contexts 0.." + std::to_string(n_contexts - 1) +
+            " (each once)");
   }
   if (rd.string(rd.field(c, "activation", w), "classifier.activation") != "relu") {
     rd.fail("classifier.activation must be 'relu'");
   }
-  const std::string& out = rd.string(rd.field(c, "output_activation", w), "classifier.output_activation");
+  const std::string& out =
+      rd.string(rd.field(c, "output_activation", w), "classifier.output_activation");
   const std::string want = n_contexts == 2 ? "logistic" : "softmax";
   if (out != want) {
-    rd.fail("classifier.output_activation must be '" + want + "' for " + std::to_string(n_contexts) +
-            " classes, got '" + out + "'");
+    rd.fail("classifier.output_activation must be '" + want + "' for " +
+            std::to_string(n_contexts) + " classes, got '" + out + "'");
   }
   m.output = out == "logistic" ? MlpOutput::Logistic : MlpOutput::Softmax;
   m.scaler_mean = rd.vector(rd.field(c, "scaler_mean", w), "classifier.scaler_mean");
   m.scaler_scale = rd.vector(rd.field(c, "scaler_scale", w), "classifier.scaler_scale");
-  if (m.scaler_mean.size() != static_cast<std::size_t>(nf) || m.scaler_scale.size() != static_cast<std::size_t>(nf)) {
-    rd.fail("classifier.scaler_mean and scaler_scale must have n_features = " + std::to_string(nf) + " entries");
+  if (m.scaler_mean.size() != static_cast<std::size_t>(nf) ||
+      m.scaler_scale.size() != static_cast<std::size_t>(nf)) {
+    rd.fail("classifier.scaler_mean and scaler_scale must have n_features = " + std::to_string(nf) +
+            " entries");
   }
   const json& coefs = rd.field(c, "coefs", w);
   const json& intercepts = rd.field(c, "intercepts", w);
-  if (!coefs.is_array() || coefs.empty()) rd.fail("classifier.coefs must be a non-empty list of layers");
+  if (!coefs.is_array() || coefs.empty())
+    rd.fail("classifier.coefs must be a non-empty list of layers");
   if (!intercepts.is_array() || intercepts.size() != coefs.size()) {
     rd.fail("classifier.intercepts must have one vector per layer of coefs");
   }
   for (std::size_t i = 0; i < coefs.size(); ++i) {
     MlpLayer l;
-    l.weights = rd.matrix(coefs[i], "classifier.coefs[" + std::to_string(i) + "]", l.inputs, l.outputs);
+    l.weights =
+        rd.matrix(coefs[i], "classifier.coefs[" + std::to_string(i) + "]", l.inputs, l.outputs);
     l.bias = rd.vector(intercepts[i], "classifier.intercepts[" + std::to_string(i) + "]");
     m.layers.push_back(std::move(l));
   }
@@ -321,7 +335,8 @@ Model parseModel(const std::string& json_text, const std::string& source) {
   }
   m.default_params = params(rd, rd.field(d, "default_params", ""), "default_params", *spec);
   const json& no_context = rd.field(d, "no_context", "");
-  m.no_context_params = params(rd, rd.field(no_context, "params", "no_context"), "no_context.params", *spec);
+  m.no_context_params =
+      params(rd, rd.field(no_context, "params", "no_context"), "no_context.params", *spec);
   rd.loss(rd.field(no_context, "loss", "no_context"), "no_context.loss");
   const json& contexts = rd.field(d, "contexts", "");
   if (!contexts.is_array() || contexts.empty()) rd.fail("contexts must be a non-empty list");
@@ -345,12 +360,13 @@ Model parseModel(const std::string& json_text, const std::string& source) {
   const json& scan = rd.field(d, "scan", "");
   m.scan.beams = rd.integer(rd.field(scan, "beams", "scan"), "scan.beams");
   m.scan.angle_min = rd.number(rd.field(scan, "angle_min", "scan"), "scan.angle_min");
-  m.scan.angle_increment = rd.number(rd.field(scan, "angle_increment", "scan"), "scan.angle_increment");
+  m.scan.angle_increment =
+      rd.number(rd.field(scan, "angle_increment", "scan"), "scan.angle_increment");
   m.scan.range_min = rd.number(rd.field(scan, "range_min", "scan"), "scan.range_min");
   m.scan.range_max = rd.number(rd.field(scan, "range_max", "scan"), "scan.range_max");
   if (m.scan.beams < m.feature_spec.bins) {
-    rd.fail("scan.beams (" + std::to_string(m.scan.beams) + ") must be at least feature_spec.bins (" +
-            std::to_string(m.feature_spec.bins) + ")");
+    rd.fail("scan.beams (" + std::to_string(m.scan.beams) +
+            ") must be at least feature_spec.bins (" + std::to_string(m.feature_spec.bins) + ")");
   }
   return m;
 }
@@ -369,7 +385,8 @@ int predictFeatures(const Model& model, const double* features) {
 
 int predictScan(const Model& model, const double* ranges, double* features) {
   if (!model.classifier) return 0;
-  scanFeatures(ranges, model.scan.beams, model.scan.range_min, model.scan.range_max, model.feature_spec, features);
+  scanFeatures(ranges, model.scan.beams, model.scan.range_min, model.scan.range_max,
+               model.feature_spec, features);
   return model.classifier->predict(features);
 }
 

@@ -43,26 +43,27 @@ DwaPlanner::Scored DwaPlanner::scoreRollout(const PlanningFrame& frame, const Po
   Pose2D end = pose;
   const int steps = generator_.rollout(pose, velocity, sample.vx, sample.vtheta,
                                        [&](const Pose2D& p, double c, double s) {
-    std::size_t cell;
-    if (!obstacle_.visit(map, p, c, s, obstacle, cell)) {
-      legal = false;
-      return false;
-    }
-    last = mapGridScore(maps, cell, map.resolution());
-    if (!last.reachable) {
-      legal = false;
-      return false;
-    }
-    end = p;
-    return true;
-  });
+                                         std::size_t cell;
+                                         if (!obstacle_.visit(map, p, c, s, obstacle, cell)) {
+                                           legal = false;
+                                           return false;
+                                         }
+                                         last = mapGridScore(maps, cell, map.resolution());
+                                         if (!last.reachable) {
+                                           legal = false;
+                                           return false;
+                                         }
+                                         end = p;
+                                         return true;
+                                       });
   if (!legal) return {-1.0, steps, end};
   const double cost = params_.pdist_scale * last.path_dist + params_.gdist_scale * last.goal_dist +
                       params_.occdist_scale * obstacle_.cost(obstacle);
   return {cost, steps, end};
 }
 
-PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose, const Velocity& velocity) {
+PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
+                            const Velocity& velocity) {
   PlanResult result;
   if (frame.costmap == nullptr || frame.maps == nullptr) {
     result.reason = "no costmap";

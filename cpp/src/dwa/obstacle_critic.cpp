@@ -60,8 +60,7 @@ float edgeDistance(const Costmap& map, int x0, int y0, float d0, int x1, int y1,
 }  // namespace
 
 bool ObstacleCritic::visit(const Costmap& map, const Pose2D& pose, double cos_theta,
-                           double sin_theta, RolloutObstacleState& state,
-                           std::size_t& cell) const {
+                           double sin_theta, RolloutObstacleState& state, std::size_t& cell) const {
   int cx, cy;
   if (!map.worldToCell(pose.x, pose.y, cx, cy)) return false;
   cell = map.index(cx, cy);

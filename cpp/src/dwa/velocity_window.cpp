@@ -8,8 +8,8 @@ VelocityWindow computeWindow(const Velocity& current, const DwaParams& params,
                              const DwaFixedConfig& config) {
   const double period = 1.0 / config.controller_frequency;
   VelocityWindow w;
-  w.max_vx = std::max(std::min(params.max_vel_x, current.v + config.acc_lim_x * period),
-                      config.min_vel_x);
+  w.max_vx =
+      std::max(std::min(params.max_vel_x, current.v + config.acc_lim_x * period), config.min_vel_x);
   w.min_vx = std::max(config.min_vel_x, current.v - config.acc_lim_x * period);
   w.max_vtheta = std::min(params.max_vel_theta, current.omega + config.acc_lim_theta * period);
   w.min_vtheta = std::max(-params.max_vel_theta, current.omega - config.acc_lim_theta * period);

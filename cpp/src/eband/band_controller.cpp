@@ -25,7 +25,8 @@ Point2 inRobotFrame(Point2 from, Point2 to, double yaw) {
 double bandLength(const std::vector<Bubble>& band) {
   double s = 0.0;
   for (std::size_t i = 1; i < band.size(); ++i) {
-    s += std::hypot(band[i].center.x - band[i - 1].center.x, band[i].center.y - band[i - 1].center.y);
+    s += std::hypot(band[i].center.x - band[i - 1].center.x,
+                    band[i].center.y - band[i - 1].center.y);
   }
   return s;
 }
@@ -33,8 +34,10 @@ double bandLength(const std::vector<Bubble>& band) {
 }  // namespace
 
 double DiffDriveController::inPlaceThreshold(const std::vector<Bubble>& band) const {
-  const double d = std::hypot(band[1].center.x - band[0].center.x, band[1].center.y - band[0].center.y);
-  return config_.rotation_threshold_multiplier * std::fabs(std::atan2(kBubbleRadiusFraction * band[1].expansion, d));
+  const double d =
+      std::hypot(band[1].center.x - band[0].center.x, band[1].center.y - band[0].center.y);
+  return config_.rotation_threshold_multiplier *
+         std::fabs(std::atan2(kBubbleRadiusFraction * band[1].expansion, d));
 }
 
 ControlOutput DiffDriveController::compute(const std::vector<Bubble>& band, double robot_yaw,
@@ -49,7 +52,8 @@ ControlOutput DiffDriveController::compute(const std::vector<Bubble>& band, doub
   if (!config_.disallow_hysteresis && (std::fabs(to_end.x) > tol || std::fabs(to_end.y) > tol)) {
     in_final_goal_turn_ = false;
   }
-  if ((std::fabs(to_end.x) <= kFinalTurnFraction * tol && std::fabs(to_end.y) <= kFinalTurnFraction * tol) ||
+  if ((std::fabs(to_end.x) <= kFinalTurnFraction * tol &&
+       std::fabs(to_end.y) <= kFinalTurnFraction * tol) ||
       in_final_goal_turn_) {
     const double yaw_error = normalizeAngle(goal_yaw - robot_yaw);
     if (std::fabs(yaw_error) > config_.yaw_goal_tolerance) {
@@ -69,7 +73,8 @@ ControlOutput DiffDriveController::compute(const std::vector<Bubble>& band, doub
   // (2) Too misaligned with the next bubble: turn in place.
   const Point2 to_next = inRobotFrame(band[0].center, band[1].center, robot_yaw);
   const double error = normalizeAngle(
-      std::atan2(band[1].center.y - band[0].center.y, band[1].center.x - band[0].center.x) - robot_yaw);
+      std::atan2(band[1].center.y - band[0].center.y, band[1].center.x - band[0].center.x) -
+      robot_yaw);
   const double sign = signOf(error);
   if (std::fabs(error) > inPlaceThreshold(band)) {
     double w = config_.k_prop * error;
@@ -82,8 +87,8 @@ ControlOutput DiffDriveController::compute(const std::vector<Bubble>& band, doub
 
   // (3) Drive toward bubble 1, faster in bigger bubbles, slower while turning.
   const double forward = signOf(to_next.x);
-  double v = config_.bubble_velocity_multiplier * kBubbleRadiusFraction * band[0].expansion * max_vel_lin *
-             std::cos(error);
+  double v = config_.bubble_velocity_multiplier * kBubbleRadiusFraction * band[0].expansion *
+             max_vel_lin * std::cos(error);
   if (std::fabs(v) > max_vel_lin) {
     v = forward * max_vel_lin;
   } else if (std::fabs(v) < config_.min_vel_lin) {

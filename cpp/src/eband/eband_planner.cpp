@@ -15,7 +15,8 @@ struct Window {
 
 // The first run of path points, searching from `from`, that lie within half the
 // costmap's larger side of the robot and inside the grid.
-Window pathWindow(const std::vector<Point2>& path, std::size_t from, const Costmap& map, Point2 robot) {
+Window pathWindow(const std::vector<Point2>& path, std::size_t from, const Costmap& map,
+                  Point2 robot) {
   const double half = std::max(map.width(), map.height()) * map.resolution() / 2.0;
   const double limit = half * half;
   auto inside = [&](const Point2& p) {
@@ -83,7 +84,8 @@ PlanResult EbandPlanner::fail(PlanResult& result, const char* reason) {
   return result;
 }
 
-bool EbandPlanner::setPlan(BandOptimizer& opt, const Costmap& map, Point2 robot, PlanResult& result) {
+bool EbandPlanner::setPlan(BandOptimizer& opt, const Costmap& map, Point2 robot,
+                           PlanResult& result) {
   const Window w = pathWindow(path_, 0, map, robot);
   if (w.start == w.end) {
     fail(result, "global path does not enter the local costmap");
@@ -112,7 +114,8 @@ bool EbandPlanner::setPlan(BandOptimizer& opt, const Costmap& map, Point2 robot,
   return true;
 }
 
-PlanResult EbandPlanner::plan(const PlanningFrame& frame, const Pose2D& pose, const Velocity& velocity) {
+PlanResult EbandPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
+                              const Velocity& velocity) {
   (void)velocity;  // the differential-drive law does not use odometry
   PlanResult result;
   if (frame.costmap == nullptr || frame.costmap->width() <= 0 || frame.costmap->height() <= 0 ||
@@ -124,7 +127,8 @@ PlanResult EbandPlanner::plan(const PlanningFrame& frame, const Pose2D& pose, co
   }
   if (frame.path == nullptr || frame.path->empty()) return fail(result, "empty global path");
   for (const Point2& p : *frame.path) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return fail(result, "global path is not finite");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      return fail(result, "global path is not finite");
   }
   try {
     const Costmap& map = *frame.costmap;
@@ -188,8 +192,8 @@ PlanResult EbandPlanner::plan(const PlanningFrame& frame, const Pose2D& pose, co
       finish();
       return result;
     }
-    const ControlOutput out =
-        controller_.compute(band_, pose.theta, frame.goal.theta, params_.max_vel_lin, params_.max_vel_th);
+    const ControlOutput out = controller_.compute(band_, pose.theta, frame.goal.theta,
+                                                  params_.max_vel_lin, params_.max_vel_th);
     finish();
     if (!out.valid) return fail(result, "band has fewer than two bubbles");
     result.valid = true;

@@ -28,7 +28,8 @@ BandOptimizer::BandOptimizer(const EbandFixedConfig& config, const BubbleSizer& 
       external_gain_(external_force_gain) {}
 
 bool BandOptimizer::overlap(const Bubble& a, const Bubble& b) const {
-  return dist(a.center, b.center) < config_.eband_min_relative_overlap * (a.expansion + b.expansion);
+  return dist(a.center, b.center) <
+         config_.eband_min_relative_overlap * (a.expansion + b.expansion);
 }
 
 bool BandOptimizer::refine(std::vector<Bubble>& band) {
@@ -144,7 +145,8 @@ void BandOptimizer::modify(std::vector<Bubble>& band) {
   }
 }
 
-Point2 BandOptimizer::internalForce(const std::vector<Bubble>& band, std::size_t i, Point2 p) const {
+Point2 BandOptimizer::internalForce(const std::vector<Bubble>& band, std::size_t i,
+                                    Point2 p) const {
   const Point2 to_prev = sub(band[i - 1].center, p);
   const Point2 to_next = sub(band[i + 1].center, p);
   double d1 = norm(to_prev);
@@ -157,7 +159,8 @@ Point2 BandOptimizer::internalForce(const std::vector<Bubble>& band, std::size_t
 
 Point2 BandOptimizer::externalForce(const Bubble& bubble) const {
   const double e = bubble.expansion;
-  const double h = e <= config_.eband_tiny_bubble_expansion ? config_.eband_tiny_bubble_expansion : e;
+  const double h =
+      e <= config_.eband_tiny_bubble_expansion ? config_.eband_tiny_bubble_expansion : e;
   const Point2 c = bubble.center;
   const double xp = expansion({c.x + e, c.y});
   const double xm = expansion({c.x - e, c.y});
@@ -166,7 +169,8 @@ Point2 BandOptimizer::externalForce(const Bubble& bubble) const {
   return {-external_gain_ * (xm - xp) / (2.0 * h), -external_gain_ * (ym - yp) / (2.0 * h)};
 }
 
-Point2 BandOptimizer::forceAt(const std::vector<Bubble>& band, std::size_t i, const Bubble& bubble) const {
+Point2 BandOptimizer::forceAt(const std::vector<Bubble>& band, std::size_t i,
+                              const Bubble& bubble) const {
   Point2 f = add(internalForce(band, i, bubble.center), externalForce(bubble));
   // Only the component normal to the band moves a bubble: sliding along the band would
   // just redistribute bubbles, which refinement handles.
@@ -217,12 +221,14 @@ bool BandOptimizer::approachEquilibrium(const std::vector<Bubble>& band, std::si
         next_abs > config_.eband_significant_force_lower_bound) {
       // Overshot again: half a step back.
       Bubble deeper = next;
-      if (approachEquilibrium(band, i, deeper, next_force, scale(step, -0.5), depth + 1)) current = deeper;
+      if (approachEquilibrium(band, i, deeper, next_force, scale(step, -0.5), depth + 1))
+        current = deeper;
     }
   } else {
     // Still short of the equilibrium: half a step further.
     Bubble deeper = next;
-    if (approachEquilibrium(band, i, deeper, next_force, scale(step, 0.5), depth + 1)) current = deeper;
+    if (approachEquilibrium(band, i, deeper, next_force, scale(step, 0.5), depth + 1))
+      current = deeper;
   }
   return true;
 }

@@ -42,8 +42,8 @@ class APPLD_API AdaptivePlanner : public LocalPlanner {
                       const CostmapConfig& costmap = CostmapConfig());
 
   int context() const { return filter_.active(); }  // -1 before the first update
-  int rawContext() const { return raw_; }          // the last unfiltered prediction
-  long switches() const { return switches_; }      // theta changes after the first update
+  int rawContext() const { return raw_; }           // the last unfiltered prediction
+  long switches() const { return switches_; }       // theta changes after the first update
   const Model& model() const { return *model_; }
   LocalPlanner& inner() { return *planner_; }
 
@@ -53,7 +53,8 @@ class APPLD_API AdaptivePlanner : public LocalPlanner {
   void setParams(const std::vector<double>& values) override { planner_->setParams(values); }
   const std::vector<double>& params() const override { return planner_->params(); }
   const Footprint& footprint() const override { return planner_->footprint(); }
-  PlanResult plan(const PlanningFrame& frame, const Pose2D& pose, const Velocity& velocity) override {
+  PlanResult plan(const PlanningFrame& frame, const Pose2D& pose,
+                  const Velocity& velocity) override {
     return planner_->plan(frame, pose, velocity);
   }
   // Also forgets the filter and the switch count and goes back to theta of context 0.

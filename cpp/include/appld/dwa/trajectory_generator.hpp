@@ -19,8 +19,8 @@ class APPLD_API TrajectoryGenerator {
   // Calls visit(pose, cos(theta), sin(theta)) for each step's pose in order; stops
   // early when visit returns false. Returns the number of poses visited.
   template <typename Visitor>
-  int rollout(const Pose2D& start, const Velocity& current, double vx_samp,
-              double vtheta_samp, Visitor&& visit) const;
+  int rollout(const Pose2D& start, const Velocity& current, double vx_samp, double vtheta_samp,
+              Visitor&& visit) const;
 
   const DwaFixedConfig& config() const { return config_; }
 

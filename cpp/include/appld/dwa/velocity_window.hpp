@@ -25,7 +25,7 @@ struct VelocityWindow {
 
 struct VelocitySample {
   double vx;
-  double vtheta;          // the commanded rotation
+  double vtheta;  // the commanded rotation
   bool in_place;
   double sampled_vtheta;  // before min_in_place_vel_theta was enforced
 };

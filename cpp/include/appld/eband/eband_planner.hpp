@@ -39,7 +39,8 @@ class APPLD_API EbandPlanner : public LocalPlanner {
   void setParams(const std::vector<double>& values) override;
   const std::vector<double>& params() const override { return values_; }
   const Footprint& footprint() const override { return footprint_; }
-  PlanResult plan(const PlanningFrame& frame, const Pose2D& pose, const Velocity& velocity) override;
+  PlanResult plan(const PlanningFrame& frame, const Pose2D& pose,
+                  const Velocity& velocity) override;
   void reset() override;
 
   const EbandParams& ebandParams() const { return params_; }

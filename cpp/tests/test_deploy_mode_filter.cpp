@@ -17,7 +17,7 @@ std::vector<int> run(int window, const std::vector<int>& predictions) {
   return out;
 }
 
-// Python's appld.context.ModeFilter.update, transcribed literally.
+// The Python reference filter's update (python/tests/reference.py), transcribed literally.
 struct Reference {
   int window;
   std::deque<int> buf;

@@ -22,6 +22,12 @@ from dataclasses import dataclass
 import numpy as np
 
 FORMAT_VERSION = 1
+
+ARRAYS = ("scan_times", "ranges", "odom_times", "poses", "velocities", "cmd_times", "commands", "goal")
+"""The array fields every demonstration has (read-only float64), as the .npz stores them."""
+
+SCAN_GEOMETRY = ("angle_min", "angle_increment", "range_min", "range_max")
+"""The scalar fields: the scans' geometry."""
 """Version of the ``.npz`` layout written by :meth:`Demonstration.save`."""
 
 OCCUPIED = 100
@@ -208,21 +214,8 @@ class Demonstration:
 
         Only plain arrays are stored, so :meth:`load` can refuse pickles.
         """
-        fields = {
-            "format_version": np.int64(FORMAT_VERSION),
-            "scan_times": self.scan_times,
-            "ranges": self.ranges,
-            "angle_min": self.angle_min,
-            "angle_increment": self.angle_increment,
-            "range_min": self.range_min,
-            "range_max": self.range_max,
-            "odom_times": self.odom_times,
-            "poses": self.poses,
-            "velocities": self.velocities,
-            "cmd_times": self.cmd_times,
-            "commands": self.commands,
-            "goal": self.goal,
-        }
+        fields = {"format_version": np.int64(FORMAT_VERSION)}
+        fields.update({name: getattr(self, name) for name in ARRAYS + SCAN_GEOMETRY})
         if self.static_map is not None:
             fields["map_occupancy"] = self.static_map.occupancy
             fields["map_resolution"] = self.static_map.map_resolution
@@ -271,23 +264,7 @@ class Demonstration:
                 map_origin=take("map_origin"),
             )
         names = fields.pop("region_names", None)
-        kwargs = {
-            name: take(name)
-            for name in (
-                "scan_times",
-                "ranges",
-                "angle_min",
-                "angle_increment",
-                "range_min",
-                "range_max",
-                "odom_times",
-                "poses",
-                "velocities",
-                "cmd_times",
-                "commands",
-                "goal",
-            )
-        }
+        kwargs = {name: take(name) for name in ARRAYS + SCAN_GEOMETRY}
         return cls(
             **kwargs,
             static_map=static_map,
@@ -309,6 +286,13 @@ class Demonstration:
         if self.region_labels is not None:
             parts.append(f"{len(np.unique(self.region_labels))} labelled regions")
         return f"Demonstration({', '.join(parts)})"
+
+
+def first_non_increasing(times: np.ndarray) -> int | None:
+    """The first i with times[i + 1] <= times[i], or None when the clock strictly increases."""
+    steps = np.diff(times)
+    bad = steps <= 0
+    return int(np.argmax(bad)) if bad.any() else None
 
 
 def _rate(times):
@@ -354,9 +338,8 @@ def _time_stamps(value, name):
     if len(times) == 0:
         raise ValueError(f"{name} is empty; at least one sample is needed")
     _require_finite(times, name)
-    steps = np.diff(times)
-    if (steps <= 0).any():
-        i = int(np.argmax(steps <= 0))
+    i = first_non_increasing(times)
+    if i is not None:
         raise ValueError(
             f"{name} must be strictly increasing; {name}[{i + 1}] = {times[i + 1]} "
             f"follows {name}[{i}] = {times[i]}"

@@ -21,7 +21,6 @@ File layout (``format`` "appld.model", ``version`` 1)::
 from __future__ import annotations
 
 import json
-import math
 import os
 from dataclasses import dataclass, field
 
@@ -29,8 +28,8 @@ import numpy as np
 
 from appld.learn.classifier import ContextClassifier
 from appld.learn.features import FeatureSpec, scan_features
-from appld.learn.mode_filter import mode_filter
-from appld.native.planning import LocalPlanner, planner_spec
+from appld.native.deploy import DeployedModel, mode_filter
+from appld.native.planning import LocalPlanner
 
 FORMAT = "appld.model"
 FORMAT_VERSION = 1
@@ -98,9 +97,10 @@ class Model:
                 f"expected scans with {self.scan['beams']} beams or features with "
                 f"{self.feature_spec.bins} bins, got {x.shape[1]} columns"
             )
-        if self.classifier is None:
-            return np.zeros(len(x), dtype=np.int64)
-        return np.asarray(self.classifier.predict(x), dtype=np.int64)
+        deployed = DeployedModel(self)
+        if x.shape[1] == self.feature_spec.bins and x.shape[1] != self.scan["beams"]:
+            return deployed.predict_features(x)
+        return deployed.predict_scans(x)
 
     def filtered_contexts(self, scans_or_features) -> np.ndarray:
         """B_φ: the mode of the last `window` predictions, per frame (eq. 3)."""
@@ -141,127 +141,57 @@ class Model:
 
     @classmethod
     def from_dict(cls, d) -> Model:
-        return _parse(d)
+        """A Model from the dict `to_dict` returns, validated by the C library."""
+        return _from_deployed(DeployedModel.from_text(json.dumps(d, allow_nan=True)), d)
 
 
 def load_model(path) -> Model:
-    """Reads a model file written by `Model.save`; a truncated or tampered file is a
-    ValueError naming the problem."""
-    try:
-        with open(path) as f:
-            d = json.load(f)
-    except FileNotFoundError:
-        raise ValueError(f"model file {path} does not exist") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise ValueError(f"model file {path} is not valid JSON (truncated?): {e}") from None
-    try:
-        return _parse(d)
-    except ValueError as e:
-        raise ValueError(f"model file {path}: {e}") from None
+    """Reads a model file written by `Model.save`. The C library parses and validates it
+    (what the robot will read is what this returns); a missing, truncated or tampered file
+    is a ValueError naming the problem."""
+    deployed = DeployedModel(path)
+    with open(path, encoding="utf-8") as f:
+        d = json.load(f)
+    return _from_deployed(deployed, d)
 
 
-def _require(d, key, kind, where="model"):
-    if not isinstance(d, dict) or key not in d:
-        raise ValueError(f"{where} is missing '{key}'")
-    value = d[key]
-    if kind is float:
-        if not isinstance(value, (int, float)) or isinstance(value, bool):
-            raise ValueError(f"{where}.{key} must be a number")
-        return float(value)
-    if not isinstance(value, kind):
-        raise ValueError(f"{where}.{key} must be a {kind.__name__}")
-    return value
-
-
-def _params(d, spec, where):
-    if not isinstance(d, dict):
-        raise ValueError(f"{where} must be a mapping of parameter names to values")
-    names = [p.name for p in spec]
-    if sorted(d) != sorted(names):
-        raise ValueError(f"{where} must hold exactly the parameters {names}, got {sorted(d)}")
-    out = {}
-    for p in spec:
-        v = d[p.name]
-        if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
-            raise ValueError(f"{where}.{p.name} must be a finite number")
-        if not p.lower <= v <= p.upper:
-            raise ValueError(f"{where}.{p.name} = {v} is outside [{p.lower}, {p.upper}]")
-        if p.integer and v != int(v):
-            raise ValueError(f"{where}.{p.name} must be an integer")
-        out[p.name] = int(v) if p.integer else float(v)
-    return out
-
-
-def _parse(d) -> Model:
-    if not isinstance(d, dict):
-        raise ValueError("the model must be a JSON object")
-    if d.get("format") != FORMAT:
-        raise ValueError(f"not an APPLD model (format is {d.get('format')!r}, expected {FORMAT!r})")
-    if d.get("version") != FORMAT_VERSION:
-        raise ValueError(f"unsupported model version {d.get('version')!r} (this is version {FORMAT_VERSION})")
-    kind = _require(d, "planner", str)
-    spec = planner_spec(kind)
-    names = _require(d, "param_names", list)
-    if names != [p.name for p in spec]:
-        raise ValueError(f"param_names {names} do not match the {kind} planner's {[p.name for p in spec]}")
-    default = _params(_require(d, "default_params", dict), spec, "default_params")
-    nc = _require(d, "no_context", dict)
-    no_context = {
-        "params": _params(_require(nc, "params", dict, "no_context"), spec, "no_context.params"),
-        "loss": _require(nc, "loss", float, "no_context"),
-    }
-    contexts = []
-    raw = _require(d, "contexts", list)
-    if not raw:
-        raise ValueError("the model has no contexts")
-    for k, c in enumerate(raw):
-        where = f"contexts[{k}]"
-        segments = _require(c, "segments", list, where)
-        if not segments or any(not isinstance(s, list) or len(s) != 2 for s in segments):
-            raise ValueError(f"{where}.segments must be a non-empty list of [t0, t1]")
-        contexts.append(
-            Context(
-                _require(c, "name", str, where),
-                _params(_require(c, "params", dict, where), spec, f"{where}.params"),
-                [(float(a), float(b)) for a, b in segments],
-                _require(c, "loss", float, where),
-                _require(c, "default_loss", float, where),
-                _require(c, "no_context_loss", float, where),
-            )
+def _from_deployed(deployed: DeployedModel, d: dict) -> Model:
+    """A Model from the C library's reading of a model file (everything deployment needs)
+    and the file's JSON (what only Python uses: segments, losses, the report)."""
+    spec = FeatureSpec(*deployed.feature_spec)
+    contexts = [
+        Context(
+            deployed.context_name(k),
+            deployed.context_params(k),
+            [(float(a), float(b)) for a, b in c["segments"]],
+            float(c["loss"]),
+            float(c["default_loss"]),
+            float(c["no_context_loss"]),
         )
-    fspec = FeatureSpec.from_dict(_require(d, "feature_spec", dict))
-    if "classifier" not in d:
-        raise ValueError("model is missing 'classifier'")
+        for k, c in enumerate(d["contexts"])
+    ]
     classifier = None
-    if len(contexts) > 1:
-        classifier = ContextClassifier.from_dict(_require(d, "classifier", dict))
-        if classifier.spec is not None and classifier.spec != fspec:
-            raise ValueError("classifier.feature_spec differs from feature_spec")
-        if sorted(int(c) for c in classifier.classes_) != list(range(len(contexts))):
-            raise ValueError(
-                f"classifier classes {list(classifier.classes_)} are not the contexts 0..{len(contexts) - 1}"
-            )
-    window = _require(d, "window", int)
-    if window < 1:
-        raise ValueError("window must be >= 1")
-    scan = _require(d, "scan", dict)
-    for key in ("beams", "angle_min", "angle_increment", "range_min", "range_max"):
-        _require(scan, key, float, "scan")
-    scan = {
-        k: (int(scan[k]) if k == "beams" else float(scan[k]))
-        for k in ("beams", "angle_min", "angle_increment", "range_min", "range_max")
-    }
+    if deployed.n_contexts > 1:
+        classifier = ContextClassifier._from_export(d["classifier"], spec)
+    angle_min, angle_increment, range_min, range_max = deployed.scan_geometry
+    report = d.get("report", {})
     return Model(
-        kind,
-        names,
-        default,
-        no_context,
+        deployed.kind,
+        [p.name for p in deployed.spec],
+        deployed.default_params(),
+        {"params": deployed.no_context_params(), "loss": float(d["no_context"]["loss"])},
         contexts,
         classifier,
-        fspec,
-        window,
-        scan,
-        d.get("report", {}) if isinstance(d.get("report", {}), dict) else {},
+        spec,
+        deployed.window,
+        {
+            "beams": deployed.beams,
+            "angle_min": angle_min,
+            "angle_increment": angle_increment,
+            "range_min": range_min,
+            "range_max": range_max,
+        },
+        report if isinstance(report, dict) else {},
     )
 
 

@@ -6,6 +6,7 @@ classifier on the scans labelled by segment.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 
@@ -14,7 +15,7 @@ import numpy as np
 from appld.learn.context import train_context_classifier
 from appld.learn.features import FeatureSpec
 from appld.learn.optimize import optimize
-from appld.learn.replay import pieces_bc_loss
+from appld.learn.replay import matching, pieces_bc_loss
 from appld.learn.segment import segment as champ_segment
 from appld.model import Context, Model
 from appld.native.planning import planner_preset, planner_spec
@@ -51,10 +52,10 @@ def tune(
     max_evals: int = 120,
     no_context_evals: int | None = None,
     segmenter=None,
-    feature_spec: FeatureSpec = FeatureSpec(),
+    feature_spec: FeatureSpec | None = None,
     window: int = 5,
-    epsilon: float = 0.25,
-    weights=(1.0, 1.0),
+    epsilon: float | None = None,
+    weights=None,
     restarts: int = 0,
     sigma0: float = 0.3,
     progress: bool | None = None,
@@ -74,45 +75,32 @@ def tune(
         no_context_evals = max_evals
     if not isinstance(window, (int, np.integer)) or window < 1:
         raise ValueError(f"window must be a positive integer, got {window!r}")
+    feature_spec = FeatureSpec() if feature_spec is None else feature_spec
     started = time.perf_counter()
     segments = _check_segments((segmenter or champ_segment)(demo), demo)
     k_total = len(segments)
 
-    results = []
-    for k, seg in enumerate(segments):
-        results.append(
-            optimize(
-                demo,
-                planner,
-                [seg],
-                seed=seed + k,
-                workers=workers,
-                max_evals=max_evals,
-                restarts=restarts,
-                sigma0=sigma0,
-                epsilon=epsilon,
-                weights=weights,
-                progress=progress,
-                label=f"context {k + 1}/{k_total}",
-            )
-        )
+    search = functools.partial(
+        optimize,
+        demo,
+        planner,
+        workers=workers,
+        restarts=restarts,
+        sigma0=sigma0,
+        epsilon=epsilon,
+        weights=weights,
+        progress=progress,
+    )
+    results = [
+        search([seg], seed=seed + k, max_evals=max_evals, label=f"context {k + 1}/{k_total}")
+        for k, seg in enumerate(segments)
+    ]
     if k_total == 1:
         # One context is the no-context problem: the paper reports them as one.
         whole = results[0]
     else:
-        whole = optimize(
-            demo,
-            planner,
-            None,
-            seed=seed + _NO_CONTEXT_SEED_OFFSET,
-            workers=workers,
-            max_evals=no_context_evals,
-            restarts=restarts,
-            sigma0=sigma0,
-            epsilon=epsilon,
-            weights=weights,
-            progress=progress,
-            label="no context",
+        whole = search(
+            None, seed=seed + _NO_CONTEXT_SEED_OFFSET, max_evals=no_context_evals, label="no context"
         )
     defaults = planner_preset(planner, "default")
     contexts = []
@@ -144,8 +132,8 @@ def tune(
         "classifier": classifier_report,
         "seed": int(seed),
         "max_evals": int(max_evals),
-        "epsilon": float(epsilon),
-        "weights": [float(w) for w in weights],
+        "epsilon": matching(epsilon, weights)[0],
+        "weights": list(matching(epsilon, weights)[1]),
         "wall_time": time.perf_counter() - started,
     }
     scan = {

@@ -1,5 +1,6 @@
-"""Tests for appld.context: scan features, the exported classifier, the mode filter and
-training on a demonstration."""
+"""Context prediction: scan features, the classifier (trained with scikit-learn, validated
+and evaluated by the C library when it is part of a model), the C library's mode filter
+against the reference in reference.py, and training on a demonstration."""
 
 import copy
 import json
@@ -7,12 +8,15 @@ import math
 
 import numpy as np
 import pytest
+from reference import ModeFilter, forward
 
+import appld
 from appld.demonstration import Demonstration
-from appld.learn.classifier import ContextClassifier, forward
+from appld.learn.classifier import ContextClassifier
 from appld.learn.context import train_context_classifier
 from appld.learn.features import FeatureSpec, scan_features
-from appld.learn.mode_filter import ModeFilter, mode_filter
+from appld.native.deploy import mode_filter
+from appld.native.planning import planner_preset
 
 # ---------------------------------------------------------------- features
 
@@ -83,17 +87,28 @@ def test_features_errors():
     assert scan_features(np.ones((0, 40)), 0.1, 30.0).shape == (0, 36)
 
 
-def test_feature_spec_round_trip():
-    spec = FeatureSpec(bins=24, clip=3.5)
-    assert FeatureSpec.from_dict(json.loads(json.dumps(spec.to_dict()))) == spec
+def test_feature_spec_defaults_come_from_the_library():
     assert FeatureSpec() == FeatureSpec(36, 2.0)
-    with pytest.raises(ValueError, match="clip"):
-        FeatureSpec.from_dict({"bins": 3})
-    with pytest.raises(ValueError, match="unknown"):
-        FeatureSpec.from_dict({"bins": 3, "clip": 1.0, "extra": 1})
+    assert FeatureSpec(bins=24, clip=3.5).to_dict() == {"bins": 24, "clip": 3.5}
 
 
 # ---------------------------------------------------------------- classifier export
+
+
+EXPORT_KEYS = (
+    "format",
+    "version",
+    "feature_spec",
+    "n_features",
+    "classes",
+    "activation",
+    "output_activation",
+    "scaler_mean",
+    "scaler_scale",
+    "coefs",
+    "intercepts",
+)
+"""The exported classifier's keys (appld.learn.classifier's layout)."""
 
 
 def random_problem(k, n=400, f=12, seed=0):
@@ -113,7 +128,6 @@ def test_exported_forward_equals_sklearn_predict(k):
     for data in (x, test):
         sk = clf._mlp.predict(clf._scaler.transform(data))  # scikit-learn itself
         np.testing.assert_array_equal(forward(clf.to_dict(), data), sk)
-        np.testing.assert_array_equal(clf.forward(data), sk)
         np.testing.assert_array_equal(clf.predict(data), sk)
     np.testing.assert_array_equal(clf.classes_, np.unique(y))
     d = clf.to_dict()
@@ -121,36 +135,22 @@ def test_exported_forward_equals_sklearn_predict(k):
     assert np.array(d["coefs"][-1]).shape == (8, 1 if k == 2 else k)
 
 
-def test_round_trip_through_json_is_identical():
+def test_classifier_of_a_model_file_exports_but_does_not_predict():
     x, y = random_problem(3)
     clf = ContextClassifier(hidden=(32, 16), max_iter=300, seed=2, spec=FeatureSpec(bins=12)).fit(x, y)
     text = json.dumps(clf.to_dict())
-    loaded = ContextClassifier.from_dict(json.loads(text))
-    test = np.random.default_rng(7).normal(0.0, 2.0, (300, 12))
-    np.testing.assert_array_equal(loaded.predict(test), clf.predict(test))
-    np.testing.assert_array_equal(loaded.predict_proba(test), clf.predict_proba(test))
-    np.testing.assert_array_equal(loaded.classes_, clf.classes_)
-    assert loaded.spec == FeatureSpec(bins=12)
-    assert loaded.to_dict() == clf.to_dict()
+    loaded = ContextClassifier._from_export(json.loads(text), FeatureSpec(bins=12))
     assert json.dumps(loaded.to_dict()) == text
+    np.testing.assert_array_equal(loaded.classes_, clf.classes_)
+    assert loaded.hidden == (32, 16) and loaded.spec == FeatureSpec(bins=12)
+    with pytest.raises(RuntimeError, match=r"Model\.predict_context"):
+        loaded.predict(x)
 
 
 def test_exported_layout():
     x, y = random_problem(3, f=12)
     d = ContextClassifier(hidden=(20, 10), max_iter=200, spec=FeatureSpec(bins=12)).fit(x, y).to_dict()
-    assert set(d) == {
-        "format",
-        "version",
-        "feature_spec",
-        "n_features",
-        "classes",
-        "activation",
-        "output_activation",
-        "scaler_mean",
-        "scaler_scale",
-        "coefs",
-        "intercepts",
-    }
+    assert set(d) == set(EXPORT_KEYS)
     assert d["format"] == "appld.context_classifier" and d["version"] == 1
     assert d["feature_spec"] == {"bins": 12, "clip": 2.0} and d["n_features"] == 12
     assert d["classes"] == [5, 8, 11] and d["activation"] == "relu"
@@ -160,35 +160,57 @@ def test_exported_layout():
     assert all(type(v) is float for v in d["scaler_scale"])
 
 
+def model_dict(export: dict, beams: int = 720) -> dict:
+    """A whole model file around a classifier export (contexts = its classes)."""
+    theta = planner_preset("dwa", "default")
+    k = len(export["classes"])
+    context = {"params": theta, "loss": 0.1, "default_loss": 0.2, "no_context_loss": 0.15}
+    return {
+        "format": "appld.model",
+        "version": 1,
+        "planner": "dwa",
+        "param_names": list(theta),
+        "default_params": theta,
+        "no_context": {"params": theta, "loss": 0.15},
+        "contexts": [{"name": f"context {i}", "segments": [[i, i + 1.0]], **context} for i in range(k)],
+        "classifier": export,
+        "feature_spec": {"bins": export["n_features"], "clip": 2.0},
+        "window": 3,
+        "scan": {
+            "beams": beams,
+            "angle_min": -2.0,
+            "angle_increment": 4.0 / beams,
+            "range_min": 0.1,
+            "range_max": 30.0,
+        },
+        "report": {},
+    }
+
+
 @pytest.fixture(scope="module")
 def exported():
     x, y = random_problem(3)
-    return ContextClassifier(hidden=(8, 6), max_iter=100).fit(x, y).to_dict()
+    return (
+        ContextClassifier(hidden=(8, 6), max_iter=100, spec=FeatureSpec(bins=12))
+        .fit(x, (y - 5) // 3)
+        .to_dict()
+    )
 
 
-@pytest.mark.parametrize(
-    "key",
-    [
-        "format",
-        "version",
-        "feature_spec",
-        "n_features",
-        "classes",
-        "activation",
-        "output_activation",
-        "scaler_mean",
-        "scaler_scale",
-        "coefs",
-        "intercepts",
-    ],
-)
-def test_missing_key_is_named(exported, key):
-    d = copy.deepcopy(exported)
-    del d[key]
+def test_the_library_predicts_like_scikit_learn(exported):
+    x, y = random_problem(3)
+    clf = ContextClassifier(hidden=(8, 6), max_iter=100, spec=FeatureSpec(bins=12)).fit(x, (y - 5) // 3)
+    model = appld.Model.from_dict(model_dict(clf.to_dict()))
+    test = np.random.default_rng(3).normal(0.0, 2.0, (400, 12))
+    np.testing.assert_array_equal(model.predict_context(test), clf.predict(test))
+
+
+@pytest.mark.parametrize("key", EXPORT_KEYS)
+def test_missing_classifier_key_is_named(exported, key):
+    d = model_dict(copy.deepcopy(exported))
+    del d["classifier"][key]
     with pytest.raises(ValueError, match=key):
-        ContextClassifier.from_dict(d)
-    with pytest.raises(ValueError, match=key):
-        forward(d, np.zeros((1, 12)))
+        appld.Model.from_dict(d)
 
 
 def _tamper(d, what):
@@ -200,22 +222,23 @@ def _tamper(d, what):
         d["coefs"][1] = d["coefs"][1][:-1]  # one row short
     elif what == r"coefs\[0\]":
         d["coefs"][0][2] = d["coefs"][0][2][:-1]  # ragged
-    elif what == r"coefs\[2\]":
+    elif what == "output layer":
         d["coefs"][2] = [row[:-1] for row in d["coefs"][2]]  # 2 outputs for 3 classes
+        d["intercepts"][2] = d["intercepts"][2][:-1]
     elif what == r"intercepts\[1\]":
-        d["intercepts"][1] = d["intercepts"][1] + [0.0]
+        d["intercepts"][1] = [*d["intercepts"][1], 0.0]
     elif what == "intercepts":
         d["intercepts"] = d["intercepts"][:-1]
     elif what == "classes":
-        d["classes"] = [5, 5, 11]
+        d["classes"] = [0, 0, 2]
     elif what == "output_activation":
         d["output_activation"] = "logistic"
     elif what == "activation":
         d["activation"] = "tanh"
-    elif what == r"coefs\[2\] holds non-finite":
+    elif what == r"coefs\[2\]\[0\]\[0\]":
         d["coefs"][2][0][0] = float("nan")
     elif what == "n_features":
-        d["feature_spec"] = {"bins": 11, "clip": 5.0}
+        d["n_features"] = 11
     elif what == "version":
         d["version"] = 2
     return d
@@ -228,22 +251,23 @@ def _tamper(d, what):
         "scaler_scale",
         r"coefs\[1\]",
         r"coefs\[0\]",
-        r"coefs\[2\]",
+        "output layer",
         r"intercepts\[1\]",
         "intercepts",
         "classes",
         "output_activation",
         "activation",
-        r"coefs\[2\] holds non-finite",
+        r"coefs\[2\]\[0\]\[0\]",
         "n_features",
         "version",
     ],
 )
-def test_tampered_dict_is_rejected(exported, what):
-    d = _tamper(copy.deepcopy(exported), what)
+def test_tampered_classifier_is_rejected_by_name(exported, what):
+    d = model_dict(copy.deepcopy(exported))
+    d["classifier"] = _tamper(d["classifier"], what)
     with pytest.raises(ValueError, match=what):
-        ContextClassifier.from_dict(d)
-    ContextClassifier.from_dict(exported)  # the original still loads
+        appld.Model.from_dict(d)
+    appld.Model.from_dict(model_dict(exported))  # the original still loads
 
 
 def test_fit_rejects_bad_input():
@@ -260,9 +284,13 @@ def test_fit_rejects_bad_input():
         ContextClassifier(hidden=())
     with pytest.raises(RuntimeError, match="not fitted"):
         ContextClassifier().predict(x)
+    with pytest.raises(RuntimeError, match="not fitted"):
+        ContextClassifier().to_dict()
 
 
 # ---------------------------------------------------------------- mode filter
+# Hand-worked answers hold for the reference filter and for the library's; then the two
+# agree on long random sequences.
 
 
 def run_filter(preds, window):
@@ -281,6 +309,7 @@ def test_consecutive_or_majority_switches():
     preds = [0] * 6 + [1] * 6
     out = run_filter(preds, 5)
     assert out == [0] * 8 + [1] * 4
+    np.testing.assert_array_equal(mode_filter(preds, 5), out)
     # a majority that is not consecutive also switches
     preds = [0] * 5 + [1, 0, 1, 1]
     assert run_filter(preds, 5)[-1] == 1
@@ -291,6 +320,7 @@ def test_consecutive_or_majority_switches():
 def test_tie_keeps_the_active_context():
     # window 4: [0, 0, 1, 1] is a tie; 0 is active, so it stays
     assert run_filter([0, 0, 1, 1], 4) == [0, 0, 0, 0]
+    np.testing.assert_array_equal(mode_filter([0, 0, 1, 1], 4), [0, 0, 0, 0])
     # the fifth prediction 1 makes 1 the strict majority of [0, 1, 1, 1]
     assert run_filter([0, 0, 1, 1, 1], 4)[-1] == 1
 
@@ -300,6 +330,8 @@ def test_tie_without_active_takes_most_recent():
     assert run_filter([0, 1, 2], 2) == [0, 0, 2]
     # [3, 1, 2] all tied, active (0) absent -> most recent (2)
     assert run_filter([0, 0, 0, 3, 1, 2], 3) == [0, 0, 0, 0, 0, 2]
+    np.testing.assert_array_equal(mode_filter([0, 1, 2], 2), [0, 0, 2])
+    np.testing.assert_array_equal(mode_filter([0, 0, 0, 3, 1, 2], 3), [0, 0, 0, 0, 0, 2])
 
 
 def test_window_one_is_identity():
@@ -316,6 +348,13 @@ def test_bad_window(bad):
         mode_filter([0, 1], bad)
 
 
+def test_bad_predictions():
+    with pytest.raises(ValueError, match="-1"):
+        mode_filter([0, 1, -1], 3)
+    with pytest.raises(ValueError, match="context indices"):
+        mode_filter([0.5, 1.0], 3)
+
+
 def test_reset():
     f = ModeFilter(3)
     for p in (1, 1, 1):
@@ -327,7 +366,7 @@ def test_reset():
 
 
 @pytest.mark.parametrize("window", [1, 2, 3, 4, 7, 15])
-def test_vectorised_equals_sequential(window):
+def test_library_filter_equals_the_reference(window):
     rng = np.random.default_rng(window)
     # sticky random sequences with noise: long runs plus flips, many ties for even windows
     for k in (2, 3, 5):
@@ -421,7 +460,7 @@ def test_training_on_two_contexts(demo_and_segments):
     np.testing.assert_array_equal(clf.classes_, [0, 1])
     assert clf.to_dict()["feature_spec"] == FeatureSpec().to_dict()
 
-    # deployment path: features of fresh scans, exported forward, mode filter
+    # deployment path: features of fresh scans, exported forward (the reference), mode filter
     fresh, _ = synthetic_demo(kinds=("open", "corridor"), seed=11)
     feats = scan_features(fresh.ranges, fresh.range_min, fresh.range_max, FeatureSpec())
     pred = forward(json.loads(json.dumps(clf.to_dict())), feats)

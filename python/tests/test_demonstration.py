@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from appld.demonstration import Demonstration, StaticMap
+from appld.demonstration import ARRAYS, SCAN_GEOMETRY, Demonstration, StaticMap
 
 
 def make_fields(n=20, m=50, k=30, beams=8):
@@ -29,19 +29,9 @@ def make_fields(n=20, m=50, k=30, beams=8):
 
 
 def assert_same(a, b):
-    for name in (
-        "scan_times",
-        "ranges",
-        "odom_times",
-        "poses",
-        "velocities",
-        "cmd_times",
-        "commands",
-        "goal",
-        "region_labels",
-    ):
+    for name in (*ARRAYS, "region_labels"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
-    for name in ("angle_min", "angle_increment", "range_min", "range_max", "region_names"):
+    for name in (*SCAN_GEOMETRY, "region_names"):
         assert getattr(a, name) == getattr(b, name), name
     if a.static_map is None:
         assert b.static_map is None
@@ -53,16 +43,7 @@ def assert_same(a, b):
 
 def test_arrays_are_contiguous_float64_and_frozen():
     demo = Demonstration(**make_fields())
-    for name in (
-        "scan_times",
-        "ranges",
-        "odom_times",
-        "poses",
-        "velocities",
-        "cmd_times",
-        "commands",
-        "goal",
-    ):
+    for name in ARRAYS:
         array = getattr(demo, name)
         assert array.dtype == np.float64 and array.flags.c_contiguous, name
         with pytest.raises(ValueError):

@@ -5,6 +5,7 @@ import itertools
 import numpy as np
 import pytest
 
+from appld.demonstration import ARRAYS
 from appld.learn.replay import bc_loss
 from appld.sim import PLANTED_DWA_PARAMS, DemonstrationFailed, human, make_world, planted, region_spans
 
@@ -72,16 +73,7 @@ def test_human_is_not_a_planner(human_demo):
 
 def test_human_is_deterministic(maze, human_demo):
     again = human(maze, seed=0)
-    for field in (
-        "scan_times",
-        "ranges",
-        "odom_times",
-        "poses",
-        "velocities",
-        "cmd_times",
-        "commands",
-        "region_labels",
-    ):
+    for field in (*ARRAYS, "region_labels"):
         np.testing.assert_array_equal(getattr(again, field), getattr(human_demo, field), err_msg=field)
     other = human(maze, seed=1)
     assert len(other.cmd_times) != len(human_demo.cmd_times) or not np.array_equal(

@@ -6,9 +6,9 @@ import json
 import numpy as np
 import pytest
 from conftest import halves
+from reference import forward, mode_filter
 
 import appld
-from appld.learn.mode_filter import mode_filter
 from appld.native.deploy import AdaptivePlanner, DeployedModel, run_model
 from appld.native.planning import LaserScan, LocalPlanner
 from appld.native.simulator import RunConfig, Simulator
@@ -65,8 +65,12 @@ def test_model_file_read_by_cpp_matches_python(model, model_path):
 
 
 def test_classifier_and_filter_equal_python_on_every_frame(demo, model, model_path):
-    expected_raw = model.predict_context(demo.ranges)  # scikit-learn's predict
-    expected_filtered = mode_filter(expected_raw, model.window)
+    features = model.features(demo.ranges)
+    expected_raw = model.classifier.predict(features)  # scikit-learn's predict
+    assert np.array_equal(expected_raw, forward(model.classifier.to_dict(), features))
+    expected_filtered = mode_filter(expected_raw, model.window)  # the reference filter
+    assert np.array_equal(expected_raw, model.predict_context(demo.ranges))  # the library's
+    assert np.array_equal(expected_raw, model.predict_context(features))
     assert np.array_equal(expected_filtered, model.filtered_contexts(demo.ranges))
     for source in (model_path, model):  # the file, and in memory
         planner = AdaptivePlanner(source)
@@ -99,9 +103,9 @@ def test_three_contexts_shuffled_frames_and_ties_equal_python(demo, tmp_path):
     m.save(path)
     order = np.random.default_rng(5).permutation(len(demo.scan_times))
     ranges = demo.ranges[order]
-    raw = m.predict_context(ranges)
-    assert np.array_equal(raw, appld.load_model(path).predict_context(ranges))  # numpy forward
-    filtered = mode_filter(raw, 4)
+    raw = m.classifier.predict(m.features(ranges))  # scikit-learn
+    assert np.array_equal(raw, appld.load_model(path).predict_context(ranges))  # the library
+    filtered = mode_filter(raw, 4)  # the reference filter
     planner = AdaptivePlanner(path)
     got = np.array([planner.classify(r) for r in ranges])
     assert np.array_equal(got[:, 0], raw)

@@ -100,3 +100,37 @@ def test_unreachable_goal_message_from_c():
     scan = world.scan((0, 0, 0), appld.LidarConfig(fov=2 * math.pi * 0.999, noise_std=0.0))
     with pytest.raises(ValueError, match="unreachable"):
         appld.DwaPlanner().plan(scan, (0, 0, 0), (0, 0), (4, 0, 0))
+
+
+def test_one_version_for_library_and_package():
+    from importlib import metadata
+
+    from appld.native.binding import ffi, lib
+
+    library = ffi.string(lib().appld_version()).decode()
+    assert library.count(".") == 2 and all(p.isdigit() for p in library.split("."))
+    try:
+        installed = metadata.version("appld")
+    except metadata.PackageNotFoundError:
+        pytest.skip("the package is not installed (a source checkout on PYTHONPATH)")
+    assert installed == library == appld.__version__
+
+
+def test_settings_defaults_come_from_the_library():
+    from appld.native.binding import struct_defaults
+    from appld.native.simulator import RunConfig
+
+    lidar = appld.LidarConfig()
+    assert (lidar.beams, lidar.range_max) == (720, 30.0)
+    assert lidar.angle_min == pytest.approx(-0.75 * np.pi) and lidar.angle_increment * 719 == pytest.approx(
+        1.5 * np.pi
+    )
+    assert (
+        RunConfig().epsilon
+        == struct_defaults("appld_replay_options", "appld_replay_options_default")["epsilon"]
+    )
+    assert (RunConfig().epsilon, RunConfig().controller_frequency, RunConfig().odom_rate) == (
+        0.25,
+        20.0,
+        50.0,
+    )

@@ -42,7 +42,7 @@ except ImportError as e:
     raise missing_extra("rosbags", "bags", "reading and writing ROS bags") from e
 from tqdm import tqdm
 
-from appld.demonstration import Demonstration, StaticMap
+from appld.demonstration import Demonstration, StaticMap, first_non_increasing
 
 LASER_SCAN = "sensor_msgs/msg/LaserScan"
 ODOMETRY = "nav_msgs/msg/Odometry"
@@ -246,9 +246,8 @@ def _topic(topic, convert):
 
 def _times(received):
     times = np.array([t for t, _ in received], dtype=np.float64)
-    steps = np.diff(times)
-    if (steps <= 0).any():
-        i = int(np.argmax(steps <= 0))
+    i = first_non_increasing(times)
+    if i is not None:
         raise ValueError(
             f"time stamps must strictly increase; message {i + 1} at {times[i + 1]:.9f} s "
             f"follows message {i} at {times[i]:.9f} s"

@@ -1,18 +1,11 @@
-"""The context classifier f_φ (paper §III-C).
+"""The context classifier f_φ (paper §III-C): :class:`ContextClassifier` is the paper's
+"two-layer neural network with ReLU", a scikit-learn ``MLPClassifier`` behind a
+``StandardScaler``. :meth:`ContextClassifier.to_dict` exports it as plain
+JSON-serialisable lists, the model file's ``classifier``; the C++ library validates that
+export and evaluates it (``cpp/include/appld/deploy/context_classifier.hpp``), in
+deployment and for :meth:`appld.Model.predict_context` alike.
 
-:class:`ContextClassifier` is the paper's "two-layer neural network with ReLU": a
-  scikit-learn ``MLPClassifier`` behind a ``StandardScaler``.  :meth:`ContextClassifier.to_dict`
-  exports it as plain JSON-serialisable lists, and :func:`forward` evaluates that dict with
-  numpy as a plain forward pass (x → (x − mean)/scale → affine+ReLU layers → affine →
-  softmax/logistic → class), equal to scikit-learn's ``predict``; a C++ deployment
-  reproduces it from the same dict.
-- :class:`ModeFilter` / :func:`mode_filter` are eq. 3: the context reported at time t is
-  the mode of the last ``window`` predictions.
-- :func:`train_context_classifier` labels a demonstration's scans by segment and trains
-  the classifier, reporting accuracy on a time-blocked held-out split.
-
-Exported classifier layout (``ContextClassifier.to_dict``; every array a nested list of
-floats, row-major)::
+Exported classifier layout (every array a nested list of floats, row-major)::
 
     format            "appld.context_classifier"
     version           1
@@ -34,14 +27,11 @@ Forward pass for one feature row x (length F)::
     z = a @ coefs[L-1] + intercepts[L-1]
     softmax:  class = classes[argmax_j z_j]           (first maximum on ties)
     logistic: class = classes[1] if z_0 > 0 else classes[0]
-
-(numpy here applies softmax / the logistic function before deciding, as scikit-learn
-does, so it matches ``predict`` bit for bit; deciding on the logits is the same decision
-except for logits that agree to within rounding.)
 """
 
 from __future__ import annotations
 
+import copy
 import numbers
 import warnings
 from collections.abc import Sequence
@@ -58,165 +48,6 @@ def _as_list(a: np.ndarray):
     return np.asarray(a, dtype=np.float64).tolist()
 
 
-def _array(value, name: str, ndim: int) -> np.ndarray:
-    """``value`` as a finite float64 array of ``ndim`` dimensions, or ValueError naming it."""
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as e:
-        raise ValueError(f"{name} must be a rectangular array of numbers ({e})") from None
-    if arr.ndim != ndim:
-        raise ValueError(f"{name} must be {ndim}-D, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} holds non-finite values")
-    return arr
-
-
-def _validate_export(d) -> dict:
-    """Checks an exported classifier dict; returns {"spec", "classes", "mean", "scale",
-    "coefs", "intercepts", "output"} as numpy arrays.  Raises ValueError naming the field."""
-    if not isinstance(d, dict):
-        raise ValueError(f"classifier must be a dict, got {type(d).__name__}")
-    required = (
-        "format",
-        "version",
-        "feature_spec",
-        "n_features",
-        "classes",
-        "activation",
-        "output_activation",
-        "scaler_mean",
-        "scaler_scale",
-        "coefs",
-        "intercepts",
-    )
-    missing = [k for k in required if k not in d]
-    if missing:
-        raise ValueError(f"classifier dict is missing {', '.join(missing)}")
-    extra = sorted(set(d) - set(required))
-    if extra:
-        raise ValueError(f"classifier dict has unknown keys {', '.join(map(str, extra))}")
-    if d["format"] != FORMAT:
-        raise ValueError(f"format must be {FORMAT!r}, got {d['format']!r}")
-    if d["version"] != FORMAT_VERSION or isinstance(d["version"], bool):
-        raise ValueError(f"version must be {FORMAT_VERSION}, got {d['version']!r}")
-    spec = None if d["feature_spec"] is None else FeatureSpec.from_dict(d["feature_spec"])
-
-    nf = d["n_features"]
-    if isinstance(nf, bool) or not isinstance(nf, numbers.Integral) or nf < 1:
-        raise ValueError(f"n_features must be a positive integer, got {nf!r}")
-    nf = int(nf)
-    if spec is not None and spec.bins != nf:
-        raise ValueError(f"n_features ({nf}) must equal feature_spec.bins ({spec.bins})")
-
-    classes = d["classes"]
-    if not isinstance(classes, (list, tuple)) or any(
-        isinstance(c, bool) or not isinstance(c, numbers.Integral) for c in classes
-    ):
-        raise ValueError(f"classes must be a list of integers, got {classes!r}")
-    if len(classes) < 2:
-        raise ValueError(f"classes must list at least two contexts, got {list(classes)}")
-    if len(set(classes)) != len(classes):
-        raise ValueError(f"classes must be distinct, got {list(classes)}")
-    classes = np.array([int(c) for c in classes], dtype=np.int64)
-    k = len(classes)
-
-    if d["activation"] != "relu":
-        raise ValueError(f"activation must be 'relu', got {d['activation']!r}")
-    want_out = "logistic" if k == 2 else "softmax"
-    if d["output_activation"] != want_out:
-        raise ValueError(
-            f"output_activation must be {want_out!r} for {k} classes, got {d['output_activation']!r}"
-        )
-
-    mean = _array(d["scaler_mean"], "scaler_mean", 1)
-    scale = _array(d["scaler_scale"], "scaler_scale", 1)
-    for name, arr in (("scaler_mean", mean), ("scaler_scale", scale)):
-        if arr.shape != (nf,):
-            raise ValueError(f"{name} must have n_features = {nf} entries, got shape {arr.shape}")
-    if not np.all(scale > 0):
-        raise ValueError("scaler_scale must be positive")
-
-    for key in ("coefs", "intercepts"):
-        if not isinstance(d[key], (list, tuple)) or len(d[key]) == 0:
-            raise ValueError(f"{key} must be a non-empty list of layers")
-    if len(d["coefs"]) != len(d["intercepts"]):
-        raise ValueError(f"coefs has {len(d['coefs'])} layers but intercepts has {len(d['intercepts'])}")
-    coefs, intercepts = [], []
-    width = nf
-    n_layers = len(d["coefs"])
-    out_width = 1 if k == 2 else k
-    for i, (w, b) in enumerate(zip(d["coefs"], d["intercepts"])):
-        w = _array(w, f"coefs[{i}]", 2)
-        b = _array(b, f"intercepts[{i}]", 1)
-        if w.shape[0] != width:
-            raise ValueError(
-                f"coefs[{i}] must have {width} rows (the previous layer's width), got shape {w.shape}"
-            )
-        if w.shape[1] < 1:
-            raise ValueError(f"coefs[{i}] has no columns")
-        if i == n_layers - 1 and w.shape[1] != out_width:
-            raise ValueError(
-                f"coefs[{i}] (the output layer) must have {out_width} columns "
-                f"for {k} classes, got shape {w.shape}"
-            )
-        if b.shape != (w.shape[1],):
-            raise ValueError(f"intercepts[{i}] must have {w.shape[1]} entries, got shape {b.shape}")
-        coefs.append(w)
-        intercepts.append(b)
-        width = w.shape[1]
-    return {
-        "spec": spec,
-        "classes": classes,
-        "mean": mean,
-        "scale": scale,
-        "coefs": coefs,
-        "intercepts": intercepts,
-        "output": want_out,
-    }
-
-
-def _forward_proba(m: dict, features) -> np.ndarray:
-    """Class probabilities (n × K) from validated export arrays, step for step as
-    scikit-learn's StandardScaler.transform + MLPClassifier.predict_proba."""
-    from scipy.special import expit
-
-    x = np.array(features, dtype=np.float64)  # a copy: scaled in place below
-    if x.ndim != 2 or x.shape[1] != m["mean"].shape[0]:
-        raise ValueError(f"features must be n × {m['mean'].shape[0]}, got shape {x.shape}")
-    if not np.all(np.isfinite(x)):
-        raise ValueError("features must be finite")
-    x -= m["mean"]
-    x /= m["scale"]
-    a = x
-    last = len(m["coefs"]) - 1
-    for i, (w, b) in enumerate(zip(m["coefs"], m["intercepts"])):
-        a = a @ w
-        a += b
-        if i != last:
-            np.maximum(a, 0, out=a)
-    if m["output"] == "logistic":
-        p = expit(a).ravel()
-        return np.vstack([1 - p, p]).T
-    tmp = a - a.max(axis=1)[:, np.newaxis]
-    np.exp(tmp, out=a)
-    a /= a.sum(axis=1)[:, np.newaxis]
-    return a
-
-
-def _decide(m: dict, proba: np.ndarray) -> np.ndarray:
-    if m["output"] == "logistic":
-        return m["classes"][(proba[:, 1] > 0.5).astype(np.int64)]
-    return m["classes"][np.argmax(proba, axis=1)]
-
-
-def forward(model: dict, features) -> np.ndarray:
-    """Predicted contexts (n, int64) of an exported classifier dict (see the module
-    docstring for the layout) on an n × F feature array: the plain forward pass a C++
-    deployment implements.  Validates the dict first (ValueError naming the field)."""
-    m = _validate_export(model)
-    return _decide(m, _forward_proba(m, features))
-
-
 class ContextClassifier:
     """f_φ: a two-layer ReLU MLP on standardised scan features (scikit-learn style).
 
@@ -227,8 +58,11 @@ class ContextClassifier:
     After fitting: ``classes_``, ``n_iter_``, ``converged_`` (False when training stopped
     at ``max_iter``; the ConvergenceWarning is recorded there rather than emitted).
 
-    A classifier built by :meth:`from_dict` has no scikit-learn estimator; it predicts
-    with :func:`forward` from the exported arrays, which gives the same answers.
+    The exported arrays (:meth:`to_dict`) are what the model file carries; the C++
+    library's forward pass evaluates them (``appld_model_predict_*``, through
+    :meth:`appld.Model.predict_context`), exactly as the robot does. A classifier read back
+    from a model file holds only those arrays: it has no scikit-learn estimator, so it
+    exports but does not predict by itself.
     """
 
     def __init__(
@@ -258,7 +92,7 @@ class ContextClassifier:
         self.spec = spec
         self._scaler = None
         self._mlp = None
-        self._export = None  # validated export arrays, used by forward()
+        self._export = None  # the exported dict (to_dict)
 
     # -- training
 
@@ -305,40 +139,37 @@ class ContextClassifier:
                 warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
         self._scaler, self._mlp = scaler, mlp
         self.n_iter_ = int(mlp.n_iter_)
-        self._export = _validate_export(self._build_dict())
-        self.classes_ = self._export["classes"].copy()
+        self._export = self._build_dict()
+        self.classes_ = np.array(self._export["classes"], dtype=np.int64)
         return self
 
     def _check_fitted(self):
         if self._export is None:
-            raise RuntimeError("ContextClassifier is not fitted (call fit or from_dict)")
+            raise RuntimeError("ContextClassifier is not fitted (call fit)")
 
-    # -- prediction
-
-    def predict(self, features) -> np.ndarray:
-        """Context per feature row (int64).  scikit-learn's predict when trained here,
-        :func:`forward` when loaded from a dict."""
+    def _check_estimator(self):
         self._check_fitted()
         if self._mlp is None:
-            return _decide(self._export, _forward_proba(self._export, features))
-        x = self._checked(features)
-        return np.asarray(self._mlp.predict(self._scaler.transform(x)), dtype=np.int64)
+            raise RuntimeError(
+                "this classifier was read from a model file and has no scikit-learn estimator; "
+                "predict through the model (Model.predict_context, the C++ forward pass)"
+            )
+
+    # -- prediction (scikit-learn, for the training report)
+
+    def predict(self, features) -> np.ndarray:
+        """Context per feature row (int64), scikit-learn's predict."""
+        self._check_estimator()
+        return np.asarray(self._mlp.predict(self._scaler.transform(self._checked(features))), dtype=np.int64)
 
     def predict_proba(self, features) -> np.ndarray:
         """n × K probabilities, columns in ``classes_`` order."""
-        self._check_fitted()
-        if self._mlp is None:
-            return _forward_proba(self._export, features)
+        self._check_estimator()
         return self._mlp.predict_proba(self._scaler.transform(self._checked(features)))
-
-    def forward(self, features) -> np.ndarray:
-        """Prediction by the plain numpy forward pass over the exported arrays."""
-        self._check_fitted()
-        return _decide(self._export, _forward_proba(self._export, features))
 
     def _checked(self, features) -> np.ndarray:
         x = np.asarray(features, dtype=np.float64)
-        f = self._export["mean"].shape[0]
+        f = self._export["n_features"]
         if x.ndim != 2 or x.shape[1] != f:
             raise ValueError(f"features must be n × {f}, got shape {x.shape}")
         if not np.all(np.isfinite(x)):
@@ -349,13 +180,12 @@ class ContextClassifier:
 
     def _build_dict(self) -> dict:
         mlp, scaler = self._mlp, self._scaler
-        classes = [int(c) for c in mlp.classes_]
         return {
             "format": FORMAT,
             "version": FORMAT_VERSION,
             "feature_spec": None if self.spec is None else self.spec.to_dict(),
             "n_features": int(scaler.mean_.shape[0]),
-            "classes": classes,
+            "classes": [int(c) for c in mlp.classes_],
             "activation": "relu",
             "output_activation": str(mlp.out_activation_),
             "scaler_mean": _as_list(scaler.mean_),
@@ -366,32 +196,16 @@ class ContextClassifier:
 
     def to_dict(self) -> dict:
         """Everything a deployment needs, as plain JSON-serialisable values (layout in the
-        module docstring).  A fresh dict each call."""
+        module docstring).  A fresh copy each call."""
         self._check_fitted()
-        m = self._export
-        return {
-            "format": FORMAT,
-            "version": FORMAT_VERSION,
-            "feature_spec": None if m["spec"] is None else m["spec"].to_dict(),
-            "n_features": int(m["mean"].shape[0]),
-            "classes": [int(c) for c in m["classes"]],
-            "activation": "relu",
-            "output_activation": m["output"],
-            "scaler_mean": _as_list(m["mean"]),
-            "scaler_scale": _as_list(m["scale"]),
-            "coefs": [_as_list(w) for w in m["coefs"]],
-            "intercepts": [_as_list(b) for b in m["intercepts"]],
-        }
+        return copy.deepcopy(self._export)
 
     @classmethod
-    def from_dict(cls, d) -> ContextClassifier:
-        """A classifier from :meth:`to_dict` output (e.g. after a JSON round trip).
-        Raises ValueError naming the field for missing keys, wrong shapes or values."""
-        m = _validate_export(d)
-        hidden = tuple(w.shape[1] for w in m["coefs"][:-1]) or (1,)
-        obj = cls(hidden=hidden, spec=m["spec"])
-        obj._export = m
-        obj.classes_ = m["classes"].copy()
+    def _from_export(cls, d: dict, spec: FeatureSpec) -> ContextClassifier:
+        """The classifier of a model file whose contents the C library has validated."""
+        obj = cls(hidden=tuple(len(b) for b in d["intercepts"][:-1]) or (1,), spec=spec)
+        obj._export = copy.deepcopy(d)
+        obj.classes_ = np.array(d["classes"], dtype=np.int64)
         return obj
 
     def __repr__(self):

@@ -52,7 +52,7 @@ def _segment_labels(times: np.ndarray, segments, labels):
 def train_context_classifier(
     demo,
     segments,
-    spec: FeatureSpec = FeatureSpec(),
+    spec: FeatureSpec | None = None,
     seed: int = 0,
     holdout: float = 0.2,
     labels=None,
@@ -78,6 +78,7 @@ def train_context_classifier(
     """
     if not isinstance(holdout, numbers.Real) or not (0.0 <= holdout < 1.0):
         raise ValueError(f"holdout must be in [0, 1), got {holdout!r}")
+    spec = FeatureSpec() if spec is None else spec
     times = np.asarray(demo.scan_times, dtype=np.float64)
     segs, contexts, seg_of = _segment_labels(times, segments, labels)
     feats_all = scan_features(demo.ranges, demo.range_min, demo.range_max, spec)

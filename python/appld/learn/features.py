@@ -6,9 +6,10 @@ deployment in C++ share one definition (see ``cpp/include/appld/scan_features.hp
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -25,8 +26,8 @@ class FeatureSpec:
     because distant returns show the next region while the robot is still in this one
     (measured with train_context_classifier on the human seed-0 demonstration)."""
 
-    bins: int = 36
-    clip: float = 2.0
+    bins: int = field(default_factory=lambda: _default_spec()[0])
+    clip: float = field(default_factory=lambda: _default_spec()[1])
 
     def __post_init__(self):
         if isinstance(self.bins, bool) or not isinstance(self.bins, numbers.Integral):
@@ -43,22 +44,16 @@ class FeatureSpec:
     def to_dict(self) -> dict:
         return {"bins": self.bins, "clip": self.clip}
 
-    @classmethod
-    def from_dict(cls, d) -> FeatureSpec:
-        if not isinstance(d, dict):
-            raise ValueError(f"feature_spec must be a dict, got {type(d).__name__}")
-        missing = [k for k in ("bins", "clip") if k not in d]
-        if missing:
-            raise ValueError(f"feature_spec is missing {', '.join(missing)}")
-        extra = sorted(set(d) - {"bins", "clip"})
-        if extra:
-            raise ValueError(f"feature_spec has unknown keys {', '.join(map(str, extra))}")
-        return cls(bins=d["bins"], clip=d["clip"])
+
+@functools.cache
+def _default_spec() -> tuple[int, float]:
+    """The C library's default feature spec (``appld_feature_spec_default``)."""
+    bins, clip = ffi.new("int32_t *"), ffi.new("double *")
+    lib().appld_feature_spec_default(bins, clip)
+    return int(bins[0]), float(clip[0])
 
 
-def scan_features(
-    ranges, range_min: float, range_max: float, spec: FeatureSpec = FeatureSpec()
-) -> np.ndarray:
+def scan_features(ranges, range_min: float, range_max: float, spec: FeatureSpec | None = None) -> np.ndarray:
     """Classifier features of one scan (1-D, ``beams``) or a batch (2-D, n × beams).
 
     Returns an (n, bins) float64 array (n = 1 for a single scan), every value in [0, 1]
@@ -67,6 +62,7 @@ def scan_features(
     core; the input is converted to C-contiguous float64 once (no copy when it already
     is).  Bad input (bins > beams, empty scans) is a ValueError.
     """
+    spec = FeatureSpec() if spec is None else spec
     if not isinstance(spec, FeatureSpec):
         raise TypeError(f"spec must be a FeatureSpec, got {type(spec).__name__}")
     arr = np.ascontiguousarray(ranges, dtype=np.float64)

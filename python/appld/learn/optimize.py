@@ -126,8 +126,8 @@ def optimize(
     sigma0: float = 0.3,
     tol: float = 1e-4,
     restarts: int = 0,
-    epsilon: float = 0.25,
-    weights=(1.0, 1.0),
+    epsilon: float | None = None,
+    weights=None,
     progress: bool | None = None,
     label: str = "",
 ) -> OptimizeResult:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from appld.native.binding import array_ptr, check, ffi, lib
+from appld.native.binding import array_ptr, check, ffi, lib, struct_defaults
 from appld.native.planning import LocalPlanner
 
 
@@ -74,6 +74,20 @@ def replay_cache(demo, planner_kind: str) -> ReplayCache:
         return cache
 
 
+def matching(epsilon=None, weights=None) -> tuple[float, tuple[float, float]]:
+    """ε and H's diagonal (v, ω) of the BC loss: the given ones, or the C library's
+    defaults (``appld_replay_options_default``: 0.25 s and the identity) for None."""
+    d = struct_defaults("appld_replay_options", "appld_replay_options_default")
+    eps = d["epsilon"] if epsilon is None else epsilon
+    w = (d["weight_v"], d["weight_omega"]) if weights is None else weights
+    if not eps > 0:
+        raise ValueError(f"epsilon must be positive, got {eps}")
+    w = tuple(float(x) for x in w)
+    if len(w) != 2 or min(w) < 0:
+        raise ValueError(f"weights must be two numbers >= 0 (H's diagonal for v, ω), got {weights}")
+    return float(eps), w
+
+
 def _options(segment, epsilon, weights, controller_frequency, jitter, seed):
     o = ffi.new("appld_replay_options *")
     lib().appld_replay_options_default(o)
@@ -82,13 +96,10 @@ def _options(segment, epsilon, weights, controller_frequency, jitter, seed):
         if not (np.isfinite(t0) and np.isfinite(t1)) or t1 <= t0:
             raise ValueError(f"segment must be (t0, t1) with t0 < t1, got {segment}")
         o.t0, o.t1 = float(t0), float(t1)
-    if not epsilon > 0:
-        raise ValueError(f"epsilon must be positive, got {epsilon}")
-    w = tuple(float(x) for x in weights)
-    if len(w) != 2 or min(w) < 0:
-        raise ValueError(f"weights must be two numbers >= 0 (H's diagonal for v, ω), got {weights}")
-    o.epsilon, (o.weight_v, o.weight_omega) = float(epsilon), w
-    o.controller_frequency, o.jitter = float(controller_frequency), float(jitter)
+    o.epsilon, (o.weight_v, o.weight_omega) = matching(epsilon, weights)
+    if controller_frequency is not None:
+        o.controller_frequency = float(controller_frequency)
+    o.jitter = float(jitter)
     o.seed = int(seed) & 0xFFFFFFFFFFFFFFFF
     return o
 
@@ -106,10 +117,10 @@ def bc_loss(
     planner,
     params=None,
     segment=None,
-    epsilon: float = 0.25,
-    weights=(1.0, 1.0),
+    epsilon: float | None = None,
+    weights=None,
     *,
-    controller_frequency: float = 20.0,
+    controller_frequency: float | None = None,
     jitter: float = 0.0,
     seed: int = 0,
 ) -> float:
@@ -134,8 +145,8 @@ def pieces_bc_loss(
     demo,
     planner: str,
     pieces,
-    epsilon: float = 0.25,
-    weights=(1.0, 1.0),
+    epsilon: float | None = None,
+    weights=None,
     *,
     jitter: float = 0.0,
     seed: int = 0,
@@ -173,10 +184,10 @@ def replay(
     planner,
     params=None,
     segment=None,
-    epsilon: float = 0.25,
-    weights=(1.0, 1.0),
+    epsilon: float | None = None,
+    weights=None,
     *,
-    controller_frequency: float = 20.0,
+    controller_frequency: float | None = None,
     jitter: float = 0.0,
     seed: int = 0,
 ) -> ReplayOutput:
@@ -196,7 +207,8 @@ def replay(
     loss = ffi.new("double *")
     check(lib().appld_replay_result_loss(result, loss))
     tables = []
-    for which, cols in ((0, 4), (1, 3)):
+    # The tables' columns are appld.h's: cycles (start, publish, v, ω), matched (t, v, ω).
+    for which, cols in ((lib().APPLD_REPLAY_CYCLES, 4), (lib().APPLD_REPLAY_MATCHED, 3)):
         rows = ffi.new("int64_t *")
         check(lib().appld_replay_result_rows(result, which, rows))
         table = np.empty((rows[0], cols))

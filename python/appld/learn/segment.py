@@ -35,6 +35,8 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.special import log_ndtr
 
+from appld.demonstration import first_non_increasing
+
 __all__ = [
     "DEFAULT_CLIP_MAX",
     "SEGMENT_DEFAULTS",
@@ -393,9 +395,8 @@ class Champ:
             raise ValueError("times contain NaN or inf")
         if x.shape[0] < 2:
             raise ValueError(f"need at least 2 frames, got {x.shape[0]} (fewer frames than min_len)")
-        dt = np.diff(t)
-        if (dt <= 0).any():
-            i = int(np.argmax(dt <= 0))
+        i = first_non_increasing(t)
+        if i is not None:
             raise ValueError(
                 f"times must be strictly monotone increasing; times[{i + 1}]="
                 f"{t[i + 1]!r} <= times[{i}]={t[i]!r}"

@@ -10,6 +10,7 @@ parts of ``appld`` work without a built library.
 
 from __future__ import annotations
 
+import functools
 import os
 import pathlib
 import threading
@@ -115,3 +116,20 @@ def array_ptr(array, name: str, dtype=np.float64, shape=None):
         np.dtype(np.int32): "int32_t *",
     }[np.dtype(dtype)]
     return ffi.cast(ctype, ffi.from_buffer(array))
+
+
+@functools.cache
+def struct_defaults(ctype: str, fill: str) -> dict:
+    """The C library's defaults of a settings struct: ``fill`` (an ``appld_*_default``
+    function) applied to a fresh ``ctype``, as {field: value}. Python's settings classes
+    take their defaults from here, so no Python literal repeats a C default."""
+    out = ffi.new(f"{ctype} *")
+    getattr(lib(), fill)(out)
+    return {name: getattr(out, name) for name, _ in ffi.typeof(ctype).fields}
+
+
+def c_default(ctype: str, fill: str, name: str):
+    """A dataclass field whose default is field `name` of :func:`struct_defaults`."""
+    from dataclasses import field
+
+    return field(default_factory=lambda: struct_defaults(ctype, fill)[name])

@@ -4,9 +4,12 @@ The robot side of APPLD runs in C++ (``cpp/include/appld/deploy/``): it reads th
 file written by :meth:`appld.Model.save`, and every cycle computes the scan's features,
 runs the classifier f_φ's forward pass, filters the prediction over the model's window
 (eq. 3) and plans with θ of the filtered context. This module wraps that code, so Python
-can drive exactly what the robot runs and check it against the training side
-(``Model.predict_context``, ``appld.learn.mode_filter``, ``LocalPlanner``):
+drives exactly what the robot runs:
 
+- :class:`DeployedModel` — a model file as the C++ side reads it: θ per context, the
+  classifier's predictions on scans or features (:meth:`appld.Model.predict_context` goes
+  through it);
+- :func:`mode_filter` — the C++ mode filter over a sequence of predictions;
 - :class:`AdaptivePlanner` — ``classify(ranges) -> (raw, filtered)`` for one scan,
   ``plan(scan, pose, velocity, goal, path=None) -> (v, ω)`` for one robot cycle;
   ``context`` / ``switches`` report the state.
@@ -34,11 +37,12 @@ class DeployedModel:
     """A model file loaded by the C++ deployment code (immutable; may back several
     planners)."""
 
-    def __init__(self, model_or_path):
+    def __init__(self, model_or_path, *, _text: str | None = None):
         out = ffi.new("appld_model **")
-        if hasattr(model_or_path, "to_dict"):
-            text = json.dumps(model_or_path.to_dict(), allow_nan=True)
-            check(lib().appld_model_parse(text.encode(), out))
+        if _text is None and hasattr(model_or_path, "to_dict"):
+            _text = json.dumps(model_or_path.to_dict(), allow_nan=True)
+        if _text is not None:
+            check(lib().appld_model_parse(_text.encode(), out))
         else:
             if not isinstance(model_or_path, (str, os.PathLike)):
                 raise TypeError(f"expected an appld.Model or a path, got {type(model_or_path).__name__}")
@@ -60,15 +64,78 @@ class DeployedModel:
         )  # angle_min, angle_increment, range_min, range_max
         self.spec = planner_spec(self.kind)
 
+        bins, clip = ffi.new("int32_t *"), ffi.new("double *")
+        check(lib().appld_model_feature_spec(self._handle, bins, clip))
+        self.feature_spec = (int(bins[0]), float(clip[0]))
+
+    @classmethod
+    def from_text(cls, text: str) -> DeployedModel:
+        """A model from the text of its file (JSON)."""
+        return cls(None, _text=text)
+
+    def _params(self, read, *index) -> dict:
+        values = np.empty(len(self.spec))
+        check(read(self._handle, *index, array_ptr(values, "params"), values.size))
+        return {p.name: (int(v) if p.integer else float(v)) for p, v in zip(self.spec, values)}
+
     def context_params(self, context: int) -> dict:
         """θ of context index `context`, as the C++ side read it."""
-        values = np.empty(len(self.spec))
+        return self._params(lib().appld_model_context_params, int(context))
+
+    def default_params(self) -> dict:
+        return self._params(lib().appld_model_default_params)
+
+    def no_context_params(self) -> dict:
+        return self._params(lib().appld_model_no_context_params)
+
+    def context_name(self, context: int) -> str:
+        name = ffi.new("const char **")
+        check(lib().appld_model_context_name(self._handle, int(context), name))
+        return ffi.string(name[0]).decode()
+
+    def predict_scans(self, ranges) -> np.ndarray:
+        """The classifier's raw context per scan (n × beams), by the C++ forward pass."""
+        return self._predict(lib().appld_model_predict_scans, ranges, "ranges")
+
+    def predict_features(self, features) -> np.ndarray:
+        """The same from classifier features (n × bins)."""
+        return self._predict(lib().appld_model_predict_features, features, "features")
+
+    def _predict(self, predict, rows, name) -> np.ndarray:
+        rows = np.ascontiguousarray(rows, dtype=np.float64)
+        if rows.ndim != 2:
+            raise ValueError(f"{name} must be n × columns, got shape {rows.shape}")
+        out = np.empty(len(rows), dtype=np.int32)
         check(
-            lib().appld_model_context_params(
-                self._handle, int(context), array_ptr(values, "params"), values.size
+            predict(
+                self._handle, array_ptr(rows, name), len(rows), rows.shape[1], array_ptr(out, "out", np.int32)
             )
         )
-        return {p.name: (int(v) if p.integer else float(v)) for p, v in zip(self.spec, values)}
+        return out.astype(np.int64)
+
+
+def mode_filter(predictions, window: int) -> np.ndarray:
+    """B_φ (eq. 3) over a sequence of context predictions, by the C++ mode filter the
+    adaptive planner runs: element i is the mode of predictions[max(0, i − window + 1) .. i]
+    (ties keep the active context, else the most recent of the tied ones)."""
+    if isinstance(window, bool) or not isinstance(window, (int, np.integer)):
+        raise ValueError(f"window must be a positive integer, got {window!r}")
+    pred = np.asarray(predictions)
+    if pred.ndim != 1:
+        raise ValueError(f"predictions must be 1-D, got shape {pred.shape}")
+    if pred.size and (not np.issubdtype(pred.dtype, np.integer) or pred.max() > np.iinfo(np.int32).max):
+        raise ValueError(f"predictions must be context indices (small integers), got dtype {pred.dtype}")
+    pred32 = np.ascontiguousarray(pred, dtype=np.int32)
+    out = np.empty(pred.size, dtype=np.int32)
+    check(
+        lib().appld_mode_filter(
+            array_ptr(pred32, "predictions", np.int32),
+            pred.size,
+            int(window),
+            array_ptr(out, "out", np.int32),
+        )
+    )
+    return out.astype(np.int64)
 
 
 def _deployed(model_or_path) -> DeployedModel:
@@ -149,10 +216,11 @@ class AdaptivePlanner:
         return float(result.v), float(result.omega)
 
 
-def run_model(simulator: Simulator, model_or_path, start, goal, config: RunConfig = RunConfig()) -> RunResult:
+def run_model(simulator: Simulator, model_or_path, start, goal, config: RunConfig | None = None) -> RunResult:
     """A closed-loop run of `simulator` from `start` to `goal` with the model's adaptive
     planner switching θ online (``RunResult.cycles[:, 4]`` is the filtered context)."""
     model = _deployed(model_or_path)
+    config = RunConfig() if config is None else config
     start, goal = _vector(start, 3, "start"), _vector(goal, 3, "goal")
     out = ffi.new("appld_run **")
     check(
@@ -168,4 +236,4 @@ def run_model(simulator: Simulator, model_or_path, start, goal, config: RunConfi
     return simulator._result(out[0], goal)
 
 
-__all__ = ["AdaptivePlanner", "DeployedModel", "run_model"]
+__all__ = ["AdaptivePlanner", "DeployedModel", "mode_filter", "run_model"]

@@ -6,13 +6,12 @@ Parameter spaces are read from the C++ library, never repeated here.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
-from appld.native.binding import array_ptr, check, ffi, lib
+from appld.native.binding import array_ptr, c_default, check, ffi, lib
 
 
 @dataclass(frozen=True)
@@ -83,33 +82,38 @@ def param_vector(kind: str, params) -> np.ndarray:
     return np.ascontiguousarray(seq)
 
 
+def _lidar_default(name):
+    return c_default("appld_lidar_config", "appld_lidar_default", name)
+
+
 @dataclass(frozen=True)
 class LidarConfig:
-    """A planar LiDAR; the defaults are the Jackal's (270°, 720 beams, 30 m)."""
+    """A planar LiDAR; the defaults are the C library's (``appld_lidar_default``), the
+    Jackal's: 270°, 720 beams, 0.1–30 m."""
 
-    fov: float = math.radians(270.0)
-    beams: int = 720
-    range_min: float = 0.1
-    range_max: float = 30.0
-    noise_std: float = 0.01
+    fov: float = _lidar_default("fov")
+    beams: int = _lidar_default("beams")
+    range_min: float = _lidar_default("range_min")
+    range_max: float = _lidar_default("range_max")
+    noise_std: float = _lidar_default("noise_std")
 
     @property
     def angle_min(self) -> float:
-        return -0.5 * self.fov
+        return self._geometry()[0]
 
     @property
     def angle_increment(self) -> float:
-        return self.fov / (self.beams - 1) if self.beams > 1 else 0.0
+        return self._geometry()[1]
+
+    def _geometry(self) -> tuple[float, float]:
+        angle_min, increment = ffi.new("double *"), ffi.new("double *")
+        check(lib().appld_lidar_geometry(self._c(), angle_min, increment))
+        return float(angle_min[0]), float(increment[0])
 
     def _c(self):
         c = ffi.new("appld_lidar_config *")
-        c.fov, c.beams, c.range_min, c.range_max, c.noise_std = (
-            self.fov,
-            self.beams,
-            self.range_min,
-            self.range_max,
-            self.noise_std,
-        )
+        for f in fields(self):
+            setattr(c, f.name, getattr(self, f.name))
         return c
 
 
@@ -124,8 +128,9 @@ class LaserScan:
     range_max: float
 
     @classmethod
-    def from_lidar(cls, ranges, lidar: LidarConfig = LidarConfig()) -> LaserScan:
+    def from_lidar(cls, ranges, lidar: LidarConfig | None = None) -> LaserScan:
         """Interprets bare ranges with a LiDAR's geometry (their count must match)."""
+        lidar = LidarConfig() if lidar is None else lidar
         ranges = np.asarray(ranges)
         if ranges.ndim != 1 or ranges.size != lidar.beams:
             raise ValueError(
@@ -163,8 +168,9 @@ class World:
         )
         self._handle = ffi.gc(out[0], lib().appld_world_destroy)
 
-    def scan(self, pose, lidar: LidarConfig = LidarConfig(), seed: int = 0) -> LaserScan:
+    def scan(self, pose, lidar: LidarConfig | None = None, seed: int = 0) -> LaserScan:
         """The scan seen from `pose` (x, y, yaw), with seeded Gaussian range noise."""
+        lidar = LidarConfig() if lidar is None else lidar
         pose = _vector(pose, 3, "pose")
         ranges = np.empty(lidar.beams, dtype=np.float64)
         check(

@@ -7,46 +7,49 @@ a `Demonstration` of it (the planted demonstrator uses that).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
 from appld.demonstration import Demonstration, StaticMap
-from appld.native.binding import array_ptr, check, ffi, lib
+from appld.native.binding import NativeError, array_ptr, c_default, check, ffi, lib
 from appld.native.planning import LidarConfig, LocalPlanner, World, _vector, param_vector
 
-OUTCOMES = ("success", "collision", "stuck", "timeout")
+
+def outcome_name(outcome: int) -> str:
+    """The name of a closed-loop outcome code ("success", "collision", "stuck", "timeout")."""
+    name = lib().appld_outcome_name(int(outcome))
+    if name == ffi.NULL:
+        raise NativeError(f"unknown run outcome {outcome}")
+    return ffi.string(name).decode()
+
+
+def _run_default(name):
+    return c_default("appld_run_config", "appld_run_config_default", name)
 
 
 @dataclass(frozen=True)
 class RunConfig:
-    """Closed-loop settings; `jitter` is the compute model's relative noise."""
+    """Closed-loop settings; `jitter` is the compute model's relative noise. The defaults
+    are the C library's (``appld_run_config_default``): 50 Hz odometry, 10 Hz scans, a
+    20 Hz controller, ε 0.25 s, a 60 s limit."""
 
-    odom_rate: float = 50.0
-    scan_rate: float = 10.0
-    controller_frequency: float = 20.0
-    epsilon: float = 0.25
-    time_limit: float = 60.0
-    goal_tolerance: float = 0.35
-    stuck_window: float = 10.0
-    stuck_distance: float = 0.15
-    jitter: float = 0.0
-    seed: int = 0
+    odom_rate: float = _run_default("odom_rate")
+    scan_rate: float = _run_default("scan_rate")
+    controller_frequency: float = _run_default("controller_frequency")
+    epsilon: float = _run_default("epsilon")
+    time_limit: float = _run_default("time_limit")
+    goal_tolerance: float = _run_default("goal_tolerance")
+    stuck_window: float = _run_default("stuck_window")
+    stuck_distance: float = _run_default("stuck_distance")
+    jitter: float = _run_default("jitter")
+    seed: int = _run_default("seed")
 
     def _c(self):
         c = ffi.new("appld_run_config *")
-        for name in (
-            "odom_rate",
-            "scan_rate",
-            "controller_frequency",
-            "epsilon",
-            "time_limit",
-            "goal_tolerance",
-            "stuck_window",
-            "stuck_distance",
-            "jitter",
-        ):
-            setattr(c, name, float(getattr(self, name)))
+        for f in fields(self):
+            if f.name != "seed":
+                setattr(c, f.name, float(getattr(self, f.name)))
         c.seed = int(self.seed) & 0xFFFFFFFFFFFFFFFF
         return c
 
@@ -148,11 +151,12 @@ class Simulator:
         return ranges
 
     def run(
-        self, planner: LocalPlanner, start, goal, config: RunConfig = RunConfig(), region_params=None
+        self, planner: LocalPlanner, start, goal, config: RunConfig | None = None, region_params=None
     ) -> RunResult:
         """Drives from `start` to `goal` with `planner`. `region_params`, a list of
         parameter sets (mappings or vectors) indexed like the world spec's regions, makes
         every cycle use the set of the region under the robot."""
+        config = RunConfig() if config is None else config
         start, goal = _vector(start, 3, "start"), _vector(goal, 3, "goal")
         region_map = ffi.NULL
         params_ptr, n_regions = ffi.NULL, 0
@@ -192,16 +196,26 @@ class Simulator:
         check(lib().appld_run_outcome(run, outcome, end))
         geometry = [ffi.new("double *") for _ in range(4)]
         check(lib().appld_run_scan_geometry(run, *geometry))
-        tables = [_table(run, k) for k in range(5)]
+        c = lib()
+        odom, commands, scan_times, ranges, cycles = (
+            _table(run, t)
+            for t in (
+                c.APPLD_RUN_ODOM,
+                c.APPLD_RUN_COMMANDS,
+                c.APPLD_RUN_SCAN_TIMES,
+                c.APPLD_RUN_RANGES,
+                c.APPLD_RUN_CYCLES,
+            )
+        )
         static_map = self.spec.static_map() if self.spec is not None else None
         return RunResult(
-            OUTCOMES[outcome[0]],
+            outcome_name(outcome[0]),
             float(end[0]),
-            tables[0],
-            tables[1],
-            tables[2][:, 0],
-            tables[3],
-            tables[4],
+            odom,
+            commands,
+            scan_times[:, 0],
+            ranges,
+            cycles,
             *(float(g[0]) for g in geometry),
             goal=tuple(goal.tolist()),
             static_map=static_map,

@@ -43,13 +43,9 @@ def run_experiment(
     summary = {}
     with open(os.path.join(output_dir, "tables.txt"), "w") as out:
         # --- Jackal maze, DWA -------------------------------------------------------
-        spec = make_world("jackal_maze", seed)
-        demo = human(spec, seed=seed)
-        demo.save(os.path.join(output_dir, "jackal_maze_demo.npz"))
-        _say(out, f"== jackal_maze: human demonstration of {demo.duration:.1f} s; tuning DWA ==")
-        model = tune(demo, "dwa", seed=seed, workers=workers, max_evals=max_evals)
-        model_path = os.path.join(output_dir, "jackal_maze_model.json")
-        model.save(model_path)
+        spec, demo, model, model_path = _demonstrate_and_tune(
+            out, output_dir, "jackal_maze", "dwa", seed, workers, max_evals, "== "
+        )
         _say(
             out,
             f"{len(model.contexts)} contexts; {sum(model.report['evaluations'])} evaluations in "
@@ -90,13 +86,9 @@ def run_experiment(
             )
 
         # --- BWI hallway, e-band -----------------------------------------------------
-        hall = make_world("bwi_hallway", seed)
-        hdemo = human(hall, seed=seed)
-        hdemo.save(os.path.join(output_dir, "bwi_hallway_demo.npz"))
-        _say(out, f"\n== bwi_hallway: human demonstration of {hdemo.duration:.1f} s; tuning e-band ==")
-        hmodel = tune(hdemo, "eband", seed=seed, workers=workers, max_evals=max_evals)
-        hpath = os.path.join(output_dir, "bwi_hallway_model.json")
-        hmodel.save(hpath)
+        hall, hdemo, hmodel, hpath = _demonstrate_and_tune(
+            out, output_dir, "bwi_hallway", "eband", seed, workers, max_evals, "\n== "
+        )
         rows, columns = preset_rows(hmodel, hdemo)
         _say(out, f"{len(hmodel.contexts)} context(s) found by CHAMP")
         _say(out, "\nTable IV — parameters")
@@ -124,6 +116,20 @@ def run_experiment(
     with open(os.path.join(output_dir, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
     return summary
+
+
+def _demonstrate_and_tune(out, output_dir, world, planner, seed, workers, max_evals, lead):
+    """The human demonstration in `world` (saved as <world>_demo.npz) and the model tuned on
+    it (saved as <world>_model.json)."""
+    spec = make_world(world, seed)
+    demo = human(spec, seed=seed)
+    demo.save(os.path.join(output_dir, f"{world}_demo.npz"))
+    label = {"dwa": "DWA", "eband": "e-band"}[planner]
+    _say(out, f"{lead}{world}: human demonstration of {demo.duration:.1f} s; tuning {label} ==")
+    model = tune(demo, planner, seed=seed, workers=workers, max_evals=max_evals)
+    model_path = os.path.join(output_dir, f"{world}_model.json")
+    model.save(model_path)
+    return spec, demo, model, model_path
 
 
 def _figures(output_dir, name, spec, demo, model, model_path, seed, runs=True):

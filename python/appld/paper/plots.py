@@ -100,8 +100,8 @@ def profiles(demo, model):
     every context's parameters on its own segments and stitches them (time-sorted)."""
     report = model.report or {}
     kwargs = {
-        "epsilon": float(report.get("epsilon", 0.25)),
-        "weights": tuple(report.get("weights", (1.0, 1.0))),
+        "epsilon": report.get("epsilon"),
+        "weights": report.get("weights"),
     }
     segments = _clipped_segments(demo, model)
     out = {}

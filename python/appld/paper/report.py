@@ -78,7 +78,7 @@ def loss_table(model, extra_columns=()) -> str:
     return _render(header, rows)
 
 
-def preset_rows(model, demo, epsilon=0.25, weights=(1.0, 1.0)):
+def preset_rows(model, demo, epsilon=None, weights=None):
     """The planner's named presets other than its defaults (e-band: EXPERT), as extra
     parameter-table rows and loss-table columns measured on `demo`."""
     import numpy as np

@@ -336,16 +336,3 @@ def human(
         region_labels=labels,
         region_names=world_spec.region_names(),
     )
-
-
-def _labels(spec, x, y) -> np.ndarray:
-    """Region of each point; points outside every region take the previous (or next) label."""
-    labels = np.asarray(spec.region_at(np.asarray(x), np.asarray(y)), dtype=np.int64).copy()
-    valid = labels >= 0
-    if not valid.any():
-        raise ValueError(f"the robot never was inside a region of {spec.name!r}")
-    idx = np.where(valid, np.arange(len(labels)), -1)
-    idx = np.maximum.accumulate(idx)
-    first = int(np.argmax(valid))
-    idx[idx < 0] = first
-    return labels[idx]

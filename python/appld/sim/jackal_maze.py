@@ -1,13 +1,11 @@
-"""``jackal_maze``, the paper's maze (§IV-A).
-
-The paper's maze (§IV-A): four areas along one course, laid out as a U so the grid stays
-small (24.5 m × 16 m, 490 × 320 cells).  (1) *curve*: a pathway between sinusoidal walls,
-1.6–2.0 m wide, five bends; (2) *obstacle*: a 7 m × 8.5 m field of 10–19 seeded round and
-square posts with every passage between posts (and between a post and a wall, or the post
-is pushed into the wall) ≥ 1.0 m,
-crossed by a route planned through it; (3) *corridor*: 0.95 m wide, with a 90° bend and an
-S-jog; (4) *open*: an 11.5 m × 10.5 m empty hall with the goal at its far end.  The whole
-world is closed by walls (every cell not carved out is occupied).
+"""``jackal_maze``, the paper's maze (§IV-A): four areas along one course, laid out as a U
+so the grid stays small (24.5 m × 16 m, 490 × 320 cells). (1) *curve*: a pathway between
+sinusoidal walls, 1.6–2.0 m wide, five bends; (2) *obstacle*: a 7 m × 8.5 m field of 10–19
+seeded round and square posts with every passage between posts (and between a post and a
+wall, or the post is pushed into the wall) ≥ 1.0 m, crossed by a route planned through it;
+(3) *corridor*: 0.95 m wide, with a 90° bend and an S-jog; (4) *open*: an 11.5 m × 10.5 m
+empty hall with the goal at its far end. The whole world is closed by walls (every cell
+not carved out is occupied).
 """
 
 from __future__ import annotations

@@ -1,24 +1,10 @@
 """The built-in simulated worlds by name (:func:`make_world`); the grid conventions are in
 :mod:`appld.sim.spec`.  Every world is deterministic from ``(name, seed)``.
 
-Worlds (see :data:`WORLD_NAMES`):
-
-``jackal_maze``
-    The paper's maze (§IV-A): four areas along one course, laid out as a U so the grid stays
-    small (24.5 m × 16 m, 490 × 320 cells).  (1) *curve*: a pathway between sinusoidal walls,
-    1.6–2.0 m wide, five bends; (2) *obstacle*: a 7 m × 8.5 m field of 10–19 seeded round and
-    square posts with every passage between posts (and between a post and a wall, or the post
-    is pushed into the wall) ≥ 1.0 m,
-    crossed by a route planned through it; (3) *corridor*: 0.95 m wide, with a 90° bend and an
-    S-jog; (4) *open*: an 11.5 m × 10.5 m empty hall with the goal at its far end.  The whole
-    world is closed by walls (every cell not carved out is occupied).
-``bwi_hallway``
-    A straight 14 m office hallway, 2.2 m wide, with door recesses on both walls; one region;
-    the BWIBot (circular, radius 0.3 m).
-``barn_<i>``, i = 0..299
-    A BARN benchmark world (Perille et al. 2020, MIT licence), read at run time from the
-    ``barn.npz`` given by the ``barn_path`` argument or the ``APPLD_BARN`` environment
-    variable (the data is not shipped with this package).
+Worlds (see :data:`WORLD_NAMES`), each described in its module:
+``jackal_maze`` (:mod:`appld.sim.jackal_maze`), ``bwi_hallway``
+(:mod:`appld.sim.bwi_hallway`) and ``barn_<i>``, i = 0..299 (:mod:`appld.sim.barn`; the
+data is read at run time from ``barn_path`` or ``$APPLD_BARN``, never shipped).
 """
 
 from __future__ import annotations

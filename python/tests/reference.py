@@ -1,6 +1,6 @@
-""":class:`ModeFilter` / :func:`mode_filter` are eq. 3: the context reported at time t is
-the mode of the last ``window`` predictions.
-"""
+"""Independent reference implementations, in numpy, of what the C++ library owns: the
+classifier's forward pass over an exported dict and the mode filter B_φ (eq. 3). The tests
+check the library against them; the package itself never uses them."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import numbers
 from collections import Counter, deque
 
 import numpy as np
+from scipy.special import expit
 
 
 def _check_window(window) -> int:
@@ -98,3 +99,21 @@ def mode_filter(predictions, window: int) -> np.ndarray:
                     out[t] = codes[i]
                     break
     return values[out]
+
+
+def forward(export: dict, features) -> np.ndarray:
+    """Contexts (int64) of an exported classifier dict on an n × F feature array, step for
+    step as scikit-learn's StandardScaler.transform + MLPClassifier.predict (softmax or the
+    logistic function before deciding, as scikit-learn does)."""
+    x = (np.asarray(features, dtype=np.float64) - export["scaler_mean"]) / np.asarray(export["scaler_scale"])
+    coefs = [np.asarray(w, dtype=np.float64) for w in export["coefs"]]
+    for i, (w, b) in enumerate(zip(coefs, export["intercepts"])):
+        x = x @ w + np.asarray(b)
+        if i != len(coefs) - 1:
+            x = np.maximum(x, 0)
+    classes = np.asarray(export["classes"], dtype=np.int64)
+    if export["output_activation"] == "logistic":
+        return classes[(expit(x).ravel() > 0.5).astype(np.int64)]
+    p = np.exp(x - x.max(axis=1)[:, np.newaxis])
+    p /= p.sum(axis=1)[:, np.newaxis]
+    return classes[np.argmax(p, axis=1)]

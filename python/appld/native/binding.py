@@ -38,7 +38,7 @@ def _library_path() -> pathlib.Path:
         if not path.exists():
             raise ImportError(f"APPLD_LIBRARY points at {env}, where there is no {_LIBRARY_NAME}")
         return path
-    here = pathlib.Path(__file__).resolve().parent
+    here = pathlib.Path(__file__).resolve().parents[1]  # the appld package, where pip puts the library
     candidates = sorted(here.glob(_LIBRARY_NAME + "*"))
     if not candidates:
         raise ImportError(

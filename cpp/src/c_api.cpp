@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "appld/cycle.hpp"
@@ -206,6 +207,41 @@ int appld_planner_plan_scan(appld_planner* planner, const appld_scan* scan, cons
         appld::capi::readCycle(scan, pose3, velocity2, goal3, path_xy, n_path);
     appld::capi::writePlanResult(
         appld::planFromScan(*planner->planner, a.scan, a.pose, a.velocity, a.goal, a.givenPath()),
+        out);
+  });
+}
+
+int appld_planner_plan_costmap(appld_planner* planner, const uint8_t* lethal, int32_t width,
+                               int32_t height, double resolution, double origin_x, double origin_y,
+                               const double* pose3, const double* velocity2, const double* path,
+                               int64_t n_path, int32_t path_cols, appld_plan_result* out) {
+  return guarded([&] {
+    requireNonNull(planner, "planner");
+    requireNonNull(lethal, "lethal");
+    requireNonNull(velocity2, "velocity");
+    requireNonNull(path, "path");
+    requireNonNull(out, "out");
+    if (width <= 0 || height <= 0) throw appld::Error("costmap: width and height must be positive");
+    if (!std::isfinite(resolution) || !(resolution > 0.0))
+      throw appld::Error("costmap: resolution must be positive and finite");
+    if (!std::isfinite(origin_x) || !std::isfinite(origin_y))
+      throw appld::Error("costmap: origin is not finite");
+    if (path_cols != 2 && path_cols != 3)
+      throw appld::Error("path must have 2 (x, y) or 3 (x, y, yaw) columns, got " +
+                         std::to_string(path_cols));
+    if (n_path <= 0) throw appld::Error("path is empty");
+    const appld::Costmap map(
+        std::vector<std::uint8_t>(lethal, lethal + static_cast<std::size_t>(width) * height), width,
+        height, resolution, {origin_x, origin_y});
+    std::vector<appld::Point2> points(static_cast<std::size_t>(n_path));
+    std::vector<double> headings(path_cols == 3 ? static_cast<std::size_t>(n_path) : 0);
+    for (int64_t i = 0; i < n_path; ++i) {
+      points[i] = {path[i * path_cols], path[i * path_cols + 1]};
+      if (path_cols == 3) headings[i] = path[i * path_cols + 2];
+    }
+    appld::capi::writePlanResult(
+        appld::planFromCostmap(*planner->planner, map, readPose(pose3, "pose"),
+                               {velocity2[0], velocity2[1]}, points, headings),
         out);
   });
 }

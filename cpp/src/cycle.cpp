@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "appld/global_planner.hpp"
 
@@ -40,13 +41,58 @@ std::vector<Point2> localGlobalPath(const Costmap& map, const Pose2D& pose, cons
   return planGlobalPath(map, {pose.x, pose.y}, target, config);
 }
 
+namespace {
+
+PlanResult planOn(LocalPlanner& planner, const Costmap& map, const Pose2D& pose,
+                  const Velocity& velocity, const Pose2D& goal, const std::vector<Point2>& path) {
+  const PathDistanceMaps maps =
+      computePathDistanceMaps(map, path, planner.footprint().inscribedRadius());
+  PlanningFrame frame;
+  frame.costmap = &map;
+  frame.maps = &maps;
+  frame.path = &path;
+  frame.goal = goal;
+  return planner.plan(frame, pose, velocity);
+}
+
+void checkInputs(const Pose2D& pose, const Velocity& velocity) {
+  if (!finitePose(pose)) throw Error("pose is not finite");
+  if (!std::isfinite(velocity.v) || !std::isfinite(velocity.omega))
+    throw Error("velocity is not finite");
+}
+
+}  // namespace
+
+PlanResult planFromCostmap(LocalPlanner& planner, const Costmap& map, const Pose2D& pose,
+                           const Velocity& velocity, const std::vector<Point2>& path,
+                           const std::vector<double>& headings) {
+  checkInputs(pose, velocity);
+  if (!headings.empty() && headings.size() != path.size())
+    throw Error("the plan has " + std::to_string(path.size()) + " points but " +
+                std::to_string(headings.size()) + " headings");
+  int last = -1;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (!std::isfinite(path[i].x) || !std::isfinite(path[i].y) ||
+        (!headings.empty() && !std::isfinite(headings[i])))
+      throw Error("plan point " + std::to_string(i) + " is not finite");
+    int cx = 0, cy = 0;
+    if (map.worldToCell(path[i].x, path[i].y, cx, cy)) last = static_cast<int>(i);
+  }
+  if (last < 0) throw Error("no plan point lies inside the costmap");
+  Pose2D goal{path[last].x, path[last].y, pose.theta};
+  if (!headings.empty()) {
+    goal.theta = headings[last];
+  } else if (last > 0) {
+    goal.theta = std::atan2(path[last].y - path[last - 1].y, path[last].x - path[last - 1].x);
+  }
+  return planOn(planner, map, pose, velocity, goal, path);
+}
+
 PlanResult planFromScan(LocalPlanner& planner, const LaserScan& scan, const Pose2D& pose,
                         const Velocity& velocity, const Pose2D& goal,
                         const std::vector<Point2>* path, const CostmapConfig& costmap) {
-  if (!finitePose(pose)) throw Error("pose is not finite");
+  checkInputs(pose, velocity);
   if (!finitePose(goal)) throw Error("goal is not finite");
-  if (!std::isfinite(velocity.v) || !std::isfinite(velocity.omega))
-    throw Error("velocity is not finite");
   const Costmap map = costmapFromScan(scan, pose, costmap);
   const double r_in = planner.footprint().inscribedRadius();
   std::vector<Point2> planned;
@@ -54,13 +100,7 @@ PlanResult planFromScan(LocalPlanner& planner, const LaserScan& scan, const Pose
     planned = localGlobalPath(map, pose, goal, r_in);
     path = &planned;
   }
-  const PathDistanceMaps maps = computePathDistanceMaps(map, *path, r_in);
-  PlanningFrame frame;
-  frame.costmap = &map;
-  frame.maps = &maps;
-  frame.path = path;
-  frame.goal = goal;
-  return planner.plan(frame, pose, velocity);
+  return planOn(planner, map, pose, velocity, goal, *path);
 }
 
 }  // namespace appld

@@ -134,3 +134,25 @@ def test_settings_defaults_come_from_the_library():
         20.0,
         50.0,
     )
+
+
+def test_plan_costmap_drives_toward_the_plan_and_names_bad_input():
+    lethal = np.zeros((100, 100), dtype=np.uint8)
+    lethal[:, 80] = 254  # a wall 1.5 m ahead of the robot at the grid's centre
+    planner = appld.DwaPlanner()
+    path = np.array([[0.0, 0.0], [1.0, 0.0]])
+    v, omega = planner.plan_costmap(lethal, 0.05, (-2.5, -2.5), (0.0, 0.0, 0.0), (0.0, 0.0), path)
+    assert planner.last_result["valid"] and v > 0.0
+    with_yaw = np.column_stack([path, np.zeros(2)])
+    assert appld.DwaPlanner().plan_costmap(lethal, 0.05, (-2.5, -2.5), (0, 0, 0), (0, 0), with_yaw) == (
+        v,
+        omega,
+    )
+    with pytest.raises(ValueError, match="no plan point"):
+        planner.plan_costmap(lethal, 0.05, (-2.5, -2.5), (0, 0, 0), (0, 0), [[10.0, 10.0]])
+    with pytest.raises(ValueError, match="path"):
+        planner.plan_costmap(lethal, 0.05, (-2.5, -2.5), (0, 0, 0), (0, 0), np.zeros((2, 4)))
+    with pytest.raises(ValueError, match="resolution"):
+        planner.plan_costmap(lethal, -0.05, (-2.5, -2.5), (0, 0, 0), (0, 0), path)
+    with pytest.raises(ValueError, match="lethal"):
+        planner.plan_costmap(np.zeros(5), 0.05, (-2.5, -2.5), (0, 0, 0), (0, 0), path)

@@ -109,6 +109,16 @@ int appld_planner_set_params(appld_planner* planner, const double* values, int64
 int appld_planner_plan_scan(appld_planner* planner, const appld_scan* scan, const double* pose3,
                             const double* velocity2, const double* goal3, const double* path_xy,
                             int64_t n_path, appld_plan_result* out);
+/* One cycle on a costmap the caller has (a move_base local costmap): lethal is width*height
+ * uint8, row-major, row index = y, non-zero = lethal (costmap_2d's 254 cells); origin is
+ * the world (x, y) of cell (0, 0)'s lower-left corner; path is n_path x path_cols
+ * (2: x, y; 3: x, y, yaw) in the same frame, and its last point inside the grid is the
+ * local goal. The planner inflates with its own inflation_radius and keeps its state
+ * between calls; a new planner starts fresh. A negative v is a back-up. */
+int appld_planner_plan_costmap(appld_planner* planner, const uint8_t* lethal, int32_t width,
+                               int32_t height, double resolution, double origin_x, double origin_y,
+                               const double* pose3, const double* velocity2, const double* path,
+                               int64_t n_path, int32_t path_cols, appld_plan_result* out);
 /* A demonstration's arrays (row-major float64; map uint8, may be NULL). */
 typedef struct {
   const double* scan_times;

@@ -19,6 +19,16 @@ APPLD_API PlanResult planFromScan(LocalPlanner& planner, const LaserScan& scan, 
                                   const std::vector<Point2>* path = nullptr,
                                   const CostmapConfig& costmap = CostmapConfig());
 
+// One control cycle on a costmap the caller already has (what move_base's local costmap
+// hands the planner): `map` holds the lethal cells, the planner inflates them with its own
+// inflation_radius; `path` is the global plan in the map's frame, with an optional heading
+// per point (`headings` empty or one per point). The local goal is the last plan point
+// inside the map, facing its heading or else along the plan's last step into it. Throws
+// appld::Error for non-finite input or when no plan point lies inside the map.
+APPLD_API PlanResult planFromCostmap(LocalPlanner& planner, const Costmap& map, const Pose2D& pose,
+                                     const Velocity& velocity, const std::vector<Point2>& path,
+                                     const std::vector<double>& headings = {});
+
 // The global path the cycle plans when none is given: Dijkstra on `map` from the robot
 // to the goal, or to the window cell nearest the goal when the goal lies outside.
 APPLD_API std::vector<Point2> localGlobalPath(const Costmap& map, const Pose2D& pose,

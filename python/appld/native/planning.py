@@ -227,8 +227,43 @@ class LocalPlanner:
             goal,
             path,
         )
+        return self._call(lib().appld_planner_plan_scan, *args)
+
+    def plan_costmap(self, lethal, resolution, origin, pose, velocity, path) -> tuple[float, float]:
+        """One control cycle on a costmap the caller has (a move_base local costmap):
+        `lethal` is a 2-D array (row = y, column = x) whose non-zero cells are lethal
+        (costmap_2d's 254 cells), `origin` the world (x, y) of cell (0, 0)'s lower-left
+        corner, `path` the plan as an (N, 2) or (N, 3) array (x, y[, yaw]) in the same
+        frame, whose last point inside the grid is the local goal. The planner inflates
+        with θ's own inflation_radius and keeps its state between calls. A negative v is
+        a back-up."""
+        lethal = np.asarray(lethal)
+        if lethal.ndim != 2 or lethal.size == 0:
+            raise ValueError(f"lethal must be a non-empty 2-D grid, got shape {lethal.shape}")
+        grid = np.ascontiguousarray(lethal != 0, dtype=np.uint8)
+        path = np.ascontiguousarray(path, dtype=np.float64)
+        if path.ndim != 2 or path.shape[1] not in (2, 3) or len(path) == 0:
+            raise ValueError(f"path must be an (N, 2) or (N, 3) array of plan points, got shape {path.shape}")
+        ox, oy = _vector(origin, 2, "origin")
+        pose, velocity = _vector(pose, 3, "pose"), _vector(velocity, 2, "velocity")
+        return self._call(
+            lib().appld_planner_plan_costmap,
+            array_ptr(grid, "lethal", np.uint8),
+            grid.shape[1],
+            grid.shape[0],
+            float(resolution),
+            float(ox),
+            float(oy),
+            array_ptr(pose, "pose"),
+            array_ptr(velocity, "velocity"),
+            array_ptr(path, "path"),
+            path.shape[0],
+            path.shape[1],
+        )
+
+    def _call(self, plan, *args) -> tuple[float, float]:
         result = ffi.new("appld_plan_result *")
-        check(lib().appld_planner_plan_scan(self._handle, *args, result))
+        check(plan(self._handle, *args, result))
         self.last_result = plan_result_dict(result)
         return float(result.v), float(result.omega)
 

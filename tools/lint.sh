@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 status=0
 .venv/bin/ruff check --config python/pyproject.toml python tools || status=1
 .venv/bin/ruff format --check --config python/pyproject.toml python tools || status=1
-mapfile -t cxx < <(git ls-files 'cpp/*.hpp' 'cpp/*.cpp' 'cpp/*.h' 'examples/*.cpp' 'tools/*.cpp')
+mapfile -t cxx < <(git ls-files 'cpp/*.hpp' 'cpp/*.cpp' 'cpp/*.h' 'examples/*.cpp' 'tools/*.cpp' 'tools/*.hpp')
 clang-format --dry-run --Werror "${cxx[@]}" || status=1
 if [ "$status" -ne 0 ]; then
   echo "lint: findings above. Fix with: .venv/bin/ruff check --fix python tools;" \

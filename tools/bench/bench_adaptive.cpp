@@ -7,7 +7,6 @@
 // Without a model file a synthetic one is built in code: DWA, 720 beams, 36 bins, the
 // default (64, 64) hidden layers, three contexts (softmax), window 5, random weights, so
 // the predictions (and theta switches) change often: the worst case for the filter.
-#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <random>
@@ -18,18 +17,11 @@
 #include "appld/cycle.hpp"
 #include "appld/deploy/adaptive_planner.hpp"
 #include "appld/ray_caster.hpp"
+#include "timing.hpp"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-template <typename F>
-double microsPerCall(F&& f, int reps) {
-  f();  // warm-up
-  const auto t0 = Clock::now();
-  for (int i = 0; i < reps; ++i) f();
-  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / reps;
-}
+using bench::microsPerCall;
 
 std::string syntheticModel() {
   std::mt19937 rng(11);

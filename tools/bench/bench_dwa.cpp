@@ -3,7 +3,6 @@
 // precomputed), at the Jackal defaults and at vx_samples 20 x vtheta_samples 60.
 // Prints microseconds per cycle; the targets are <= 100 us (planning, defaults) and
 // <= 2 ms (whole cycle).
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -12,10 +11,9 @@
 #include "appld/dwa/dwa_planner.hpp"
 #include "appld/ray_caster.hpp"
 #include "appld/rolling_costmap.hpp"
+#include "timing.hpp"
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 appld::World clutter() {
   // 20 m x 20 m with 0.15 m posts every ~1.2 m (jittered), leaving a clear start.
@@ -35,13 +33,7 @@ appld::World clutter() {
   return appld::World(cells, n, n, 0.05, {0.0, 0.0});
 }
 
-template <typename F>
-double microsPerCall(F&& f, int reps) {
-  f();  // warm-up
-  const auto t0 = Clock::now();
-  for (int i = 0; i < reps; ++i) f();
-  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / reps;
-}
+using bench::microsPerCall;
 
 }  // namespace
 

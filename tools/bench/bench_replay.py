@@ -2,7 +2,7 @@
 defaults and at the densest sampling; scaling with demonstration length; and the
 throughput of 2 threads against 1 on one shared replay cache.
 
-Run: python3 tools/bench/bench_replay.py [demo.npz]   (default: a closed-loop DWA run
+Run: .venv/bin/python tools/bench/bench_replay.py [demo.npz]   (default: a closed-loop DWA run
 through jackal_maze, simulated here). Prints figures; the targets are <= 100 ms per
 evaluation at defaults for a one-minute demonstration, linear in length, and 2 threads
 >= 1.7x the throughput of 1.

@@ -5,17 +5,15 @@ Series: piecewise-Gaussian, 4 features at 10 Hz, one regime change every
 ~15 s.  Reports the best and median of several runs for 600 frames (a one
 minute demonstration) and 6000 frames (ten minutes).  Not a pass/fail test.
 
-    python3 tools/bench/bench_segment.py [--repeat N]
+    .venv/bin/python tools/bench/bench_segment.py [--repeat N]
 """
 
 import argparse
-import os
 import sys
 import time
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
 from appld.learn.segment import Champ
 
 

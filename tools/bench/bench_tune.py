@@ -3,7 +3,7 @@ time, evaluations per second and the losses (targets: the jackal_maze human DWA 
 <= 120 s with per-context losses below DEFAULT and no context; the bwi_hallway e-band
 tune <= 60 s).
 
-Run: python3 tools/bench/bench_tune.py [--world jackal_maze|bwi_hallway] [--max-evals N]
+Run: .venv/bin/python tools/bench/bench_tune.py [--world jackal_maze|bwi_hallway] [--max-evals N]
 """
 
 import argparse

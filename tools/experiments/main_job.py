@@ -1,7 +1,7 @@
 """Produces every table and figure the README shows: the main job (both experiments)
 into one folder. Same as `appld demo -o DIR`.
 
-Run: python3 tools/experiments/main_job.py [--output out] [--trials 10] [--max-evals 60] [--seed 0]
+Run: .venv/bin/python tools/experiments/main_job.py [--output out] [--trials 10] [--max-evals 60] [--seed 0]
 """
 
 import argparse

@@ -4,17 +4,27 @@
 
 namespace appld {
 
-InflationModel::InflationModel(const InflationParams& params, double resolution) : params_(params) {
-  if (!(resolution > 0.0)) throw Error("inflation: resolution must be positive");
+InflationModel::InflationModel(const InflationParams& params, double resolution)
+    : params_(params), resolution_(resolution) {
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) {
+    throw Error("inflation: resolution must be positive");
+  }
   if (!(params.inflation_radius >= 0.0) || !std::isfinite(params.inflation_radius)) {
     throw Error("inflation: inflation_radius must be a finite number >= 0");
   }
-  // costmap_2d inflates every cell within cellDistance(inflation_radius), which
-  // rounds up to whole cells; the epsilon keeps 0.30 / 0.05 at 6 cells, not 7.
-  cutoff_ = std::ceil(params.inflation_radius / resolution - 1e-9) * resolution;
+  inv_resolution_ = 1.0 / resolution;
+  // Costmap2D::cellDistance: ceil of the radius in cells, no tolerance (0.30 / 0.05 is
+  // 5.999999999999999 in doubles and still gives 6).
+  cell_radius_ = static_cast<int>(std::ceil(params.inflation_radius / resolution));
+  max_squared_cells_ = static_cast<double>(cell_radius_) * cell_radius_;
+  // cost() rounds the squared cell distance, so every d past the rounding boundary
+  // above the last inflated ring costs 0; the margin covers the rounding of d / res.
+  cutoff_ = std::sqrt(max_squared_cells_ + 0.5) * resolution * (1.0 + 1e-9);
 }
 
-std::uint8_t InflationModel::decayCost(double d) const {
+std::uint8_t InflationModel::costAtCells(double cells) const {
+  const double d = cells * resolution_;
+  if (d <= params_.inscribed_radius) return kInscribedCost;
   const double factor = std::exp(-params_.cost_scaling_factor * (d - params_.inscribed_radius));
   return static_cast<std::uint8_t>((kInscribedCost - 1) * factor);
 }

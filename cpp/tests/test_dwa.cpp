@@ -38,24 +38,112 @@ TEST(TrajectoryGenerator, RolloutEndPose) {
 TEST(VelocityWindow, JackalWindow) {
   const auto w = appld::dwa::computeWindow({0.3, 0.0}, DwaParams(), DwaFixedConfig());
   EXPECT_NEAR(w.min_vx, 0.1, 1e-12);
-  EXPECT_NEAR(w.max_vx, 0.5, 1e-12);
+  EXPECT_NEAR(w.max_vx, 0.5, 1e-12);       // min(0.5, 0.3 + 10 * 0.05)
   EXPECT_NEAR(w.min_vtheta, -1.0, 1e-12);  // acc_lim_theta 20 * 0.05 s
   EXPECT_NEAR(w.max_vtheta, 1.0, 1e-12);
+  EXPECT_NEAR(w.dvx, 0.4 / 5, 1e-12);
+  EXPECT_NEAR(w.dvtheta, 2.0 / 19, 1e-12);
+}
+
+TEST(VelocityWindow, RosSamplesTwentyVthetaValues) {
+  // createTrajectories: per vx, 0 then vtheta_samples - 1 = 19 values from the minimum
+  // in steps of (max - min) / (vtheta_samples - 1) = 2/19: -19/19, -17/19, ..., 17/19,
+  // so the window's maximum (19/19) is never sampled.
+  const auto w = appld::dwa::computeWindow({0.3, 0.0}, DwaParams(), DwaFixedConfig());
   std::vector<appld::dwa::VelocitySample> samples;
   appld::dwa::sampleVelocities(w, DwaParams(), DwaFixedConfig(), samples);
-  EXPECT_EQ(samples.size(), 6u * 20u + 20u);
-  // Per vx: 0 first, then 19 values spanning the window symmetrically.
-  EXPECT_EQ(samples[0].vtheta, 0.0);
-  EXPECT_NEAR(samples[1].vtheta, -1.0, 1e-12);
-  EXPECT_NEAR(samples[19].vtheta, 1.0, 1e-12);
-  EXPECT_NEAR(samples[10].vtheta, 0.0, 1e-12);
-  // With 3 samples: straight, full left and full right (ROS would offer no left turn).
+  ASSERT_EQ(samples.size(), 6u * 20u + 20u);
+  for (int i = 0; i < 6; ++i) {
+    const auto* row = &samples[20 * i];
+    EXPECT_NEAR(row[0].vx, 0.1 + 0.08 * i, 1e-12);
+    EXPECT_EQ(row[0].vtheta, 0.0);
+    for (int j = 0; j < 19; ++j) {
+      EXPECT_FALSE(row[1 + j].in_place);
+      EXPECT_NEAR(row[1 + j].vtheta, (2.0 * j - 19.0) / 19.0, 1e-12) << i << "," << j;
+    }
+  }
+  EXPECT_EQ(samples[1].vtheta, -1.0);
+  // In-place rotations: 20 values from the minimum, reaching the maximum, each at least
+  // min_in_place_vel_theta 0.314 in magnitude (-1/19 -> -0.314, 1/19 -> 0.314).
+  const auto* spin = &samples[120];
+  for (int j = 0; j < 20; ++j) {
+    EXPECT_TRUE(spin[j].in_place);
+    EXPECT_EQ(spin[j].vx, 0.0);
+    EXPECT_NEAR(spin[j].sampled_vtheta, (2.0 * j - 19.0) / 19.0, 1e-12);
+  }
+  EXPECT_NEAR(spin[19].vtheta, 1.0, 1e-12);
+  EXPECT_NEAR(spin[9].vtheta, -0.314, 1e-12);
+  EXPECT_NEAR(spin[10].vtheta, 0.314, 1e-12);
+}
+
+TEST(VelocityWindow, RosThreeVthetaSamplesOfferNoLeftTurn) {
+  // Step (1 - (-1)) / 2 = 1: the forward values are 0, then -1 and -1 + 1 = 0.
   DwaParams coarse;
   coarse.vtheta_samples = 3;
+  const auto w = appld::dwa::computeWindow({0.3, 0.0}, coarse, DwaFixedConfig());
+  std::vector<appld::dwa::VelocitySample> samples;
   appld::dwa::sampleVelocities(w, coarse, DwaFixedConfig(), samples);
+  ASSERT_EQ(samples.size(), 6u * 3u + 3u);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(samples[3 * i].vtheta, 0.0);
+    EXPECT_EQ(samples[3 * i + 1].vtheta, -1.0);
+    EXPECT_EQ(samples[3 * i + 2].vtheta, 0.0);
+  }
+  // In place: -1, 0 (limited to -0.314), 1.
+  EXPECT_EQ(samples[18].vtheta, -1.0);
+  EXPECT_EQ(samples[19].vtheta, -0.314);
+  EXPECT_EQ(samples[20].vtheta, 1.0);
+}
+
+TEST(VelocityWindow, FullWindowOptionSpansTheWindow) {
+  // The non-default option: the vtheta_samples - 1 forward values span [min, max].
+  DwaFixedConfig config;
+  config.sampling = appld::dwa::DwaSampling::kFullWindow;
+  DwaParams coarse;
+  coarse.vtheta_samples = 3;
+  std::vector<appld::dwa::VelocitySample> samples;
+  appld::dwa::sampleVelocities(appld::dwa::computeWindow({0.3, 0.0}, coarse, config), coarse,
+                               config, samples);
   EXPECT_EQ(samples[0].vtheta, 0.0);
   EXPECT_NEAR(samples[1].vtheta, -1.0, 1e-12);
   EXPECT_NEAR(samples[2].vtheta, 1.0, 1e-12);
+  appld::dwa::sampleVelocities(appld::dwa::computeWindow({0.3, 0.0}, DwaParams(), config),
+                               DwaParams(), config, samples);
+  EXPECT_NEAR(samples[1].vtheta, -1.0, 1e-12);
+  EXPECT_NEAR(samples[10].vtheta, 0.0, 1e-12);
+  EXPECT_NEAR(samples[19].vtheta, 1.0, 1e-12);
+  // In-place rotations are ROS's either way.
+  EXPECT_NEAR(samples[120 + 19].vtheta, 1.0, 1e-12);
+}
+
+TEST(VelocityWindow, PlanEndCapsMaxVelX) {
+  // createTrajectories: max_vel_x = min(max_vel_x, dist(pose, plan end) / sim_time)
+  // before the window; min_vel_x still bounds the top from below.
+  const DwaParams p;
+  auto w = appld::dwa::computeWindow({0.3, 0.0}, p, DwaFixedConfig(), 0.6);
+  EXPECT_NEAR(w.max_vx, 0.3, 1e-12);  // min(0.5, 0.6 / 2.0)
+  EXPECT_NEAR(w.min_vx, 0.1, 1e-12);
+  w = appld::dwa::computeWindow({0.3, 0.0}, p, DwaFixedConfig(), 0.1);
+  EXPECT_NEAR(w.max_vx, 0.1, 1e-12);  // max(min(0.05, 0.8), 0.1)
+  EXPECT_NEAR(w.dvx, 0.0, 1e-12);
+  w = appld::dwa::computeWindow({0.3, 0.0}, p, DwaFixedConfig(), 5.0);
+  EXPECT_NEAR(w.max_vx, 0.5, 1e-12);
+}
+
+TEST(VelocityWindow, FasterThanTheLimitSamplesDownwards) {
+  // Robot at 1.5 m/s and -3 rad/s with max_vel_x 0.5: ROS does not reorder the bounds.
+  const auto w = appld::dwa::computeWindow({1.5, -3.0}, DwaParams(), DwaFixedConfig());
+  EXPECT_NEAR(w.min_vx, 1.0, 1e-12);        // max(0.1, 1.5 - 0.5)
+  EXPECT_NEAR(w.max_vx, 0.5, 1e-12);        // max(min(0.5, 2.0), 0.1)
+  EXPECT_NEAR(w.dvx, -0.1, 1e-12);          // (0.5 - 1.0) / 5
+  EXPECT_NEAR(w.min_vtheta, -1.57, 1e-12);  // max(-1.57, -4)
+  EXPECT_NEAR(w.max_vtheta, -2.0, 1e-12);   // min(1.57, -2)
+  std::vector<appld::dwa::VelocitySample> samples;
+  appld::dwa::sampleVelocities(w, DwaParams(), DwaFixedConfig(), samples);
+  EXPECT_NEAR(samples[0].vx, 1.0, 1e-12);
+  EXPECT_NEAR(samples[20 * 5].vx, 0.5, 1e-12);
+  EXPECT_NEAR(samples[1].vtheta, -1.57, 1e-12);
+  EXPECT_LT(samples[2].vtheta, -1.57);
 }
 
 TEST(Dwa, OpenSpaceGoesForwardAtTopOfWindow) {

@@ -28,6 +28,15 @@ struct APPLD_API DwaParams {
   std::vector<double> toVector() const;
 };
 
+// How the forward rollouts sample v_theta (see sampleVelocities).
+//  kRos: TrajectoryPlanner::createTrajectories' loop, the default and the only choice
+//    for a theta meant for a robot: vtheta_samples - 1 values from the window's
+//    minimum in steps of (max - min) / (vtheta_samples - 1), never the maximum (with
+//    3 samples: 0, the minimum and the middle, so no turn to the left).
+//  kFullWindow: ours, not ROS's: the vtheta_samples - 1 values span [min, max]. A
+//    theta tuned with it does not carry over to TrajectoryPlanner; never export one.
+enum class DwaSampling { kRos, kFullWindow };
+
 struct DwaFixedConfig {
   double acc_lim_x = 10.0;
   double acc_lim_theta = 20.0;
@@ -41,6 +50,7 @@ struct DwaFixedConfig {
   double xy_goal_tolerance = 0.2;
   double cost_scaling_factor = 10.0;
   double footprint_padding = 0.1;
+  DwaSampling sampling = DwaSampling::kRos;
 };
 
 APPLD_API const std::vector<ParamSpec>& dwaParamSpec();

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "appld/dwa/dwa_planner.hpp"
+#include "appld/dwa/local_plan.hpp"
 #include "scenes.hpp"
 
 using appld::dwa::DwaFixedConfig;
@@ -244,4 +245,72 @@ TEST(Dwa, ParametersOutOfBoundsAreErrors) {
   EXPECT_THROW(dwa.setParams(p), appld::Error);
   // The old parameters survive a rejected update.
   EXPECT_EQ(dwa.params(), DwaParams().toVector());
+}
+
+TEST(LocalPlan, EndIsTheFirstPointPastHalfTheCostmap) {
+  // 10 m costmap: transformGlobalPlan keeps points within 5 m, plus the first one past.
+  const appld::Costmap map = scenes::costmap([](double, double) { return false; });
+  std::vector<appld::Point2> path;
+  for (int i = 0; i <= 10; ++i) path.push_back({1.0 * i, 0.0});
+  appld::Point2 end;
+  ASSERT_TRUE(appld::dwa::localPlanEnd(path, 0.0, 0.0, map, end));
+  EXPECT_EQ(end.x, 6.0);
+  // A plan that ends inside: its last point.
+  path.resize(4);
+  ASSERT_TRUE(appld::dwa::localPlanEnd(path, 0.0, 0.0, map, end));
+  EXPECT_EQ(end.x, 3.0);
+  // Leading points beyond 5 m are skipped; the end is where the plan leaves again.
+  const std::vector<appld::Point2> loop = {{0, 7}, {0, 4}, {0, 0.5}, {4, 0}, {6, 0}, {0, 0}};
+  ASSERT_TRUE(appld::dwa::localPlanEnd(loop, 0.0, 0.0, map, end));
+  EXPECT_EQ(end.x, 6.0);
+  EXPECT_EQ(end.y, 0.0);
+  // prunePlan drops every kept point 1 m or more away: nothing is left.
+  const std::vector<appld::Point2> far = {{1.5, 0}, {3, 0}};
+  EXPECT_FALSE(appld::dwa::localPlanEnd(far, 0.0, 0.0, map, end));
+  EXPECT_FALSE(appld::dwa::localPlanEnd({{0, 7}, {0, 8}}, 0.0, 0.0, map, end));
+  EXPECT_FALSE(appld::dwa::localPlanEnd({}, 0.0, 0.0, map, end));
+}
+
+TEST(Dwa, PlanEndCapsTheCommand) {
+  // The plan ends 0.9 m ahead: max_vel_x becomes min(0.5, 0.9 / 2.0) = 0.45 and the
+  // vx samples 0.1, 0.17, ..., 0.45; the top one ends nearest the goal.
+  scenes::Frame f(scenes::costmap([](double, double) { return false; }), {0, 0}, {0.9, 0.0, 0.0});
+  DwaPlanner dwa;
+  const auto r = dwa.plan(f.view(), {0, 0, 0}, {0.3, 0.0});
+  ASSERT_TRUE(r.valid);
+  EXPECT_NEAR(r.cmd.v, 0.45, 1e-9);
+  EXPECT_EQ(r.cmd.omega, 0.0);
+}
+
+TEST(Dwa, PathFartherThanOneMetreIsNoPlan) {
+  scenes::Frame f(scenes::costmap([](double, double) { return false; }), {1.5, 0}, {4.0, 0.0, 0.0});
+  DwaPlanner dwa;
+  const auto r = dwa.plan(f.view(), {0, 0, 0}, {0.3, 0.0});
+  EXPECT_FALSE(r.valid);
+  EXPECT_STREQ(r.reason, "global path does not pass within 1 m of the robot");
+  EXPECT_EQ(r.work.rollouts, 0);
+}
+
+TEST(Dwa, RolloutsStartFromFloatOdometry) {
+  // findBestPath keeps pose and twist in Eigen::Vector3f: with max_vel_x 1.0 and
+  // v = 0.3 the window's top is float(0.3) + 10 * 0.05, not 0.8, and the top vx
+  // sample is ROS's accumulated sum from min_vel_x.
+  scenes::Frame f(scenes::costmap([](double, double) { return false; }), {0, 0}, {4.0, 0.0, 0.0});
+  DwaParams p;
+  p.max_vel_x = 1.0;
+  DwaPlanner dwa;
+  dwa.setParams(p.toVector());
+  const auto r = dwa.plan(f.view(), {0, 0, 0}, {0.3, 0.0});
+  ASSERT_TRUE(r.valid);
+  const double top = static_cast<double>(static_cast<float>(0.3)) + 10.0 * 0.05;
+  const double dvx = (top - 0.1) / 5;
+  double vx = 0.1;
+  for (int i = 0; i < 5; ++i) vx += dvx;
+  EXPECT_EQ(r.cmd.v, vx);
+  EXPECT_NE(r.cmd.v, 0.8);
+  // A heading off by a full turn is the same heading to ROS (quaternion yaw).
+  const auto wrapped = dwa.plan(f.view(), {0, 0, 2 * M_PI}, {0.3, 0.0});
+  EXPECT_EQ(wrapped.cmd.v, r.cmd.v);
+  EXPECT_EQ(wrapped.cmd.omega, r.cmd.omega);
+  EXPECT_EQ(wrapped.work.steps, r.work.steps);
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "appld/dwa/local_plan.hpp"
 #include "appld/dwa/map_grid_critic.hpp"
 
 namespace appld::dwa {
@@ -11,6 +12,13 @@ namespace {
 
 // plan() prices each frame at its own resolution; until then, costmap_2d's default.
 constexpr double kInitialResolution = 0.05;
+
+// TrajectoryPlanner::findBestPath holds the pose and the odometry twist in
+// Eigen::Vector3f, so its rollouts start from float-rounded values; both angles come
+// from quaternions (tf2::getYaw; OdometryHelperRos::getRobotVel stores the yaw rate as
+// one), so they lie in (-pi, pi].
+double asRosFloat(double v) { return static_cast<double>(static_cast<float>(v)); }
+double asRosAngle(double a) { return asRosFloat(a > M_PI || a <= -M_PI ? normalizeAngle(a) : a); }
 
 InflationModel inflationFor(const Footprint& fp, const DwaParams& p, const DwaFixedConfig& c,
                             double resolution) {
@@ -85,16 +93,24 @@ PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
     return result;
   }
   const Costmap& map = *frame.costmap;
+  Point2 plan_end;
+  if (frame.path == nullptr || !localPlanEnd(*frame.path, pose.x, pose.y, map, plan_end)) {
+    result.reason = "global path does not pass within 1 m of the robot";
+    return result;
+  }
   obstacle_.setInflation(inflationFor(footprint_, params_, config(), map.resolution()));
 
-  const VelocityWindow window = computeWindow(velocity, params_, config());
+  const Pose2D start{asRosFloat(pose.x), asRosFloat(pose.y), asRosAngle(pose.theta)};
+  const Velocity current{asRosFloat(velocity.v), asRosAngle(velocity.omega)};
+  const VelocityWindow window = computeWindow(
+      current, params_, config(), std::hypot(plan_end.x - start.x, plan_end.y - start.y));
   sampleVelocities(window, params_, config(), samples_);
 
   double best_cost = -1.0;
   VelocitySample best{0.0, 0.0, false, 0.0};
   double heading_dist = std::numeric_limits<double>::max();
   for (const VelocitySample& s : samples_) {
-    const Scored scored = scoreRollout(frame, pose, velocity, s);
+    const Scored scored = scoreRollout(frame, start, current, s);
     result.work.rollouts += 1;
     result.work.steps += scored.steps;
     result.work.footprint_checks += scored.steps;

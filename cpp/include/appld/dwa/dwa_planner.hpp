@@ -1,9 +1,12 @@
-// base_local_planner's TrajectoryPlanner with dwa: true. Each cycle samples the
-// dynamic window, rolls every sample out over sim_time, rejects rollouts whose
-// footprint touches a lethal cell or whose points cannot reach the path, scores the
-// rest by pdist_scale * path_dist + gdist_scale * goal_dist + occdist_scale * occ_cost,
-// and keeps an in-place rotation only when it scores no worse and turns the robot to
-// look toward a smaller goal distance. No legal rollout gives a zero command.
+// base_local_planner's TrajectoryPlanner with dwa: true, as TrajectoryPlannerROS runs
+// it. Each cycle takes the plan ROS would hand over (localPlanEnd) and caps max_vel_x
+// by the distance to its end, samples the dynamic window (velocity_window.hpp), rolls
+// every sample out over sim_time from the float-rounded odometry, rejects rollouts
+// whose footprint touches a lethal cell or whose points cannot reach the path, scores
+// the rest by pdist_scale * path_dist + gdist_scale * goal_dist + occdist_scale *
+// occ_cost (distances at the rollout's last point), keeps the first of equal costs in
+// sample order, and takes an in-place rotation when it scores no worse and looks toward
+// a smaller goal distance. No rollout taken gives a zero command.
 // Differences from ROS: stateless (no oscillation flags, no escape/backup behaviour),
 // and inscribed-cell blocking taken from the distance field (see PathDistanceMaps).
 #pragma once

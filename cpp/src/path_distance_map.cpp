@@ -39,8 +39,7 @@ PathDistanceMaps computePathDistanceMaps(const Costmap& map, const std::vector<P
   out.path_dist.assign(n, PathDistanceMaps::kUnreachable);
   out.goal_dist.assign(n, PathDistanceMaps::kUnreachable);
   std::vector<std::uint8_t> blocked(n);
-  for (std::size_t i = 0; i < n; ++i)
-    blocked[i] = map.distance()[i] <= inscribed_radius + kDistanceTolerance;
+  for (std::size_t i = 0; i < n; ++i) blocked[i] = pathMapBlocked(map, i, inscribed_radius);
 
   // Walk the path at sub-cell spacing (MapGrid adjusts the plan's resolution the same
   // way) and seed the unblocked cells of its first stretch inside the window; the

@@ -314,3 +314,40 @@ TEST(Dwa, RolloutsStartFromFloatOdometry) {
   EXPECT_EQ(wrapped.cmd.omega, r.cmd.omega);
   EXPECT_EQ(wrapped.work.steps, r.work.steps);
 }
+
+TEST(Dwa, RotationLookingAtABlockedCellIsTaken) {
+  // A round pocket (walls from 0.47 m) open behind the robot into a 0.70 m corridor
+  // leading to the goal 3 m behind. Every forward rollout (>= 0.1 m/s for 2 s) hits a
+  // wall, every in-place rotation is legal, and each ends (at most 1.95 rad away)
+  // looking 0.325 m ahead into the walls' blocked band: MapGrid's goal distance there
+  // is large but finite, so createTrajectories takes the first rotation, the window's
+  // minimum (-1.0 rad/s), and later ones looking no nearer do not replace it.
+  scenes::Frame f(scenes::costmap([](double x, double y) {
+                    const double r = std::hypot(x, y);
+                    const bool corridor = x < 0.0 && std::fabs(y) < 0.35;
+                    const bool pocket = r < 0.47;
+                    return !pocket && !corridor && r < 1.5;
+                  }),
+                  {0, 0}, {-3.0, 0.0, 0.0});
+  DwaPlanner dwa;
+  const auto r = dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
+  EXPECT_EQ(r.work.rollouts, 6 * 20 + 20);
+  ASSERT_TRUE(r.valid) << r.reason;
+  EXPECT_EQ(r.cmd.v, 0.0);
+  EXPECT_EQ(r.cmd.omega, -1.0);
+  // Its look-ahead cell is blocked (within the inscribed radius of a wall).
+  const double heading = -(0.8 * 0.04 + 48 * 1.0 * 0.04);  // 49 steps, ramp from rest
+  int cx, cy;
+  ASSERT_TRUE(f.map.worldToCell(0.325 * std::cos(heading), 0.325 * std::sin(heading), cx, cy));
+  EXPECT_LE(f.map.distanceAt(cx, cy), 0.265);
+
+  // With 3 v_theta samples the rotations are -1, 0 and 1 rad/s and the step is 1: none
+  // turns by more than one step, so ROS takes none, though all three are legal.
+  DwaParams coarse;
+  coarse.vtheta_samples = 3;
+  dwa.setParams(coarse.toVector());
+  const auto none = dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
+  EXPECT_FALSE(none.valid);
+  EXPECT_EQ(none.cmd.omega, 0.0);
+  EXPECT_STREQ(none.reason, "only in-place rotations are legal, and none qualifies");
+}

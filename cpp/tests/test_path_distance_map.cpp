@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "appld/dwa/map_grid_critic.hpp"
 #include "appld/path_distance_map.hpp"
 
 namespace {
@@ -56,4 +57,29 @@ TEST(PathDistanceMaps, PathOutsideWindowHasNoPath) {
   const std::vector<appld::Point2> path = {{5.0, 5.0}, {6.0, 6.0}};
   const auto m = appld::computePathDistanceMaps(map, path, 0.05);
   EXPECT_FALSE(m.has_path);
+}
+
+TEST(PathDistanceMaps, GoalDistanceAsMapGridHoldsIt) {
+  // 7 x 5 at 0.1 m; path along row 4, so the local goal is (6, 4).
+  //   y=4  . . . . . . .
+  //   y=3  . # # # . . .
+  //   y=2  . # o # . . .    o: free but walled in
+  //   y=1  . # # # . # #
+  //   y=0  . . . . . # #    a 2 x 2 block at the corner
+  std::vector<std::uint8_t> lethal(7 * 5, 0);
+  for (int x = 1; x <= 3; ++x) lethal[3 * 7 + x] = lethal[1 * 7 + x] = 1;
+  lethal[2 * 7 + 1] = lethal[2 * 7 + 3] = 1;
+  for (int y = 0; y <= 1; ++y) lethal[y * 7 + 5] = lethal[y * 7 + 6] = 1;
+  const appld::Costmap map(lethal, 7, 5, 0.1, {0.0, 0.0});
+  const auto m = appld::computePathDistanceMaps(map, {{0.05, 0.45}, {0.65, 0.45}}, 0.05);
+  ASSERT_TRUE(m.has_path);
+  using appld::dwa::mapGridGoalDistance;
+  // Reached: the BFS distance, 6 across and 4 down.
+  EXPECT_EQ(mapGridGoalDistance(m, map, 0, 0, 0.05), 10.0);
+  // Blocked next to a reached cell: MapGrid's obstacleCosts(), the cell count.
+  EXPECT_EQ(mapGridGoalDistance(m, map, 1, 3, 0.05), 35.0);
+  EXPECT_EQ(mapGridGoalDistance(m, map, 5, 0, 0.05), 35.0);
+  // Never met by the BFS: unreachableCellCosts(), one more, whether free or blocked.
+  EXPECT_EQ(mapGridGoalDistance(m, map, 2, 2, 0.05), 36.0);
+  EXPECT_EQ(mapGridGoalDistance(m, map, 6, 0, 0.05), 36.0);
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "appld/costmap.hpp"
+#include "appld/inflation.hpp"
 
 namespace appld {
 
@@ -22,6 +23,12 @@ struct PathDistanceMaps {
   Point2 local_goal;
   bool has_path = false;  // false when no path cell lies inside the window
 };
+
+// Whether the maps treat cell `i` as an obstacle: within the inscribed radius of a
+// lethal cell.
+inline bool pathMapBlocked(const Costmap& map, std::size_t i, double inscribed_radius) {
+  return map.distance()[i] <= inscribed_radius + kDistanceTolerance;
+}
 
 APPLD_API PathDistanceMaps computePathDistanceMaps(const Costmap& costmap,
                                                    const std::vector<Point2>& path,

@@ -108,13 +108,16 @@ PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
 
   double best_cost = -1.0;
   VelocitySample best{0.0, 0.0, false, 0.0};
+  bool any_legal = false;
   double heading_dist = std::numeric_limits<double>::max();
+  const double r_in = footprint_.inscribedRadius();
   for (const VelocitySample& s : samples_) {
     const Scored scored = scoreRollout(frame, start, current, s);
     result.work.rollouts += 1;
     result.work.steps += scored.steps;
     result.work.footprint_checks += scored.steps;
     if (scored.cost < 0) continue;
+    any_legal = true;
     if (!s.in_place) {
       if (best_cost < 0 || scored.cost < best_cost) {
         best_cost = scored.cost;
@@ -122,25 +125,29 @@ PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
       }
       continue;
     }
-    // In-place rotations: only worth taking when no worse than the best so far and
-    // when they turn toward open space, judged by the goal distance just ahead.
+    // In-place rotations: taken when no worse than the best so far, turning by more
+    // than one v_theta step, and looking (heading_lookahead past the end pose) at a
+    // map cell with a smaller goal distance than the last rotation taken. A blocked or
+    // unreached cell has a large but finite distance in MapGrid, so it still counts.
     if (!(best_cost < 0 || scored.cost <= best_cost)) continue;
     if (!(s.sampled_vtheta > window.dvtheta || s.sampled_vtheta < -window.dvtheta)) continue;
     const double ax = scored.end.x + config().heading_lookahead * std::cos(scored.end.theta);
     const double ay = scored.end.y + config().heading_lookahead * std::sin(scored.end.theta);
     int cx, cy;
     if (!map.worldToCell(ax, ay, cx, cy)) continue;
-    const auto g = frame.maps->goal_dist[map.index(cx, cy)];
-    const double ahead = g == PathDistanceMaps::kUnreachable ? std::numeric_limits<double>::max()
-                                                             : static_cast<double>(g);
-    if (ahead < heading_dist) {
+    const double ahead = mapGridGoalDistance(*frame.maps, map, cx, cy, r_in);
+    // ROS takes a right (negative) or left (positive) turn unless an oscillation flag
+    // forbids it (none here); a zero sample, possible only when the window's min is
+    // not below its max, is never taken.
+    if (ahead < heading_dist && s.sampled_vtheta != 0.0) {
       heading_dist = ahead;
       best_cost = scored.cost;
       best = s;
     }
   }
   if (best_cost < 0) {
-    result.reason = "no legal rollout";
+    result.reason =
+        any_legal ? "only in-place rotations are legal, and none qualifies" : "no legal rollout";
     return result;
   }
   result.valid = true;

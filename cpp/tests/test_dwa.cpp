@@ -351,3 +351,26 @@ TEST(Dwa, RotationLookingAtABlockedCellIsTaken) {
   EXPECT_EQ(none.cmd.omega, 0.0);
   EXPECT_STREQ(none.reason, "only in-place rotations are legal, and none qualifies");
 }
+
+TEST(Dwa, EqualCostsKeepTheFirstSampleInRosOrder) {
+  // With every scale 0 each legal rollout costs 0. Forward samples replace the best
+  // only when strictly cheaper, so the first one, (min_vel_x, 0), stays; in-place
+  // rotations need only be no worse, so with 20 samples a rotation takes over, and with
+  // 3 (none qualifies) the first forward sample is the command.
+  scenes::Frame f(scenes::costmap([](double, double) { return false; }), {0, 0}, {3.0, 0.0, 0.0});
+  DwaParams p;
+  p.occdist_scale = p.pdist_scale = p.gdist_scale = 0.0;
+  p.vtheta_samples = 3;
+  DwaPlanner dwa;
+  dwa.setParams(p.toVector());
+  auto r = dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
+  ASSERT_TRUE(r.valid);
+  EXPECT_EQ(r.cmd.v, 0.1);
+  EXPECT_EQ(r.cmd.omega, 0.0);
+  p.vtheta_samples = 20;
+  dwa.setParams(p.toVector());
+  r = dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
+  ASSERT_TRUE(r.valid);
+  EXPECT_EQ(r.cmd.v, 0.0);
+  EXPECT_GE(std::fabs(r.cmd.omega), 0.314);
+}

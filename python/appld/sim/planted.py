@@ -29,8 +29,9 @@ PLANTED_DWA_PARAMS = {
         "inflation_radius": 0.3,
     },
     # Obstacle field: dense sampling (10 × 32 = 320 rollouts against the default 120), more
-    # obstacle weight than the default, a thin inflation so the gaps between posts stay open,
-    # moderate speed.  (13 × 41 also completes the maze, but its cycles overrun the 50 ms
+    # obstacle weight than the default, the thinnest inflation (0.10 m, two cells, all of it
+    # inscribed) so the gaps between posts and the corridor's mouth stay open, moderate
+    # speed.  (13 × 41 also completes the maze, but its cycles overrun the 50 ms
     # period under the compute model, which shifts the controller's phase for the rest of
     # the run, and a replay of a later segment, which starts on the unshifted grid, then no
     # longer reproduces it exactly.)
@@ -42,7 +43,7 @@ PLANTED_DWA_PARAMS = {
         "occdist_scale": 0.15,
         "pdist_scale": 0.84,
         "gdist_scale": 0.35,
-        "inflation_radius": 0.13,
+        "inflation_radius": 0.1,
     },
     # Corridor: slow (0.3 m/s) with many angular samples (46) to find the narrow way through.
     "corridor": {
@@ -69,7 +70,7 @@ PLANTED_DWA_PARAMS = {
 }
 """A known, deliberately distinct DWA θ per ``jackal_maze`` region (every parameter given,
 so the table is the whole answer).  With these the planted run completes the maze (seed-0
-world, about 76 s) and every cycle fits in the controller period, so replaying a region's
+world, about 74 s) and every cycle fits in the controller period, so replaying a region's
 span with its own θ reproduces the run's commands.  (The DWA defaults get stuck in the
 obstacle field of that world.)"""
 

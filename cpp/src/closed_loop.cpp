@@ -35,8 +35,8 @@ constexpr std::uint64_t kScanSeedStride = 1000003ull;
 
 struct Frame {
   Costmap costmap;
-  PathDistanceMaps maps;
   std::vector<Point2> path;
+  MapGridCache map_grids;
   bool has_path = false;
 };
 
@@ -122,7 +122,6 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
         try {
           frame->path = nav.pathFrom({p.x, p.y});
           frame->has_path = true;
-          frame->maps = computePathDistanceMaps(frame->costmap, frame->path, r_in);
         } catch (const Error&) {
           frame->has_path = false;
         }
@@ -149,7 +148,7 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
       if (frame->has_path) {
         PlanningFrame view;
         view.costmap = &frame->costmap;
-        view.maps = &frame->maps;
+        view.map_grids = &frame->map_grids;
         view.path = &frame->path;
         view.goal = goal;
         r = planner.plan(view, odom_pose, odom_vel);

@@ -45,11 +45,8 @@ namespace {
 
 PlanResult planOn(LocalPlanner& planner, const Costmap& map, const Pose2D& pose,
                   const Velocity& velocity, const Pose2D& goal, const std::vector<Point2>& path) {
-  const PathDistanceMaps maps =
-      computePathDistanceMaps(map, path, planner.footprint().inscribedRadius());
   PlanningFrame frame;
   frame.costmap = &map;
-  frame.maps = &maps;
   frame.path = &path;
   frame.goal = goal;
   return planner.plan(frame, pose, velocity);

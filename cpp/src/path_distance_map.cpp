@@ -2,15 +2,46 @@
 
 #include <cmath>
 
-#include "appld/inflation.hpp"
-
 namespace appld {
+
+MapGridBlocking::MapGridBlocking(const InflationModel& inflation)
+    : inv_resolution_(1.0 / inflation.resolution()), max_squared_cells_(0.0) {
+  // InflationModel prices a cell by its squared cell distance n; the blocked ones form a
+  // prefix of n = 1, 2, ... (cost falls with distance), ending at the first n below 253.
+  const double limit = static_cast<double>(inflation.cellRadius()) * inflation.cellRadius();
+  for (double n = 1.0; n <= limit; n += 1.0) {
+    if (inflation.cost(std::sqrt(n) * inflation.resolution()) < kInscribedCost) break;
+    max_squared_cells_ = n;
+  }
+}
+
+std::vector<Point2> adjustPlanResolution(const std::vector<Point2>& path, PlanSpan span,
+                                         double resolution) {
+  std::vector<Point2> out;
+  if (path.empty() || span.first > span.last || span.last >= path.size()) return out;
+  const double min_sq = resolution * resolution;
+  Point2 last = path[span.first];
+  out.push_back(last);
+  for (std::size_t i = span.first + 1; i <= span.last; ++i) {
+    const Point2 p = path[i];
+    const double sq = (p.x - last.x) * (p.x - last.x) + (p.y - last.y) * (p.y - last.y);
+    if (sq > min_sq) {
+      const int steps = static_cast<int>(std::ceil(std::sqrt(sq) / resolution));
+      const double dx = (p.x - last.x) / steps, dy = (p.y - last.y) / steps;
+      for (int j = 1; j < steps; ++j) out.push_back({last.x + j * dx, last.y + j * dy});
+    }
+    out.push_back(p);
+    last = p;
+  }
+  return out;
+}
 
 namespace {
 
-// 4-connected breadth-first distances from the seeded cells; blocked cells stay
-// unreachable.
-void bfs(const Costmap& map, const std::vector<std::uint8_t>& blocked, std::vector<int>& queue,
+// computeTargetDistance: 4-connected breadth-first distances from the queued cells; a
+// blocked cell is never entered (unless flagged within_robot).
+void bfs(const Costmap& map, const MapGridBlocking& blocking,
+         const std::vector<std::uint8_t>* within_robot, std::vector<int>& queue,
          std::vector<std::uint16_t>& dist) {
   const int w = map.width(), h = map.height();
   std::size_t head = 0;
@@ -21,71 +52,85 @@ void bfs(const Costmap& map, const std::vector<std::uint8_t>& blocked, std::vect
     const int nb[4] = {x > 0 ? i - 1 : -1, x + 1 < w ? i + 1 : -1, y > 0 ? i - w : -1,
                        y + 1 < h ? i + w : -1};
     for (int j : nb) {
-      if (j < 0 || blocked[j] || dist[j] != PathDistanceMaps::kUnreachable) continue;
+      if (j < 0 || dist[j] != DistanceGrid::kUnreachable) continue;
+      const auto cell = static_cast<std::size_t>(j);
+      if ((within_robot == nullptr || !(*within_robot)[cell]) && blocking.blocked(map, cell))
+        continue;
       dist[j] = nd;
       queue.push_back(j);
     }
   }
 }
 
+// The cells of the adjusted plan's first stretch inside the map, in plan order.
+std::vector<int> planCells(const Costmap& map, const std::vector<Point2>& plan) {
+  std::vector<int> cells;
+  for (const Point2& p : plan) {
+    int cx, cy;
+    if (map.worldToCell(p.x, p.y, cx, cy)) {
+      cells.push_back(static_cast<int>(map.index(cx, cy)));
+    } else if (!cells.empty()) {
+      break;
+    }
+  }
+  return cells;
+}
+
+void resetGrid(const Costmap& map, DistanceGrid& out) {
+  out.dist.assign(static_cast<std::size_t>(map.width()) * map.height(), DistanceGrid::kUnreachable);
+  out.seeded = false;
+  out.goal_cell = -1;
+}
+
 }  // namespace
 
-PathDistanceMaps computePathDistanceMaps(const Costmap& map, const std::vector<Point2>& path,
-                                         double inscribed_radius) {
-  PathDistanceMaps out;
-  out.width = map.width();
-  out.height = map.height();
-  const std::size_t n = static_cast<std::size_t>(map.width()) * map.height();
-  out.path_dist.assign(n, PathDistanceMaps::kUnreachable);
-  out.goal_dist.assign(n, PathDistanceMaps::kUnreachable);
-  std::vector<std::uint8_t> blocked(n);
-  for (std::size_t i = 0; i < n; ++i) blocked[i] = pathMapBlocked(map, i, inscribed_radius);
-
-  // Walk the path at sub-cell spacing (MapGrid adjusts the plan's resolution the same
-  // way) and seed the unblocked cells of its first stretch inside the window; the
-  // local goal is the last of them.
-  std::vector<int> seeds;
-  int last_cell = -1;
-  int goal_cell = -1;  // the last seeded (unblocked) path cell
-  bool started = false;
-  const double spacing = 0.5 * map.resolution();
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    const Point2 a = path[k];
-    const Point2 b = k + 1 < path.size() ? path[k + 1] : path[k];
-    const double len = std::hypot(b.x - a.x, b.y - a.y);
-    const int pieces = std::max(1, static_cast<int>(std::ceil(len / spacing)));
-    const int upto = k + 1 < path.size() ? pieces : 1;
-    bool left_window = false;
-    for (int s = 0; s < upto; ++s) {
-      const double t = static_cast<double>(s) / pieces;
-      const double x = a.x + t * (b.x - a.x), y = a.y + t * (b.y - a.y);
-      int cx, cy;
-      if (!map.worldToCell(x, y, cx, cy)) {
-        if (started) {
-          left_window = true;
-          break;
-        }
-        continue;
-      }
-      started = true;
-      const int i = static_cast<int>(map.index(cx, cy));
-      if (i == last_cell) continue;
-      last_cell = i;
-      if (blocked[i] || out.path_dist[i] == 0) continue;
-      out.path_dist[i] = 0;
-      out.local_goal = {x, y};
-      goal_cell = i;
-      seeds.push_back(i);
-    }
-    if (left_window) break;
+void computePathGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                     const MapGridBlocking& blocking, const std::vector<std::uint8_t>* within_robot,
+                     DistanceGrid& out) {
+  resetGrid(map, out);
+  std::vector<int> queue;
+  for (int i : planCells(map, adjusted_plan)) {
+    if (out.dist[i] == 0) continue;
+    out.dist[i] = 0;
+    queue.push_back(i);
   }
-  if (goal_cell < 0) return out;
-  out.has_path = true;
-  bfs(map, blocked, seeds, out.path_dist);
-  std::vector<int> goal_queue{goal_cell};
-  out.goal_dist[goal_cell] = 0;
-  bfs(map, blocked, goal_queue, out.goal_dist);
-  return out;
+  if (queue.empty()) return;
+  out.seeded = true;
+  bfs(map, blocking, within_robot, queue, out.dist);
+}
+
+void computeGoalGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                     const MapGridBlocking& blocking, DistanceGrid& out) {
+  resetGrid(map, out);
+  const std::vector<int> cells = planCells(map, adjusted_plan);
+  if (cells.empty()) return;
+  out.seeded = true;
+  out.goal_cell = cells.back();
+  out.dist[out.goal_cell] = 0;
+  std::vector<int> queue{out.goal_cell};
+  bfs(map, blocking, nullptr, queue, out.dist);
+}
+
+const MapGrids& MapGridCache::get(const Costmap& map, const std::vector<Point2>& path,
+                                  const MapGridBlocking& blocking, PlanSpan span) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const Entry& e : entries_) {
+    if (e.key == blocking.key() && e.span == span) return *e.grids;
+  }
+  auto grids = std::make_unique<MapGrids>();
+  const std::vector<Point2> plan = adjustPlanResolution(path, span, map.resolution());
+  computePathGrid(map, plan, blocking, nullptr, grids->path);
+  computeGoalGrid(map, plan, blocking, grids->goal);
+  entries_.push_back({blocking.key(), span, std::move(grids)});
+  return *entries_.back().grids;
+}
+
+std::size_t MapGridCache::memoryBytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::size_t bytes = 0;
+  for (const Entry& e : entries_)
+    bytes += (e.grids->path.dist.size() + e.grids->goal.dist.size()) * sizeof(std::uint16_t);
+  return bytes;
 }
 
 }  // namespace appld

@@ -119,15 +119,18 @@ ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius,
     scan.ranges.assign(data_.ranges.begin() + static_cast<std::ptrdiff_t>(f * data_.beams),
                        data_.ranges.begin() + static_cast<std::ptrdiff_t>((f + 1) * data_.beams));
     rolling.update(scan, scan_poses[f]);
-    ReplayFrame frame{data_.scan_times[f], scan_poses[f], rolling.snapshot(), {}, {}, false};
+    ReplayFrame frame{data_.scan_times[f],
+                      scan_poses[f],
+                      rolling.snapshot(),
+                      {},
+                      false,
+                      std::make_unique<MapGridCache>()};
     try {
       frame.path = nav.pathFrom({scan_poses[f].x, scan_poses[f].y});
       frame.has_path = true;
     } catch (const Error&) {
       frame.has_path = false;  // the planner gets no path and halts, as move_base would
     }
-    if (frame.has_path)
-      frame.maps = computePathDistanceMaps(frame.costmap, frame.path, inscribed_radius);
     frames_.push_back(std::move(frame));
   }
 }
@@ -140,8 +143,7 @@ std::size_t ReplayCache::memoryBytes() const {
   std::size_t bytes = 0;
   for (const ReplayFrame& f : frames_) {
     bytes += f.costmap.lethal().size() + f.costmap.distance().size() * sizeof(float) +
-             (f.maps.path_dist.size() + f.maps.goal_dist.size()) * sizeof(std::uint16_t) +
-             f.path.size() * sizeof(Point2);
+             f.map_grids->memoryBytes() + f.path.size() * sizeof(Point2);
   }
   return bytes;
 }
@@ -201,7 +203,7 @@ ReplayResult replay(const ReplayCache& cache, LocalPlanner& planner, const Repla
     PlanResult r;
     if (frame.has_path) {
       view.costmap = &frame.costmap;
-      view.maps = &frame.maps;
+      view.map_grids = frame.map_grids.get();
       view.path = &frame.path;
       view.goal = d.goal;
       r = planner.plan(view, pose, vel);

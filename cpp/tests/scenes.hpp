@@ -21,22 +21,19 @@ inline appld::Costmap costmap(const std::function<bool(double, double)>& lethal)
   return appld::Costmap(cells, n, n, 0.05, {-5.0, -5.0});
 }
 
-// Everything a planner needs for one cycle toward `goal` along a straight path.
+// Everything a planner needs for one cycle toward `goal` along a straight path (the
+// DWA builds its MapGrid grids itself: no cache).
 struct Frame {
   appld::Costmap map;
   std::vector<appld::Point2> path;
-  appld::PathDistanceMaps maps;
   appld::Pose2D goal;
 
-  Frame(appld::Costmap m, appld::Point2 from, appld::Pose2D g, double inscribed = 0.265)
-      : map(std::move(m)), goal(g) {
+  Frame(appld::Costmap m, appld::Point2 from, appld::Pose2D g) : map(std::move(m)), goal(g) {
     path = {from, {g.x, g.y}};
-    maps = appld::computePathDistanceMaps(map, path, inscribed);
   }
   appld::PlanningFrame view() const {
     appld::PlanningFrame f;
     f.costmap = &map;
-    f.maps = &maps;
     f.path = &path;
     f.goal = goal;
     return f;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "appld/dwa/dwa_planner.hpp"
+#include "appld/dwa/goal_approach.hpp"
 #include "appld/dwa/local_plan.hpp"
 #include "scenes.hpp"
 
@@ -180,20 +181,93 @@ TEST(Dwa, ObstacleOnPathIsAvoided) {
   EXPECT_GT(std::fabs(r.cmd.omega), 0.05);
 }
 
-TEST(Dwa, BoxedInGivesZeroCommand) {
-  // Lethal cells hug the padded footprint (+-0.31 x +-0.265) on every side.
+// A dead end around the robot at the origin facing +x: side walls 0.30 m from the centre
+// line (the padded footprint is +-0.31 x +-0.265) running back to x = -4, a front wall
+// 0.35 m ahead. Every forward rollout runs into the front wall and every rotation
+// swings a corner (0.41 m out) into a side wall; backing up along the corridor is free,
+// and so is MapGrid's search along its centre row (0.30 m from both walls).
+bool deadEnd(double x, double y) {
+  const bool side = std::fabs(y) >= 0.30 && std::fabs(y) < 0.36 && x > -4.0 && x < 0.40;
+  const bool front = x >= 0.35 && x < 0.40 && std::fabs(y) < 0.36;
+  return side || front;
+}
+
+TEST(Dwa, NoLegalRolloutBacksUpAtEscapeVel) {
+  scenes::Frame f(scenes::costmap(deadEnd), {0, 0}, {-3.0, 0.0, M_PI});
+  DwaPlanner dwa;
+  const auto r = dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
+  ASSERT_TRUE(r.valid) << r.reason;
+  EXPECT_EQ(r.cmd.v, -0.5);
+  EXPECT_EQ(r.cmd.omega, 0.0);
+  EXPECT_STREQ(r.reason, "no legal rollout: backing up");
+  EXPECT_EQ(r.work.rollouts, 6 * 20 + 20 + 1);  // every sample, then the escape rollout
+  EXPECT_TRUE(dwa.state().escaping());
+  // While escaping no forward sample is tried: the rotations and the escape again.
+  const auto again = dwa.plan(f.view(), {-0.05, 0, 0}, {-0.5, 0.0});
+  EXPECT_EQ(again.work.rollouts, 20 + 1);
+  EXPECT_EQ(again.cmd.v, -0.5);
+  EXPECT_TRUE(dwa.state().escaping());
+  // reset() forgets the escape; a parameter change does not.
+  dwa.setParams(DwaParams().toVector());
+  EXPECT_TRUE(dwa.state().escaping());
+  dwa.reset();
+  EXPECT_FALSE(dwa.state().escaping());
+}
+
+TEST(Dwa, EscapeBacksUpEvenWhenTheFootprintHits) {
+  // A post beside the corridor 0.78 m behind: the escape rollout's footprint touches it
+  // after 0.5 m (ROS's cost -1, which it turns into 1), and the robot still backs up.
+  // MapGrid's search passes the post along the row below the centre line.
+  scenes::Frame f(scenes::costmap([](double x, double y) {
+                    const bool post = std::fabs(x + 0.775) < 0.025 && std::fabs(y - 0.275) < 0.025;
+                    return deadEnd(x, y) || post;
+                  }),
+                  {0, 0}, {-3.0, 0.0, M_PI});
+  DwaPlanner dwa;
+  const auto r = dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
+  ASSERT_TRUE(r.valid) << r.reason;
+  EXPECT_EQ(r.cmd.v, -0.5);
+}
+
+TEST(Dwa, BoxedInAwayFromThePlanGivesZero) {
+  // A closed box hugging the footprint: the goal's search cannot enter it, so every
+  // rollout, the escape one too, cannot reach the goal (cost -2): zero, and no escape.
   scenes::Frame f(scenes::costmap([](double x, double y) {
                     const bool inside = std::fabs(x) < 0.34 && std::fabs(y) < 0.30;
                     const bool ring = std::fabs(x) < 0.40 && std::fabs(y) < 0.36;
                     return ring && !inside;
                   }),
-                  {0, 0}, {3.0, 0.0, 0.0}, 0.05);
+                  {0, 0}, {3.0, 0.0, 0.0});
   DwaPlanner dwa;
   const auto r = dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
   EXPECT_FALSE(r.valid);
   EXPECT_EQ(r.cmd.v, 0.0);
   EXPECT_EQ(r.cmd.omega, 0.0);
-  EXPECT_STREQ(r.reason, "no legal rollout");
+  EXPECT_STREQ(r.reason, "no legal rollout, and backing up cannot reach the plan");
+  EXPECT_FALSE(dwa.state().escaping());
+}
+
+TEST(Dwa, EscapeEndsPastEscapeResetDistOrTheta) {
+  scenes::Frame f(scenes::costmap(deadEnd), {0, 0}, {-3.0, 0.0, M_PI});
+  DwaPlanner dwa;
+  dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
+  ASSERT_TRUE(dwa.state().escaping());
+  // 0.09 m from where the escape began: still escaping.
+  EXPECT_EQ(dwa.plan(f.view(), {-0.09, 0, 0}, {-0.5, 0.0}).work.rollouts, 20 + 1);
+  EXPECT_TRUE(dwa.state().escaping());
+  // More than escape_reset_dist (0.1 m) away: this cycle still skips the forward samples
+  // (the reset comes at its end), the next one tries them all and starts a new escape.
+  EXPECT_EQ(dwa.plan(f.view(), {-0.11, 0, 0}, {-0.5, 0.0}).work.rollouts, 20 + 1);
+  EXPECT_FALSE(dwa.state().escaping());
+  EXPECT_EQ(dwa.plan(f.view(), {-0.11, 0, 0}, {-0.5, 0.0}).work.rollouts, 6 * 20 + 20 + 1);
+  EXPECT_TRUE(dwa.state().escaping());
+  // Turned by more than escape_reset_theta (0.1 rad): the escape ends too.
+  dwa.reset();
+  dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
+  dwa.plan(f.view(), {-0.05, 0, 0.09}, {-0.5, 0.0});
+  EXPECT_TRUE(dwa.state().escaping());
+  dwa.plan(f.view(), {-0.05, 0, 0.11}, {-0.5, 0.0});
+  EXPECT_FALSE(dwa.state().escaping());
 }
 
 TEST(Dwa, MoreSamplesNeverReduceRolloutsScored) {
@@ -201,7 +275,7 @@ TEST(Dwa, MoreSamplesNeverReduceRolloutsScored) {
                     return std::fmod(std::fabs(x * 3.1 + y * 1.7), 1.3) < 0.05 &&
                            std::hypot(x, y) > 0.8;
                   }),
-                  {0, 0}, {3.0, 1.0, 0.0});
+                  {0, 0}, {0.6, 0.2, 0.0});
   DwaPlanner dwa;
   std::int64_t prev = 0;
   for (int vx = 3; vx <= 20; vx += 1) {
@@ -228,6 +302,46 @@ TEST(Dwa, GoalReachedStops) {
   EXPECT_EQ(r.cmd.v, 0.0);
 }
 
+TEST(Dwa, AtTheGoalPositionItStopsThenTurnsToTheGoalHeading) {
+  // 0.2 m from the plan's end (within xy_goal_tolerance 0.25), facing 90 degrees off.
+  scenes::Frame f(scenes::costmap([](double, double) { return false; }), {0, 0},
+                  {0.2, 0.0, M_PI / 2});
+  DwaPlanner dwa;
+  // Still moving: stopWithAccLimits, 0.3 - 10 * 0.05 clipped at 0, same for omega.
+  const auto stop = dwa.plan(f.view(), {0, 0, 0}, {0.3, 0.2});
+  ASSERT_TRUE(stop.valid) << stop.reason;
+  EXPECT_FALSE(stop.goal_reached);
+  EXPECT_EQ(stop.cmd.v, 0.0);
+  EXPECT_EQ(stop.cmd.omega, 0.0);
+  // findBestPath ran for its grids (6 x 20 + 20 rollouts), then the stop's own rollout.
+  EXPECT_EQ(stop.work.rollouts, 6 * 20 + 20 + 1);
+  // Standing: rotateToGoal, min(max_vel_theta, 1.57) limited by 0 + 20 * 0.05 = 1.0.
+  const auto turn = dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
+  ASSERT_TRUE(turn.valid);
+  EXPECT_EQ(turn.cmd.v, 0.0);
+  EXPECT_EQ(turn.cmd.omega, 1.0);
+  // Once turning it keeps turning even though the odometry no longer says standing.
+  EXPECT_NEAR(dwa.plan(f.view(), {0, 0, 0.5}, {0.0, 1.0}).cmd.omega, M_PI / 2 - 0.5, 1e-12);
+  // Within yaw_goal_tolerance (0.157) of the heading: reached.
+  const auto done = dwa.plan(f.view(), {0, 0, M_PI / 2 - 0.15}, {0.0, 0.3});
+  EXPECT_TRUE(done.goal_reached);
+  EXPECT_EQ(done.cmd.omega, 0.0);
+}
+
+TEST(GoalApproach, RotationWithinLimits) {
+  const appld::dwa::DwaFixedConfig c;
+  // Far off: the acceleration limit from rest (20 rad/s^2 over 0.05 s).
+  EXPECT_EQ(appld::dwa::goalRotation(0.0, 0.0, 1.5, 1.57, c), 1.0);
+  // Near: min_in_place_vel_theta, in the direction of the goal heading.
+  EXPECT_EQ(appld::dwa::goalRotation(0.0, 0.0, -0.05, 1.57, c), -0.314);
+  // The shortest way round: from 3 rad to -3 rad is +0.28 rad.
+  EXPECT_GT(appld::dwa::goalRotation(3.0, 0.0, -3.0, 1.57, c), 0.0);
+  // Stopping: one period of deceleration, never past zero.
+  const auto v = appld::dwa::stoppingCommand({0.8, -1.5}, c);
+  EXPECT_NEAR(v.v, 0.3, 1e-12);
+  EXPECT_NEAR(v.omega, -0.5, 1e-12);
+}
+
 TEST(Dwa, ParametersOutOfBoundsAreErrors) {
   DwaPlanner dwa;
   auto p = DwaParams().toVector();
@@ -247,28 +361,31 @@ TEST(Dwa, ParametersOutOfBoundsAreErrors) {
   EXPECT_EQ(dwa.params(), DwaParams().toVector());
 }
 
-TEST(LocalPlan, EndIsTheFirstPointPastHalfTheCostmap) {
+TEST(LocalPlan, SpanEndsAtTheFirstPointPastHalfTheCostmap) {
   // 10 m costmap: transformGlobalPlan keeps points within 5 m, plus the first one past.
   const appld::Costmap map = scenes::costmap([](double, double) { return false; });
   std::vector<appld::Point2> path;
   for (int i = 0; i <= 10; ++i) path.push_back({1.0 * i, 0.0});
-  appld::Point2 end;
-  ASSERT_TRUE(appld::dwa::localPlanEnd(path, 0.0, 0.0, map, end));
-  EXPECT_EQ(end.x, 6.0);
+  appld::PlanSpan span;
+  using appld::dwa::localPlanSpan;
+  ASSERT_TRUE(localPlanSpan(path, 0.0, 0.0, map, span));
+  EXPECT_EQ(span.first, 0u);
+  EXPECT_EQ(span.last, 6u);
   // A plan that ends inside: its last point.
   path.resize(4);
-  ASSERT_TRUE(appld::dwa::localPlanEnd(path, 0.0, 0.0, map, end));
-  EXPECT_EQ(end.x, 3.0);
-  // Leading points beyond 5 m are skipped; the end is where the plan leaves again.
+  ASSERT_TRUE(localPlanSpan(path, 0.0, 0.0, map, span));
+  EXPECT_EQ(span.last, 3u);
+  // Leading points beyond 5 m are skipped and prunePlan drops those 1 m or more away;
+  // the end is where the plan leaves again.
   const std::vector<appld::Point2> loop = {{0, 7}, {0, 4}, {0, 0.5}, {4, 0}, {6, 0}, {0, 0}};
-  ASSERT_TRUE(appld::dwa::localPlanEnd(loop, 0.0, 0.0, map, end));
-  EXPECT_EQ(end.x, 6.0);
-  EXPECT_EQ(end.y, 0.0);
+  ASSERT_TRUE(localPlanSpan(loop, 0.0, 0.0, map, span));
+  EXPECT_EQ(span.first, 2u);
+  EXPECT_EQ(span.last, 4u);
   // prunePlan drops every kept point 1 m or more away: nothing is left.
   const std::vector<appld::Point2> far = {{1.5, 0}, {3, 0}};
-  EXPECT_FALSE(appld::dwa::localPlanEnd(far, 0.0, 0.0, map, end));
-  EXPECT_FALSE(appld::dwa::localPlanEnd({{0, 7}, {0, 8}}, 0.0, 0.0, map, end));
-  EXPECT_FALSE(appld::dwa::localPlanEnd({}, 0.0, 0.0, map, end));
+  EXPECT_FALSE(localPlanSpan(far, 0.0, 0.0, map, span));
+  EXPECT_FALSE(localPlanSpan({{0, 7}, {0, 8}}, 0.0, 0.0, map, span));
+  EXPECT_FALSE(localPlanSpan({}, 0.0, 0.0, map, span));
 }
 
 TEST(Dwa, PlanEndCapsTheCommand) {
@@ -342,14 +459,17 @@ TEST(Dwa, RotationLookingAtABlockedCellIsTaken) {
   EXPECT_LE(f.map.distanceAt(cx, cy), 0.265);
 
   // With 3 v_theta samples the rotations are -1, 0 and 1 rad/s and the step is 1: none
-  // turns by more than one step, so ROS takes none, though all three are legal.
+  // turns by more than one step, so ROS takes none, though all three are legal, and
+  // backs up into the corridor behind instead.
   DwaParams coarse;
   coarse.vtheta_samples = 3;
   dwa.setParams(coarse.toVector());
+  dwa.reset();
   const auto none = dwa.plan(f.view(), {0, 0, 0}, {0.0, 0.0});
-  EXPECT_FALSE(none.valid);
+  EXPECT_TRUE(none.valid);
+  EXPECT_EQ(none.cmd.v, -0.5);
   EXPECT_EQ(none.cmd.omega, 0.0);
-  EXPECT_STREQ(none.reason, "only in-place rotations are legal, and none qualifies");
+  EXPECT_EQ(none.work.rollouts, 6 * 3 + 3 + 1);
 }
 
 TEST(Dwa, EqualCostsKeepTheFirstSampleInRosOrder) {
@@ -373,4 +493,36 @@ TEST(Dwa, EqualCostsKeepTheFirstSampleInRosOrder) {
   ASSERT_TRUE(r.valid);
   EXPECT_EQ(r.cmd.v, 0.0);
   EXPECT_GE(std::fabs(r.cmd.omega), 0.314);
+}
+
+TEST(Dwa, SharedGridsGiveTheSameCommandsAsOwnGrids) {
+  // Posts every ~0.9 m: the footprint often covers cells MapGrid blocks, so both the
+  // cached grids and the per-cycle within_robot path grid are exercised.
+  scenes::Frame f(scenes::costmap([](double x, double y) {
+                    const double px = std::remainder(x, 0.9), py = std::remainder(y, 0.9);
+                    return std::hypot(px, py) < 0.08 && std::hypot(x, y) > 0.3;
+                  }),
+                  {0, 0}, {3.0, 1.0, 0.0});
+  f.path = {{0, 0}, {0.4, 0.45}, {1.35, 0.45}, {3.0, 1.0}};
+  const appld::MapGridCache cache;
+  appld::PlanningFrame shared = f.view();
+  shared.map_grids = &cache;
+  for (double r : {0.15, 0.30, 0.55}) {
+    DwaParams p;
+    p.inflation_radius = r;
+    DwaPlanner own, cached;
+    own.setParams(p.toVector());
+    cached.setParams(p.toVector());
+    for (int k = 0; k < 12; ++k) {
+      const appld::Pose2D pose{0.05 * k, 0.04 * k, 0.1 * k - 0.4};
+      const appld::Velocity vel{0.05 * (k % 5), 0.3 - 0.05 * k};
+      const auto a = own.plan(f.view(), pose, vel);
+      const auto b = cached.plan(shared, pose, vel);
+      EXPECT_EQ(a.valid, b.valid);
+      EXPECT_EQ(a.cmd.v, b.cmd.v);
+      EXPECT_EQ(a.cmd.omega, b.cmd.omega);
+      EXPECT_EQ(a.work.steps, b.work.steps);
+    }
+  }
+  EXPECT_GT(cache.memoryBytes(), 0u);
 }

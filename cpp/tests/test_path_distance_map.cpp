@@ -5,6 +5,10 @@
 
 namespace {
 
+using appld::DistanceGrid;
+using appld::InflationModel;
+using appld::MapGridBlocking;
+
 // A 7 x 5 grid (0.1 m cells) with a lethal wall at column 3, rows 0..2:
 //   y=4  . . . . . . .
 //   y=3  . . . . . . .
@@ -17,49 +21,132 @@ appld::Costmap handDrawn() {
   return appld::Costmap(lethal, 7, 5, 0.1, {0.0, 0.0});
 }
 
+// Inscribed radius below one cell: only lethal cells cost 253 or more.
+MapGridBlocking lethalOnly(double resolution) {
+  return MapGridBlocking(InflationModel({0.05, 0.1, 10.0}, resolution));
+}
+
+struct Grids {
+  DistanceGrid path, goal;
+};
+
+Grids grids(const appld::Costmap& map, const std::vector<appld::Point2>& path,
+            const MapGridBlocking& blocking) {
+  const auto plan = appld::adjustPlanResolution(path, {0, path.size() - 1}, map.resolution());
+  Grids g;
+  appld::computePathGrid(map, plan, blocking, nullptr, g.path);
+  appld::computeGoalGrid(map, plan, blocking, g.goal);
+  return g;
+}
+
+int at(const DistanceGrid& g, int x, int y) { return g.dist[y * 7 + x]; }
+
 }  // namespace
 
-TEST(PathDistanceMaps, BfsDistancesOnHandDrawnGrid) {
+TEST(MapGrid, BfsDistancesOnHandDrawnGrid) {
   const appld::Costmap map = handDrawn();
   // Path along row 4 from x=0 to x=6 (cell centres).
-  const std::vector<appld::Point2> path = {{0.05, 0.45}, {0.65, 0.45}};
-  // Inscribed radius below one cell: only the lethal cells are blocked.
-  const auto m = appld::computePathDistanceMaps(map, path, 0.05);
-  ASSERT_TRUE(m.has_path);
-  auto at = [&](const std::vector<std::uint16_t>& v, int x, int y) { return v[y * 7 + x]; };
-  EXPECT_EQ(at(m.path_dist, 0, 4), 0);
-  EXPECT_EQ(at(m.path_dist, 0, 0), 4);
-  EXPECT_EQ(at(m.path_dist, 2, 1), 3);
-  EXPECT_EQ(at(m.path_dist, 3, 1), appld::PathDistanceMaps::kUnreachable);  // wall
+  const Grids m = grids(map, {{0.05, 0.45}, {0.65, 0.45}}, lethalOnly(0.1));
+  ASSERT_TRUE(m.path.seeded);
+  EXPECT_EQ(at(m.path, 0, 4), 0);
+  EXPECT_EQ(at(m.path, 0, 0), 4);
+  EXPECT_EQ(at(m.path, 2, 1), 3);
+  EXPECT_EQ(at(m.path, 3, 1), DistanceGrid::kUnreachable);  // wall
   // Goal is the last path cell, (6, 4).
-  EXPECT_EQ(at(m.goal_dist, 6, 4), 0);
-  EXPECT_EQ(at(m.goal_dist, 6, 0), 4);
-  EXPECT_EQ(at(m.goal_dist, 0, 0), 10);  // 6 across + 4 up, the wall is not in the way
+  EXPECT_EQ(m.goal.goal_cell, 4 * 7 + 6);
+  EXPECT_EQ(at(m.goal, 6, 4), 0);
+  EXPECT_EQ(at(m.goal, 6, 0), 4);
+  EXPECT_EQ(at(m.goal, 0, 0), 10);  // 6 across + 4 up, the wall is not in the way
   // From (2,0) a monotone route up column 2 and along row 3 passes the wall's top:
   // 4 + 4 = 8 steps. From (4,0), right of the wall, also 2 + 4 = 6.
-  EXPECT_EQ(at(m.goal_dist, 2, 0), 8);
-  EXPECT_EQ(at(m.goal_dist, 4, 0), 6);
-  // Path distance from (4,0): straight up to row 4, 4 steps.
-  EXPECT_EQ(at(m.path_dist, 4, 0), 4);
+  EXPECT_EQ(at(m.goal, 2, 0), 8);
+  EXPECT_EQ(at(m.goal, 4, 0), 6);
+  EXPECT_EQ(at(m.path, 4, 0), 4);
 }
 
-TEST(PathDistanceMaps, InscribedCellsAreBlocked) {
+TEST(MapGrid, InscribedCellsAreBlocked) {
   const appld::Costmap map = handDrawn();
-  const std::vector<appld::Point2> path = {{0.05, 0.45}, {0.65, 0.45}};
-  const auto m = appld::computePathDistanceMaps(map, path, 0.1);
-  // (2,1) is 0.1 m from the wall: blocked at inscribed radius 0.1.
-  EXPECT_EQ(m.path_dist[1 * 7 + 2], appld::PathDistanceMaps::kUnreachable);
-  EXPECT_EQ(m.path_dist[1 * 7 + 1], 3);
+  // Inscribed radius and inflation radius one cell: the ring next to the wall costs 253.
+  const MapGridBlocking blocking(InflationModel({0.1, 0.1, 10.0}, 0.1));
+  const Grids m = grids(map, {{0.05, 0.45}, {0.65, 0.45}}, blocking);
+  EXPECT_EQ(at(m.path, 2, 1), DistanceGrid::kUnreachable);
+  EXPECT_EQ(at(m.path, 1, 1), 3);
 }
 
-TEST(PathDistanceMaps, PathOutsideWindowHasNoPath) {
+TEST(MapGrid, BlockingFollowsTheInflationRadius) {
+  // Jackal: inscribed 0.265 m at 0.05 m cells. With inflation_radius 0.15 costmap_2d
+  // inflates only 3 cells deep, so blocked cells are those within sqrt(9) cells; the
+  // cell 4 cells away (0.20 m, inside the inscribed radius) is free in ROS.
+  const MapGridBlocking narrow(InflationModel({0.265, 0.15, 10.0}, 0.05));
+  EXPECT_EQ(narrow.key(), 9);
+  // With 0.30 every cell within the inscribed radius: sqrt(28) * 0.05 = 0.2646 <= 0.265.
+  const MapGridBlocking wide(InflationModel({0.265, 0.30, 10.0}, 0.05));
+  EXPECT_EQ(wide.key(), 28);
+  // A lethal cell at column 0 of a 10 x 1 strip.
+  std::vector<std::uint8_t> lethal(10, 0);
+  lethal[0] = 1;
+  const appld::Costmap strip(lethal, 10, 1, 0.05, {0.0, 0.0});
+  EXPECT_TRUE(narrow.blocked(strip, 0));
+  EXPECT_TRUE(narrow.blocked(strip, 3));
+  EXPECT_FALSE(narrow.blocked(strip, 4));
+  EXPECT_TRUE(wide.blocked(strip, 5));
+  EXPECT_FALSE(wide.blocked(strip, 6));
+  // Only the lethal cells when the inscribed radius is below one cell.
+  EXPECT_EQ(lethalOnly(0.1).key(), 0);
+  EXPECT_EQ(lethalOnly(0.05).key(), 1);
+}
+
+TEST(MapGrid, PlanCellsInsideObstaclesAreSeeds) {
+  // setTargetCells seeds every plan cell whatever its cost: the path through the wall's
+  // cell (3, 1) gives it distance 0, and the search leaves it into free neighbours.
   const appld::Costmap map = handDrawn();
-  const std::vector<appld::Point2> path = {{5.0, 5.0}, {6.0, 6.0}};
-  const auto m = appld::computePathDistanceMaps(map, path, 0.05);
-  EXPECT_FALSE(m.has_path);
+  const Grids m = grids(map, {{0.05, 0.15}, {0.65, 0.15}}, lethalOnly(0.1));
+  EXPECT_EQ(at(m.path, 3, 1), 0);
+  EXPECT_EQ(at(m.path, 3, 3), 3);                           // from the seed (2, 1): (3, 2) is wall
+  EXPECT_EQ(at(m.path, 3, 0), DistanceGrid::kUnreachable);  // wall, not a plan cell
+  // The local goal is the stretch's last point, (6, 1), and the goal search starts there.
+  EXPECT_EQ(m.goal.goal_cell, 1 * 7 + 6);
 }
 
-TEST(PathDistanceMaps, GoalDistanceAsMapGridHoldsIt) {
+TEST(MapGrid, AdjustPlanResolutionInsertsWhereMoreThanOneCellApart) {
+  // 0.25 m apart at 0.1 m cells: ceil(2.5) = 3 steps, 2 points inserted; 0.1 m apart
+  // (not more than one cell): none.
+  const std::vector<appld::Point2> path = {{0.0, 0.0}, {0.25, 0.0}, {0.25, 0.1}};
+  const auto out = appld::adjustPlanResolution(path, {0, 2}, 0.1);
+  ASSERT_EQ(out.size(), 5u);
+  EXPECT_NEAR(out[1].x, 0.25 / 3, 1e-12);
+  EXPECT_NEAR(out[2].x, 0.5 / 3, 1e-12);
+  EXPECT_EQ(out[3].x, 0.25);
+  EXPECT_EQ(out[4].y, 0.1);
+  // Only the span's points.
+  EXPECT_EQ(appld::adjustPlanResolution(path, {1, 2}, 0.1).size(), 2u);
+}
+
+TEST(MapGrid, CellsUnderTheRobotAreCrossedByThePathSearchOnly) {
+  // A 7 x 1 corridor whose middle cell (3, 0) is lethal; the path covers cell 0 only.
+  std::vector<std::uint8_t> lethal(7, 0);
+  lethal[3] = 1;
+  const appld::Costmap map(lethal, 7, 1, 0.1, {0.0, 0.0});
+  const auto plan = appld::adjustPlanResolution({{0.05, 0.05}}, {0, 0}, 0.1);
+  DistanceGrid blocked_path, open_path, goal;
+  appld::computePathGrid(map, plan, lethalOnly(0.1), nullptr, blocked_path);
+  EXPECT_EQ(blocked_path.dist[6], DistanceGrid::kUnreachable);
+  std::vector<std::uint8_t> within(7, 0);
+  within[3] = 1;
+  appld::computePathGrid(map, plan, lethalOnly(0.1), &within, open_path);
+  EXPECT_EQ(open_path.dist[3], 3);
+  EXPECT_EQ(open_path.dist[6], 6);
+}
+
+TEST(MapGrid, PathOutsideWindowSeedsNothing) {
+  const appld::Costmap map = handDrawn();
+  const Grids m = grids(map, {{5.0, 5.0}, {6.0, 6.0}}, lethalOnly(0.1));
+  EXPECT_FALSE(m.path.seeded);
+  EXPECT_FALSE(m.goal.seeded);
+  EXPECT_EQ(m.path.dist[0], DistanceGrid::kUnreachable);
+}
+
+TEST(MapGrid, GoalDistanceAsMapGridHoldsIt) {
   // 7 x 5 at 0.1 m; path along row 4, so the local goal is (6, 4).
   //   y=4  . . . . . . .
   //   y=3  . # # # . . .
@@ -71,15 +158,37 @@ TEST(PathDistanceMaps, GoalDistanceAsMapGridHoldsIt) {
   lethal[2 * 7 + 1] = lethal[2 * 7 + 3] = 1;
   for (int y = 0; y <= 1; ++y) lethal[y * 7 + 5] = lethal[y * 7 + 6] = 1;
   const appld::Costmap map(lethal, 7, 5, 0.1, {0.0, 0.0});
-  const auto m = appld::computePathDistanceMaps(map, {{0.05, 0.45}, {0.65, 0.45}}, 0.05);
-  ASSERT_TRUE(m.has_path);
+  const MapGridBlocking blocking = lethalOnly(0.1);
+  const Grids m = grids(map, {{0.05, 0.45}, {0.65, 0.45}}, blocking);
+  ASSERT_TRUE(m.goal.seeded);
   using appld::dwa::mapGridGoalDistance;
   // Reached: the BFS distance, 6 across and 4 down.
-  EXPECT_EQ(mapGridGoalDistance(m, map, 0, 0, 0.05), 10.0);
+  EXPECT_EQ(mapGridGoalDistance(m.goal, map, blocking, 0, 0), 10.0);
   // Blocked next to a reached cell: MapGrid's obstacleCosts(), the cell count.
-  EXPECT_EQ(mapGridGoalDistance(m, map, 1, 3, 0.05), 35.0);
-  EXPECT_EQ(mapGridGoalDistance(m, map, 5, 0, 0.05), 35.0);
+  EXPECT_EQ(mapGridGoalDistance(m.goal, map, blocking, 1, 3), 35.0);
+  EXPECT_EQ(mapGridGoalDistance(m.goal, map, blocking, 5, 0), 35.0);
   // Never met by the BFS: unreachableCellCosts(), one more, whether free or blocked.
-  EXPECT_EQ(mapGridGoalDistance(m, map, 2, 2, 0.05), 36.0);
-  EXPECT_EQ(mapGridGoalDistance(m, map, 6, 0, 0.05), 36.0);
+  EXPECT_EQ(mapGridGoalDistance(m.goal, map, blocking, 2, 2), 36.0);
+  EXPECT_EQ(mapGridGoalDistance(m.goal, map, blocking, 6, 0), 36.0);
+}
+
+TEST(MapGridCache, OneEntryPerBlockingAndSpanEqualToADirectBuild) {
+  const appld::Costmap map = handDrawn();
+  const std::vector<appld::Point2> path = {{0.05, 0.45}, {0.35, 0.45}, {0.65, 0.45}};
+  const appld::MapGridCache cache;
+  EXPECT_EQ(cache.memoryBytes(), 0u);
+  const MapGridBlocking loose = lethalOnly(0.1);
+  const MapGridBlocking tight(InflationModel({0.1, 0.1, 10.0}, 0.1));
+  const auto& a = cache.get(map, path, loose, {0, 2});
+  const Grids direct = grids(map, path, loose);
+  EXPECT_EQ(a.path.dist, direct.path.dist);
+  EXPECT_EQ(a.goal.dist, direct.goal.dist);
+  EXPECT_EQ(&cache.get(map, path, loose, {0, 2}), &a);  // kept, not rebuilt
+  EXPECT_EQ(cache.memoryBytes(), 2 * 35 * sizeof(std::uint16_t));
+  const auto& b = cache.get(map, path, tight, {0, 2});
+  EXPECT_NE(&b, &a);
+  EXPECT_EQ(b.path.dist[1 * 7 + 2], DistanceGrid::kUnreachable);
+  const auto& c = cache.get(map, path, loose, {0, 1});  // a shorter span: goal (3, 4)
+  EXPECT_EQ(c.goal.goal_cell, 4 * 7 + 3);
+  EXPECT_EQ(cache.memoryBytes(), 3 * 2 * 35 * sizeof(std::uint16_t));
 }

@@ -1,7 +1,9 @@
 // One DWA cycle in a cluttered scene: the whole cycle (scan -> rolling costmap update
 // -> distance field -> path/goal maps -> DWA) and the planning part alone (costmap
 // precomputed), at the Jackal defaults and at vx_samples 20 x vtheta_samples 60.
-// Prints microseconds per cycle; the targets are <= 100 us (planning, defaults) and
+// The planning part is timed with both bias scalings (meter_scoring's quirk, see
+// DwaBiasScaling). Prints microseconds per cycle; the targets are <= 100 us (planning, defaults)
+// and
 // <= 2 ms (whole cycle).
 #include <cmath>
 #include <cstdio>
@@ -45,14 +47,18 @@ int main() {
   const std::vector<appld::Point2> path = {{10.0, 10.0}, {16.0, 12.0}};
   const appld::Pose2D goal{16.0, 12.0, 0.0};
 
+  appld::dwa::DwaFixedConfig unscaled_config;
+  unscaled_config.bias_scaling = appld::dwa::DwaBiasScaling::kNone;
   appld::dwa::DwaPlanner dwa;
+  appld::dwa::DwaPlanner unscaled(unscaled_config);
   appld::RollingCostmap rolling;
   rolling.update(scan, pose);
   const appld::Costmap map = rolling.snapshot();
-  const auto maps = appld::computePathDistanceMaps(map, path, dwa.footprint().inscribedRadius());
+  // The planning figure reuses the grids (as replay does); the whole cycle builds them.
+  const appld::MapGridCache grids;
   appld::PlanningFrame frame;
   frame.costmap = &map;
-  frame.maps = &maps;
+  frame.map_grids = &grids;
   frame.path = &path;
   frame.goal = goal;
 
@@ -77,14 +83,17 @@ int main() {
         [&] {
           rolling.update(scan, pose);
           const appld::Costmap m = rolling.snapshot();
-          const auto mg =
-              appld::computePathDistanceMaps(m, path, dwa.footprint().inscribedRadius());
           appld::PlanningFrame f = frame;
           f.costmap = &m;
-          f.maps = &mg;
+          f.map_grids = nullptr;
           last = dwa.plan(f, pose, v);
         },
         300);
+    unscaled.setParams(p.toVector());
+    appld::PlanResult other;
+    const double unscaled_us = microsPerCall([&] { other = unscaled.plan(frame, pose, v); }, 2000);
+    std::printf("%-28s planning %8.1f us   with bias_scaling none   cmd (%.2f, %.2f)\n", c.name,
+                unscaled_us, other.cmd.v, other.cmd.omega);
     if (c.vx == 6) plan_defaults = plan_us;
     std::printf(
         "%-28s planning %8.1f us   whole cycle %8.1f us   rollouts %lld steps %lld  cmd (%.2f, "

@@ -48,6 +48,7 @@ class APPLD_API InflationModel {
   double cutoff() const { return cutoff_; }
   // The inflation radius in whole cells, as costmap_2d rounds it.
   int cellRadius() const { return cell_radius_; }
+  double resolution() const { return resolution_; }
   const InflationParams& params() const { return params_; }
 
  private:

@@ -17,8 +17,10 @@ namespace appld {
 // Inputs of one control cycle that do not depend on the planner's parameters.
 struct PlanningFrame {
   const Costmap* costmap = nullptr;
-  const PathDistanceMaps* maps = nullptr;
   const std::vector<Point2>* path = nullptr;  // global path, world frame, from the robot on
+  // Optional: grids already built for this costmap and path, shared by the cycles that
+  // plan on it (the DWA builds its own without).
+  const MapGridCache* map_grids = nullptr;
   Pose2D goal;
 };
 

@@ -1,12 +1,22 @@
 // base_local_planner's MapGrid: for every cell of the local costmap, the 4-connected
-// grid distance (in cells) to the nearest cell of the global path, and to the local
-// goal (the last path point inside the window). Cells within the inscribed radius of
-// an obstacle are blocked, as MapGrid blocks inscribed cells; because they are taken
-// from the distance field and not from an inflated cost, the maps do not depend on
-// the tuned inflation_radius and are computed once per frame.
+// grid distance (in cells) to the nearest cell of the plan, and to the local goal.
+// As TrajectoryPlanner::findBestPath builds them each cycle:
+//  - the plan is the part TrajectoryPlannerROS hands over (a PlanSpan of the global
+//    path), densified by adjustPlanResolution: points are inserted only where two
+//    consecutive points are more than one cell apart;
+//  - every cell holding a plan point of the plan's first stretch inside the map is a
+//    seed (distance 0), whatever its cost; the local goal is that stretch's last point;
+//  - the breadth-first search stops at cells whose cost is inscribed or lethal (>= 253
+//    under the planner's inflation: MapGridBlocking), except, for the path grid only,
+//    the cells under the robot's footprint at the start of the cycle (within_robot).
+// Both grids depend on the tuned inflation_radius only through which cells are blocked,
+// and there are few distinct blockings, so MapGridCache keeps one pair per blocking and
+// plan span for a costmap that many cycles share (replay, the closed loop).
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "appld/costmap.hpp"
@@ -14,24 +24,78 @@
 
 namespace appld {
 
-struct PathDistanceMaps {
-  static constexpr std::uint16_t kUnreachable = 0xFFFF;
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint16_t> path_dist;
-  std::vector<std::uint16_t> goal_dist;
-  Point2 local_goal;
-  bool has_path = false;  // false when no path cell lies inside the window
+// Which cells the search stops at: lethal ones, and those the planner's inflation
+// prices at 253. With inflation_radius below the inscribed radius that is only the
+// inflated rings, ceil(inflation_radius / resolution) cells deep (costmap_2d inflates
+// no farther), so the blocking depends on theta.
+class APPLD_API MapGridBlocking {
+ public:
+  explicit MapGridBlocking(const InflationModel& inflation);
+
+  bool blocked(const Costmap& map, std::size_t i) const {
+    const double d = map.distance()[i];
+    if (d <= 0.0) return true;
+    const double cells = d * inv_resolution_;
+    return std::floor(cells * cells + 0.5) <= max_squared_cells_;
+  }
+  // Two blockings with the same key block the same cells of any costmap at this
+  // resolution: the largest squared cell distance that costs 253.
+  int key() const { return static_cast<int>(max_squared_cells_); }
+
+ private:
+  double inv_resolution_;
+  double max_squared_cells_;
 };
 
-// Whether the maps treat cell `i` as an obstacle: within the inscribed radius of a
-// lethal cell.
-inline bool pathMapBlocked(const Costmap& map, std::size_t i, double inscribed_radius) {
-  return map.distance()[i] <= inscribed_radius + kDistanceTolerance;
-}
+// The points [first, last] of a global path that TrajectoryPlannerROS keeps for a cycle.
+struct PlanSpan {
+  std::size_t first = 0;
+  std::size_t last = 0;
+  bool operator==(const PlanSpan& o) const { return first == o.first && last == o.last; }
+};
 
-APPLD_API PathDistanceMaps computePathDistanceMaps(const Costmap& costmap,
-                                                   const std::vector<Point2>& path,
-                                                   double inscribed_radius);
+// MapGrid::adjustPlanResolution on the span's points.
+APPLD_API std::vector<Point2> adjustPlanResolution(const std::vector<Point2>& path, PlanSpan span,
+                                                   double resolution);
+
+struct DistanceGrid {
+  static constexpr std::uint16_t kUnreachable = 0xFFFF;
+  std::vector<std::uint16_t> dist;  // cells; kUnreachable: blocked or never reached
+  bool seeded = false;              // false: no plan point lies inside the map
+  int goal_cell = -1;               // the goal grid's seed
+};
+
+// The path grid: BFS from every plan cell. `within_robot`, when given, holds one flag
+// per cell; flagged cells are never blocked.
+APPLD_API void computePathGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                               const MapGridBlocking& blocking,
+                               const std::vector<std::uint8_t>* within_robot, DistanceGrid& out);
+// The goal grid: BFS from the local goal's cell.
+APPLD_API void computeGoalGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                               const MapGridBlocking& blocking, DistanceGrid& out);
+
+struct MapGrids {
+  DistanceGrid path;
+  DistanceGrid goal;
+};
+
+// One costmap's grids, computed on first request and kept; safe to share between
+// threads (each request takes the cache's lock, the computation runs under it).
+class APPLD_API MapGridCache {
+ public:
+  // `map` and `path` must be the ones every get() passes.
+  const MapGrids& get(const Costmap& map, const std::vector<Point2>& path,
+                      const MapGridBlocking& blocking, PlanSpan span) const;
+  std::size_t memoryBytes() const;
+
+ private:
+  struct Entry {
+    int key;
+    PlanSpan span;
+    std::unique_ptr<MapGrids> grids;
+  };
+  mutable std::mutex mutex_;
+  mutable std::vector<Entry> entries_;
+};
 
 }  // namespace appld

@@ -1,8 +1,9 @@
 // Replay of a recorded demonstration through a planner with parameters theta, and the
 // behaviour-cloning loss of the paper's Fig. 4. Everything that does not depend on
-// theta — each frame's local costmap (lethal grid + distance field), its global path
-// and its path/goal distance maps — is computed once into a ReplayCache that any
-// number of threads read at once; one evaluation is then a pass over the controller
+// theta — each frame's local costmap (lethal grid + distance field) and its global
+// path — is computed once into a ReplayCache that any number of threads read at once
+// (the DWA's MapGrid grids, which depend on theta's inflation_radius, are added to it
+// per blocking radius as evaluations need them); one evaluation is then a pass over the controller
 // schedule calling the planner and matching its outputs to the demonstrated commands.
 #pragma once
 
@@ -45,9 +46,11 @@ struct ReplayFrame {
   double time;
   Pose2D pose;  // newest odometry at or before the scan
   Costmap costmap;
-  PathDistanceMaps maps;
   std::vector<Point2> path;
   bool has_path;  // false when no global path exists from this pose
+  // The DWA's MapGrid grids for this costmap, built on first use and shared by every
+  // evaluation (one pair per blocking radius and plan span).
+  std::unique_ptr<MapGridCache> map_grids;
 };
 
 class APPLD_API ReplayCache {
@@ -63,7 +66,7 @@ class APPLD_API ReplayCache {
   // Index of the newest scan frame / odometry sample at or before t, or -1.
   int frameAt(double t) const;
   int odomAt(double t) const;
-  // Bytes held by the frames.
+  // Bytes held by the frames (the MapGrid grids built so far included).
   std::size_t memoryBytes() const;
 
  private:

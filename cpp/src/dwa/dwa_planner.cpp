@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "appld/dwa/footprint_cells.hpp"
+#include "appld/dwa/goal_approach.hpp"
 #include "appld/dwa/local_plan.hpp"
 #include "appld/dwa/map_grid_critic.hpp"
 
@@ -40,84 +42,95 @@ void DwaPlanner::setParams(const std::vector<double>& values) {
   values_ = values;
 }
 
-DwaPlanner::Scored DwaPlanner::scoreRollout(const PlanningFrame& frame, const Pose2D& pose,
-                                            const Velocity& velocity,
-                                            const VelocitySample& sample) const {
-  const Costmap& map = *frame.costmap;
-  const PathDistanceMaps& maps = *frame.maps;
+void DwaPlanner::reset() {
+  state_.reset();
+  rotating_to_goal_ = false;
+}
+
+DwaPlanner::Scored DwaPlanner::scoreRollout(const Costmap& map, const Grids& grids,
+                                            const Pose2D& pose, const Velocity& velocity, double vx,
+                                            double vtheta) const {
+  const double unit = mapGridUnit(config(), map.resolution());
   RolloutObstacleState obstacle;
   MapGridScore last{0.0, 0.0, true};
-  bool legal = true;
+  double illegal = 0.0;
   Pose2D end = pose;
-  const int steps = generator_.rollout(pose, velocity, sample.vx, sample.vtheta,
-                                       [&](const Pose2D& p, double c, double s) {
-                                         std::size_t cell;
-                                         if (!obstacle_.visit(map, p, c, s, obstacle, cell)) {
-                                           legal = false;
-                                           return false;
-                                         }
-                                         last = mapGridScore(maps, cell, map.resolution());
-                                         if (!last.reachable) {
-                                           legal = false;
-                                           return false;
-                                         }
-                                         end = p;
-                                         return true;
-                                       });
-  if (!legal) return {-1.0, steps, end};
+  const int steps =
+      generator_.rollout(pose, velocity, vx, vtheta, [&](const Pose2D& p, double c, double s) {
+        std::size_t cell;
+        if (!obstacle_.visit(map, p, c, s, obstacle, cell)) {
+          illegal = -1.0;
+          return false;
+        }
+        last = mapGridScore(*grids.path, *grids.goal, cell, unit);
+        if (!last.reachable) {
+          illegal = -2.0;
+          return false;
+        }
+        end = p;
+        return true;
+      });
+  if (illegal < 0.0) return {illegal, steps, end};
   const double cost = params_.pdist_scale * last.path_dist + params_.gdist_scale * last.goal_dist +
                       params_.occdist_scale * obstacle_.cost(obstacle);
   return {cost, steps, end};
 }
 
-PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
-                            const Velocity& velocity) {
-  PlanResult result;
-  if (frame.costmap == nullptr || frame.maps == nullptr) {
-    result.reason = "no costmap";
-    return result;
-  }
-  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta) ||
-      !std::isfinite(velocity.v) || !std::isfinite(velocity.omega)) {
-    result.reason = "pose or velocity is not finite";
-    return result;
-  }
-  if (std::hypot(frame.goal.x - pose.x, frame.goal.y - pose.y) <= config().xy_goal_tolerance) {
-    result.valid = true;
-    result.goal_reached = true;
-    result.reason = "goal reached";
-    return result;
-  }
-  if (!frame.maps->has_path) {
-    result.reason = "global path does not enter the local costmap";
-    return result;
-  }
+DwaPlanner::Grids DwaPlanner::mapGrids(const PlanningFrame& frame, PlanSpan span,
+                                       const Pose2D& start) {
   const Costmap& map = *frame.costmap;
-  Point2 plan_end;
-  if (frame.path == nullptr || !localPlanEnd(*frame.path, pose.x, pose.y, map, plan_end)) {
-    result.reason = "global path does not pass within 1 m of the robot";
-    return result;
+  const MapGridBlocking blocking(obstacle_.inflation());
+  std::vector<Point2> plan;
+  const MapGrids* base = nullptr;
+  if (frame.map_grids != nullptr) {
+    base = &frame.map_grids->get(map, *frame.path, blocking, span);
+  } else {
+    plan = adjustPlanResolution(*frame.path, span, map.resolution());
+    computePathGrid(map, plan, blocking, nullptr, own_.path);
+    computeGoalGrid(map, plan, blocking, own_.goal);
+    base = &own_;
   }
-  obstacle_.setInflation(inflationFor(footprint_, params_, config(), map.resolution()));
+  // Cells under the footprint matter only when one of them would block the search.
+  const std::vector<GridCell> cells = footprintCells(footprint_.polygon(), start, map);
+  bool covers_blocked = false;
+  for (const GridCell& c : cells) {
+    if (map.inBounds(c.x, c.y) && blocking.blocked(map, map.index(c.x, c.y))) {
+      covers_blocked = true;
+      break;
+    }
+  }
+  if (!covers_blocked) return {&base->path, &base->goal};
+  within_robot_.assign(static_cast<std::size_t>(map.width()) * map.height(), 0);
+  for (const GridCell& c : cells) {
+    if (map.inBounds(c.x, c.y)) within_robot_[map.index(c.x, c.y)] = 1;
+  }
+  if (plan.empty()) plan = adjustPlanResolution(*frame.path, span, map.resolution());
+  computePathGrid(map, plan, blocking, &within_robot_, own_path_);
+  return {&own_path_, &base->goal};
+}
 
-  const Pose2D start{asRosFloat(pose.x), asRosFloat(pose.y), asRosAngle(pose.theta)};
-  const Velocity current{asRosFloat(velocity.v), asRosAngle(velocity.omega)};
-  const VelocityWindow window = computeWindow(
-      current, params_, config(), std::hypot(plan_end.x - start.x, plan_end.y - start.y));
+PlanResult DwaPlanner::bestPath(const Costmap& map, const Grids& grids, const Pose2D& start,
+                                const Velocity& current, double plan_end_distance) {
+  PlanResult result;
+  const VelocityWindow window = computeWindow(current, params_, config(), plan_end_distance);
   sampleVelocities(window, params_, config(), samples_);
+  const MapGridBlocking blocking(obstacle_.inflation());
 
   double best_cost = -1.0;
   VelocitySample best{0.0, 0.0, false, 0.0};
-  bool any_legal = false;
   double heading_dist = std::numeric_limits<double>::max();
-  const double r_in = footprint_.inscribedRadius();
-  for (const VelocitySample& s : samples_) {
-    const Scored scored = scoreRollout(frame, start, current, s);
+  const bool escaping = state_.escaping();
+  auto count = [&](const Scored& s) {
     result.work.rollouts += 1;
-    result.work.steps += scored.steps;
-    result.work.footprint_checks += scored.steps;
+    result.work.steps += s.steps;
+    result.work.footprint_checks += s.steps;
+  };
+  for (const VelocitySample& s : samples_) {
+    // During an escape createTrajectories does not try moving forward.
+    if (!s.in_place && escaping) continue;
+    const Scored scored = scoreRollout(map, grids, start, current, s.vx, s.vtheta);
+    count(scored);
     if (scored.cost < 0) continue;
-    any_legal = true;
     if (!s.in_place) {
       if (best_cost < 0 || scored.cost < best_cost) {
         best_cost = scored.cost;
@@ -135,23 +148,98 @@ PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
     const double ay = scored.end.y + config().heading_lookahead * std::sin(scored.end.theta);
     int cx, cy;
     if (!map.worldToCell(ax, ay, cx, cy)) continue;
-    const double ahead = mapGridGoalDistance(*frame.maps, map, cx, cy, r_in);
-    // ROS takes a right (negative) or left (positive) turn unless an oscillation flag
-    // forbids it (none here); a zero sample, possible only when the window's min is
-    // not below its max, is never taken.
-    if (ahead < heading_dist && s.sampled_vtheta != 0.0) {
+    const double ahead = mapGridGoalDistance(*grids.goal, map, blocking, cx, cy);
+    if (ahead < heading_dist && state_.allowsRotation(s.sampled_vtheta)) {
       heading_dist = ahead;
       best_cost = scored.cost;
       best = s;
     }
   }
-  if (best_cost < 0) {
-    result.reason =
-        any_legal ? "only in-place rotations are legal, and none qualifies" : "no legal rollout";
+  if (best_cost >= 0) {
+    state_.afterLegal(best.vx, best.vtheta, start, config());
+    result.valid = true;
+    result.cmd = {best.vx, best.vtheta};
+    return result;
+  }
+  // Nothing legal: roll out escape_vel straight back, and back up even when the
+  // footprint hits (ROS turns that rollout's -1 into a cost of 1).
+  const Scored backup = scoreRollout(map, grids, start, current, config().escape_vel, 0.0);
+  count(backup);
+  state_.afterEscape(backup.cost > -2.0, start, config());
+  if (backup.cost <= -2.0) {
+    result.reason = grids.path->seeded ? "no legal rollout, and backing up cannot reach the plan"
+                                       : "global path does not enter the local costmap";
     return result;
   }
   result.valid = true;
-  result.cmd = {best.vx, best.vtheta};
+  result.cmd = {config().escape_vel, 0.0};
+  result.reason = "no legal rollout: backing up";
+  return result;
+}
+
+PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
+                            const Velocity& velocity) {
+  PlanResult result;
+  if (frame.costmap == nullptr) {
+    result.reason = "no costmap";
+    return result;
+  }
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta) ||
+      !std::isfinite(velocity.v) || !std::isfinite(velocity.omega)) {
+    result.reason = "pose or velocity is not finite";
+    return result;
+  }
+  const Costmap& map = *frame.costmap;
+  PlanSpan span;
+  if (frame.path == nullptr || !localPlanSpan(*frame.path, pose.x, pose.y, map, span)) {
+    result.reason = "global path does not pass within 1 m of the robot";
+    return result;
+  }
+  obstacle_.setInflation(inflationFor(footprint_, params_, config(), map.resolution()));
+  const Pose2D start{asRosFloat(pose.x), asRosFloat(pose.y), asRosAngle(pose.theta)};
+  const Velocity current{asRosFloat(velocity.v), asRosAngle(velocity.omega)};
+  const Point2 plan_end = (*frame.path)[span.last];
+
+  if (std::hypot(plan_end.x - pose.x, plan_end.y - pose.y) > config().xy_goal_tolerance) {
+    const Grids grids = mapGrids(frame, span, start);
+    return bestPath(map, grids, start, current,
+                    std::hypot(plan_end.x - start.x, plan_end.y - start.y));
+  }
+  // At the goal's position: done when facing the goal heading, else stop, then turn.
+  if (std::fabs(normalizeAngle(frame.goal.theta - pose.theta)) <= config().yaw_goal_tolerance) {
+    rotating_to_goal_ = false;
+    result.valid = true;
+    result.goal_reached = true;
+    result.reason = "goal reached";
+    return result;
+  }
+  // TrajectoryPlannerROS runs findBestPath here for its grids; its command is dropped but
+  // its work and its effect on the oscillation state are real.
+  const Grids grids = mapGrids(frame, span, start);
+  result =
+      bestPath(map, grids, start, current, std::hypot(plan_end.x - start.x, plan_end.y - start.y));
+  result.valid = false;
+  result.reason = "";
+  Velocity cmd{0.0, 0.0};
+  if (!rotating_to_goal_ && !standing(velocity, config())) {
+    cmd = stoppingCommand(velocity, config());
+  } else {
+    rotating_to_goal_ = true;
+    cmd = {0.0, goalRotation(pose.theta, velocity.omega, frame.goal.theta, params_.max_vel_theta,
+                             config())};
+  }
+  // checkTrajectory: the command's own rollout from the unrounded pose and odometry.
+  const Scored check = scoreRollout(map, grids, pose, velocity, cmd.v, cmd.omega);
+  result.work.rollouts += 1;
+  result.work.steps += check.steps;
+  result.work.footprint_checks += check.steps;
+  if (check.cost < 0) {
+    result.cmd = {0.0, 0.0};
+    result.reason = "at the goal position, but turning to its heading is not legal";
+    return result;
+  }
+  result.valid = true;
+  result.cmd = cmd;
   return result;
 }
 

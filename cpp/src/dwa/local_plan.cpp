@@ -4,8 +4,8 @@
 
 namespace appld::dwa {
 
-bool localPlanEnd(const std::vector<Point2>& path, double x, double y, const Costmap& map,
-                  Point2& end) {
+bool localPlanSpan(const std::vector<Point2>& path, double x, double y, const Costmap& map,
+                   PlanSpan& span) {
   const double half =
       std::max(map.width() * map.resolution() / 2.0, map.height() * map.resolution() / 2.0);
   const double limit = half * half;
@@ -17,17 +17,17 @@ bool localPlanEnd(const std::vector<Point2>& path, double x, double y, const Cos
   while (i < path.size() && squared(path[i]) > limit) ++i;
   if (i == path.size()) return false;
   // transformGlobalPlan appends a point before testing it, so the first point past the
-  // limit is the plan's last.
-  bool near = false;
+  // limit is the plan's last. prunePlan erases leading points until one is within 1 m.
+  std::size_t first = path.size();
   std::size_t last = i;
   for (; i < path.size(); ++i) {
     last = i;
     const double d = squared(path[i]);
-    if (d < 1.0) near = true;
+    if (d < 1.0 && first == path.size()) first = i;
     if (d > limit) break;
   }
-  if (!near) return false;
-  end = path[last];
+  if (first == path.size()) return false;
+  span = {first, last};
   return true;
 }
 

@@ -37,6 +37,20 @@ struct APPLD_API DwaParams {
 //    theta tuned with it does not carry over to TrajectoryPlanner; never export one.
 enum class DwaSampling { kRos, kFullWindow };
 
+// How the path and goal biases weigh a grid step (TrajectoryPlannerROS's meter_scoring).
+//  kResolution: configured bias x resolution, i.e. distances in metres: what
+//    TrajectoryPlannerROS computes at start-up with meter_scoring true (noetic, melodic),
+//    and the default.
+//  kNone: the configured bias per cell. TrajectoryPlanner's own meter_scoring_ member is
+//    never initialised, and reconfigure() (which dynamic_reconfigure calls at start-up
+//    with the parameter server's unscaled values) rescales the biases only when that
+//    indeterminate flag reads true; when it reads false the robot runs unscaled biases,
+//    20x heavier against occdist_scale at 0.05 m cells. Which one a robot gets is not
+//    knowable from its parameters, so it is a setting of the robot.
+enum class DwaBiasScaling { kResolution, kNone };
+
+// The Jackal's values from jackal_navigation's base_local_planner_params.yaml (and
+// costmap_2d's cost_scaling_factor, footprint_padding).
 struct DwaFixedConfig {
   double acc_lim_x = 10.0;
   double acc_lim_theta = 20.0;
@@ -47,10 +61,19 @@ struct DwaFixedConfig {
   double angular_sim_granularity = 0.02;
   double controller_frequency = 20.0;
   double heading_lookahead = 0.325;
-  double xy_goal_tolerance = 0.2;
+  double xy_goal_tolerance = 0.25;
+  double yaw_goal_tolerance = 0.157;
+  double escape_vel = -0.5;
+  double oscillation_reset_dist = 0.05;
+  double escape_reset_dist = 0.1;
+  double escape_reset_theta = 0.1;
+  // TrajectoryPlannerROS's stopped(): odometry at or below these counts as standing.
+  double trans_stopped_velocity = 0.01;
+  double rot_stopped_velocity = 0.01;
   double cost_scaling_factor = 10.0;
   double footprint_padding = 0.1;
   DwaSampling sampling = DwaSampling::kRos;
+  DwaBiasScaling bias_scaling = DwaBiasScaling::kResolution;
 };
 
 APPLD_API const std::vector<ParamSpec>& dwaParamSpec();

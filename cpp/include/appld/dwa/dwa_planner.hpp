@@ -1,20 +1,27 @@
 // base_local_planner's TrajectoryPlanner with dwa: true, as TrajectoryPlannerROS runs
-// it. Each cycle takes the plan ROS would hand over (localPlanEnd) and caps max_vel_x
-// by the distance to its end, samples the dynamic window (velocity_window.hpp), rolls
-// every sample out over sim_time from the float-rounded odometry, rejects rollouts
-// whose footprint touches a lethal cell or whose points cannot reach the path, scores
-// the rest by pdist_scale * path_dist + gdist_scale * goal_dist + occdist_scale *
-// occ_cost (distances at the rollout's last point), keeps the first of equal costs in
-// sample order, and takes an in-place rotation when it scores no worse and looks toward
-// a smaller goal distance. No rollout taken gives a zero command.
-// Differences from ROS: stateless (no oscillation flags, no escape/backup behaviour),
-// and inscribed-cell blocking taken from the distance field (see PathDistanceMaps).
+// it. Each cycle takes the part of the plan ROS would hand over (localPlanSpan); within
+// xy_goal_tolerance of its last point it stops and turns to the goal heading
+// (goal_approach.hpp). Otherwise it builds MapGrid's path and goal grids (from the
+// frame's MapGridCache when the cycle's span and footprint allow, else afresh), caps
+// max_vel_x by the distance to the span's end, samples the dynamic window
+// (velocity_window.hpp), rolls every sample out over sim_time from the float-rounded
+// odometry, rejects rollouts whose footprint touches a lethal cell or leaves the map
+// (cost -1) or whose points cannot reach the plan (cost -2), scores the rest by
+// pdist_scale * path_dist + gdist_scale * goal_dist + occdist_scale * occ_cost
+// (distances at the rollout's last point, weighed per DwaBiasScaling), keeps the first
+// of equal costs in sample order, and takes an in-place rotation when it scores no
+// worse, looks toward a smaller goal distance and the oscillation flags allow it. With
+// no legal rollout it backs up at escape_vel (OscillationState), even into a lethal
+// cell, unless backing up cannot reach the plan either (then the command is zero).
+// State between cycles (oscillation flags, escape, rotating to the goal) persists
+// across setParams and is forgotten by reset().
 #pragma once
 
 #include <vector>
 
 #include "appld/dwa/dwa_config.hpp"
 #include "appld/dwa/obstacle_critic.hpp"
+#include "appld/dwa/oscillation_state.hpp"
 #include "appld/dwa/trajectory_generator.hpp"
 #include "appld/dwa/velocity_window.hpp"
 #include "appld/local_planner.hpp"
@@ -33,18 +40,30 @@ class APPLD_API DwaPlanner : public LocalPlanner {
   const Footprint& footprint() const override { return footprint_; }
   PlanResult plan(const PlanningFrame& frame, const Pose2D& pose,
                   const Velocity& velocity) override;
+  void reset() override;
 
   const DwaParams& dwaParams() const { return params_; }
   const DwaFixedConfig& config() const { return generator_.config(); }
+  const OscillationState& state() const { return state_; }
 
  private:
+  // A rollout's cost as generateTrajectory leaves it: >= 0 legal, -1 footprint or map
+  // edge, -2 a point that cannot reach the plan or the goal.
   struct Scored {
-    double cost;  // < 0: illegal
+    double cost;
     int steps;
     Pose2D end;
   };
-  Scored scoreRollout(const PlanningFrame& frame, const Pose2D& pose, const Velocity& velocity,
-                      const VelocitySample& sample) const;
+  struct Grids {
+    const DistanceGrid* path;
+    const DistanceGrid* goal;
+  };
+  Scored scoreRollout(const Costmap& map, const Grids& grids, const Pose2D& pose,
+                      const Velocity& velocity, double vx, double vtheta) const;
+  Grids mapGrids(const PlanningFrame& frame, PlanSpan span, const Pose2D& start);
+  // findBestPath: the chosen command, or an invalid result; updates the state.
+  PlanResult bestPath(const Costmap& map, const Grids& grids, const Pose2D& start,
+                      const Velocity& current, double plan_end_distance);
 
   Footprint footprint_;
   TrajectoryGenerator generator_;
@@ -52,6 +71,12 @@ class APPLD_API DwaPlanner : public LocalPlanner {
   std::vector<double> values_;
   ObstacleCritic obstacle_;
   std::vector<VelocitySample> samples_;
+  OscillationState state_;
+  bool rotating_to_goal_ = false;
+  // Grids built for one cycle when the frame's cache cannot serve it.
+  MapGrids own_;
+  DistanceGrid own_path_;
+  std::vector<std::uint8_t> within_robot_;
 };
 
 }  // namespace appld::dwa

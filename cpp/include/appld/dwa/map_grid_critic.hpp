@@ -1,27 +1,35 @@
-// Path and goal distance terms: the path/goal BFS distances (metres, meter_scoring)
-// at the rollout's last point, as TrajectoryPlanner takes them. A point whose cell
-// cannot reach the path or goal makes the rollout illegal.
+// Path and goal distance terms: the MapGrid distances at the rollout's last point, as
+// TrajectoryPlanner takes them. A point whose cell cannot reach the plan or the local
+// goal makes the rollout illegal (ROS's cost -2). With bias_scaling kResolution (what
+// TrajectoryPlannerROS does with meter_scoring) the distances count in metres, else in
+// cells (see DwaBiasScaling).
 #pragma once
 
 #include "appld/costmap.hpp"
+#include "appld/dwa/dwa_config.hpp"
 #include "appld/path_distance_map.hpp"
 
 namespace appld::dwa {
 
 struct MapGridScore {
-  double path_dist;  // metres
-  double goal_dist;  // metres
+  double path_dist;
+  double goal_dist;
   bool reachable;
 };
 
-inline MapGridScore mapGridScore(const PathDistanceMaps& maps, std::size_t cell_index,
-                                 double resolution) {
-  const auto p = maps.path_dist[cell_index];
-  const auto g = maps.goal_dist[cell_index];
-  if (p == PathDistanceMaps::kUnreachable || g == PathDistanceMaps::kUnreachable) {
+inline MapGridScore mapGridScore(const DistanceGrid& path, const DistanceGrid& goal,
+                                 std::size_t cell_index, double unit) {
+  const auto p = path.dist[cell_index];
+  const auto g = goal.dist[cell_index];
+  if (p == DistanceGrid::kUnreachable || g == DistanceGrid::kUnreachable) {
     return {0.0, 0.0, false};
   }
-  return {p * resolution, g * resolution, true};
+  return {p * unit, g * unit, true};
+}
+
+// The length one grid step counts for in the cost.
+inline double mapGridUnit(const DwaFixedConfig& config, double resolution) {
+  return config.bias_scaling == DwaBiasScaling::kResolution ? resolution : 1.0;
 }
 
 // The goal distance MapGrid holds for cell (cx, cy), in cells, as createTrajectories
@@ -30,18 +38,18 @@ inline MapGridScore mapGridScore(const PathDistanceMaps& maps, std::size_t cell_
 // cell the BFS met, i.e. one next to a reached cell, and unreachableCellCosts() (count
 // + 1) for every other cell. Both are finite, so a rotation looking at such a cell
 // still beats the initial DBL_MAX.
-inline double mapGridGoalDistance(const PathDistanceMaps& maps, const Costmap& map, int cx, int cy,
-                                  double inscribed_radius) {
+inline double mapGridGoalDistance(const DistanceGrid& goal, const Costmap& map,
+                                  const MapGridBlocking& blocking, int cx, int cy) {
   const std::size_t i = map.index(cx, cy);
-  const auto g = maps.goal_dist[i];
-  if (g != PathDistanceMaps::kUnreachable) return g;
+  const auto g = goal.dist[i];
+  if (g != DistanceGrid::kUnreachable) return g;
   const double cells = static_cast<double>(map.width()) * map.height();
-  if (!pathMapBlocked(map, i, inscribed_radius)) return cells + 1.0;
+  if (!blocking.blocked(map, i)) return cells + 1.0;
   const int nx[4] = {cx - 1, cx + 1, cx, cx};
   const int ny[4] = {cy, cy, cy - 1, cy + 1};
   for (int k = 0; k < 4; ++k) {
     if (map.inBounds(nx[k], ny[k]) &&
-        maps.goal_dist[map.index(nx[k], ny[k])] != PathDistanceMaps::kUnreachable) {
+        goal.dist[map.index(nx[k], ny[k])] != DistanceGrid::kUnreachable) {
       return cells;
     }
   }

@@ -10,7 +10,6 @@ Costmap::Costmap(std::vector<std::uint8_t> lethal, int width, int height, double
       width_(width),
       height_(height),
       resolution_(resolution),
-      inv_resolution_(1.0 / resolution),
       origin_(origin) {
   if (!(resolution > 0.0)) throw Error("costmap: resolution must be positive");
   distance_ = distanceField(lethal_, width, height, resolution);

@@ -29,9 +29,10 @@ class APPLD_API Costmap {
   bool inBounds(int cx, int cy) const { return cx >= 0 && cy >= 0 && cx < width_ && cy < height_; }
   // Like costmap_2d's worldToMap: false when the point lies outside the grid.
   bool worldToCell(double x, double y, int& cx, int& cy) const {
-    // Multiplying by the inverse keeps divisions out of the planners' inner loops.
-    const double fx = (x - origin_.x) * inv_resolution_;
-    const double fy = (y - origin_.y) * inv_resolution_;
+    // Divided, as Costmap2D::worldToMap does: multiplying by the inverse puts a point
+    // exactly on a cell boundary (origin + 0.15 at 0.05 m) into the other cell.
+    const double fx = (x - origin_.x) / resolution_;
+    const double fy = (y - origin_.y) / resolution_;
     if (fx < 0.0 || fy < 0.0) return false;
     cx = static_cast<int>(fx);
     cy = static_cast<int>(fy);
@@ -52,7 +53,6 @@ class APPLD_API Costmap {
   int width_ = 0;
   int height_ = 0;
   double resolution_ = 0.05;
-  double inv_resolution_ = 20.0;
   Point2 origin_;
 };
 

@@ -44,13 +44,15 @@ std::vector<Point2> localGlobalPath(const Costmap& map, const Pose2D& pose, cons
 namespace {
 
 PlanResult planOn(LocalPlanner& planner, const Costmap& map, const Pose2D& pose,
-                  const Velocity& velocity, const Pose2D& goal, const std::vector<Point2>& path) {
+                  const Velocity& velocity, const Pose2D& goal, const std::vector<Point2>& path,
+                  const std::vector<double>* headings = nullptr) {
   const PathDistanceMaps maps =
       computePathDistanceMaps(map, path, planner.footprint().inscribedRadius());
   PlanningFrame frame;
   frame.costmap = &map;
   frame.maps = &maps;
   frame.path = &path;
+  frame.headings = headings;
   frame.goal = goal;
   return planner.plan(frame, pose, velocity);
 }
@@ -85,7 +87,7 @@ PlanResult planFromCostmap(LocalPlanner& planner, const Costmap& map, const Pose
   } else if (last > 0) {
     goal.theta = std::atan2(path[last].y - path[last - 1].y, path[last].x - path[last - 1].x);
   }
-  return planOn(planner, map, pose, velocity, goal, path);
+  return planOn(planner, map, pose, velocity, goal, path, &headings);
 }
 
 PlanResult planFromScan(LocalPlanner& planner, const LaserScan& scan, const Pose2D& pose,

@@ -15,6 +15,8 @@ using appld::eband::EbandFixedConfig;
 
 namespace {
 
+const double kCircumscribed = appld::Footprint::circle(0.3).circumscribedRadius();
+
 BubbleSizer sizerFor(double weight = 10.0) {
   const EbandFixedConfig c;
   const appld::InflationModel infl(
@@ -68,7 +70,7 @@ TEST(EbandBand, RefineThinsDensePathAndFillsSparseOne) {
   const auto map = scenes::costmap([](double, double) { return false; });
   const BubbleSizer sizer = sizerFor();
   const EbandFixedConfig config;
-  BandOptimizer opt(config, sizer, map, 1.0, 2.0);
+  BandOptimizer opt(config, sizer, map, 1.0, 2.0, kCircumscribed);
   auto dense = bubblesAlong(polyline({{-2, 0}, {2, 0}}), opt);
   ASSERT_TRUE(opt.refine(dense));
   EXPECT_LT(dense.size(), 20u);
@@ -85,7 +87,7 @@ TEST(EbandBand, GapThroughWallCannotBeFilled) {
   const auto map = scenes::costmap([](double x, double) { return std::fabs(x) < 0.05; });
   const BubbleSizer sizer = sizerFor();
   const EbandFixedConfig config;
-  BandOptimizer opt(config, sizer, map, 1.0, 2.0);
+  BandOptimizer opt(config, sizer, map, 1.0, 2.0, kCircumscribed);
   auto band = bubblesAlong({{-2, 0}, {2, 0}}, opt);
   EXPECT_FALSE(opt.refine(band));
   EXPECT_NE(std::string(opt.failure()).find("gap"), std::string::npos);
@@ -98,7 +100,7 @@ TEST(EbandBand, OptimisationPushesBubbleAwayFromObstacle) {
       scenes::costmap([&](double x, double y) { return std::hypot(x - post.x, y - post.y) < 0.1; });
   const BubbleSizer sizer = sizerFor();
   const EbandFixedConfig config;
-  BandOptimizer opt(config, sizer, map, 1.0, 2.0);
+  BandOptimizer opt(config, sizer, map, 1.0, 2.0, kCircumscribed);
   auto band = bubblesAlong(polyline({{-2, 0}, {2, 0}}), opt);
   ASSERT_TRUE(opt.refine(band));
   auto closest = [&](const std::vector<Bubble>& b) {
@@ -127,7 +129,7 @@ TEST(EbandBand, ContractsDetourInFreeSpace) {
   const auto map = scenes::costmap([](double, double) { return false; });
   const BubbleSizer sizer = sizerFor();
   const EbandFixedConfig config;
-  BandOptimizer opt(config, sizer, map, 1.0, 2.0);
+  BandOptimizer opt(config, sizer, map, 1.0, 2.0, kCircumscribed);
   auto band = bubblesAlong(polyline({{-2, 0}, {0, 1.2}, {2, 0}}), opt);
   ASSERT_TRUE(opt.refine(band));
   auto height = [](const std::vector<Bubble>& b) {
@@ -149,11 +151,12 @@ TEST(EbandBand, ConnectFrontPrunesPassedBubbles) {
   const auto map = scenes::costmap([](double, double) { return false; });
   const BubbleSizer sizer = sizerFor();
   const EbandFixedConfig config;
-  BandOptimizer opt(config, sizer, map, 1.0, 2.0);
+  BandOptimizer opt(config, sizer, map, 1.0, 2.0, kCircumscribed);
   auto band = bubblesAlong(polyline({{-2, 0}, {2, 0}}), opt);
   ASSERT_TRUE(opt.refine(band));
   const std::size_t n = band.size();
-  ASSERT_TRUE(opt.connectFront(band, {0.0, 0.05}));
+  const Bubble robot{{0.0, 0.05}, opt.expansion({0.0, 0.05}), 0.0};
+  ASSERT_TRUE(opt.connectFront(band, robot));
   EXPECT_NEAR(band.front().center.x, 0.0, 1e-12);
   EXPECT_LT(band.size(), n);
   for (std::size_t i = 1; i < band.size(); ++i) EXPECT_GT(band[i].center.x, -0.8);

@@ -13,14 +13,14 @@ TEST(EbandController, LargeHeadingErrorRotatesInPlace) {
   // The next bubble is straight to the left of a robot facing +x.
   const std::vector<Bubble> band = {{{0, 0}, 0.4}, {{0, 0.5}, 0.4}, {{0, 3}, 0.5}};
   EXPECT_LT(ctrl.inPlaceThreshold(band), M_PI / 2);
-  const auto out = ctrl.compute(band, 0.0, 0.0, 0.75, 1.0);
+  const auto out = ctrl.compute(band, 0.75, 1.0);
   ASSERT_TRUE(out.valid);
   EXPECT_TRUE(out.in_place);
   EXPECT_EQ(out.cmd.v, 0.0);
   EXPECT_NEAR(out.cmd.omega, 1.0, 1e-12);  // k_prop * pi/2 capped by max_vel_th
   // And to the right: negative rotation, capped by a different max_vel_th.
   const std::vector<Bubble> right = {{{0, 0}, 0.4}, {{0, -0.5}, 0.4}, {{0, -3}, 0.5}};
-  const auto r = ctrl.compute(right, 0.0, 0.0, 0.75, 0.5);
+  const auto r = ctrl.compute(right, 0.75, 0.5);
   EXPECT_EQ(r.cmd.v, 0.0);
   EXPECT_NEAR(r.cmd.omega, -0.5, 1e-12);
 }
@@ -30,7 +30,7 @@ TEST(EbandController, SmallErrorDrivesBoundedByBubbleAndMaxSpeed) {
   const double err = std::atan2(0.05, 1.0);
   // A small robot bubble: speed follows 2 * 0.7 * expansion * max_vel_lin * cos(error).
   const std::vector<Bubble> narrow = {{{0, 0}, 0.2}, {{1, 0.05}, 0.5}, {{3, 0}, 0.5}};
-  const auto n = ctrl.compute(narrow, 0.0, 0.0, 0.75, 1.0);
+  const auto n = ctrl.compute(narrow, 0.75, 1.0);
   ASSERT_TRUE(n.valid);
   EXPECT_FALSE(n.in_place);
   EXPECT_NEAR(n.cmd.v, 2.0 * 0.7 * 0.2 * 0.75 * std::cos(err), 1e-12);
@@ -40,24 +40,26 @@ TEST(EbandController, SmallErrorDrivesBoundedByBubbleAndMaxSpeed) {
   // A big robot bubble: capped at max_vel_lin. (At costmap_weight 10 the free-space
   // expansion is 0.553, so eband never reaches more than 0.77 max_vel_lin; weight 1 can.)
   const std::vector<Bubble> wide = {{{0, 0}, 1.0}, {{1, 0.05}, 0.5}, {{3, 0}, 0.5}};
-  const auto w = ctrl.compute(wide, 0.0, 0.0, 0.75, 1.0);
+  const auto w = ctrl.compute(wide, 0.75, 1.0);
   EXPECT_NEAR(w.cmd.v, 0.75, 1e-12);
-  const auto slow = ctrl.compute(wide, 0.0, 0.0, 0.3, 1.0);
+  const auto slow = ctrl.compute(wide, 0.3, 1.0);
   EXPECT_NEAR(slow.cmd.v, 0.3, 1e-12);
   // A tiny bubble still moves at min_vel_lin.
   const std::vector<Bubble> tiny = {{{0, 0}, 0.02}, {{1, 0.0}, 0.5}, {{3, 0}, 0.5}};
-  EXPECT_NEAR(ctrl.compute(tiny, 0.0, 0.0, 0.75, 1.0).cmd.v, 0.1, 1e-12);
+  EXPECT_NEAR(ctrl.compute(tiny, 0.75, 1.0).cmd.v, 0.1, 1e-12);
 }
 
 TEST(EbandController, FinalTurnThenGoalReached) {
   DiffDriveController ctrl{EbandFixedConfig()};
-  const std::vector<Bubble> at_goal = {{{0, 0}, 0.5}, {{0.03, 0.0}, 0.5}};
-  const auto turn = ctrl.compute(at_goal, 0.0, 1.0, 0.75, 1.0);
+  // The goal yaw is the last bubble's heading, the robot's the first bubble's.
+  std::vector<Bubble> at_goal = {{{0, 0}, 0.5, 0.0}, {{0.03, 0.0}, 0.5, 1.0}};
+  const auto turn = ctrl.compute(at_goal, 0.75, 1.0);
   EXPECT_TRUE(turn.in_place);
   EXPECT_FALSE(turn.goal_reached);
   EXPECT_NEAR(turn.cmd.omega, 1.0, 1e-12);
   EXPECT_TRUE(ctrl.inFinalGoalTurn());
-  const auto done = ctrl.compute(at_goal, 0.0, 0.01, 0.75, 1.0);
+  at_goal.back().theta = 0.01;
+  const auto done = ctrl.compute(at_goal, 0.75, 1.0);
   EXPECT_TRUE(done.goal_reached);
   EXPECT_EQ(done.cmd.v, 0.0);
   EXPECT_EQ(done.cmd.omega, 0.0);
@@ -67,7 +69,9 @@ TEST(EbandController, OptionalGoalBraking) {
   EbandFixedConfig config;
   config.goal_braking = true;
   DiffDriveController ctrl{config};
-  const std::vector<Bubble> band = {{{0, 0}, 0.55}, {{0.2, 0.0}, 0.5}};
-  const auto out = ctrl.compute(band, 0.0, 0.0, 0.75, 1.0);
-  EXPECT_NEAR(out.cmd.v, std::sqrt(2.0 * 0.5 * 0.2), 1e-12);
+  // 0.07 m from the end (beyond the final-turn box of 0.06 m): the near-goal slow-down
+  // gives 2 * 0.7 * 0.55 * 0.375 = 0.289 m/s, above the braking cap sqrt(2 * 0.5 * 0.07).
+  const std::vector<Bubble> band = {{{0, 0}, 0.55}, {{0.07, 0.0}, 0.5}};
+  const auto out = ctrl.compute(band, 0.75, 1.0);
+  EXPECT_NEAR(out.cmd.v, std::sqrt(2.0 * 0.5 * 0.07), 1e-12);
 }

@@ -19,6 +19,9 @@ struct PlanningFrame {
   const Costmap* costmap = nullptr;
   const PathDistanceMaps* maps = nullptr;
   const std::vector<Point2>* path = nullptr;  // global path, world frame, from the robot on
+  // Optional yaw per path point (a plan's pose orientations); null or empty when the
+  // plan has positions only.
+  const std::vector<double>* headings = nullptr;
   Pose2D goal;
 };
 

@@ -12,6 +12,10 @@ namespace {
 // robot slightly out of position).
 constexpr double kBubbleRadiusFraction = 0.7;
 constexpr double kFinalTurnFraction = 0.6;
+// eband's fixed near-goal slow-down: radius, threshold and the speed below it.
+constexpr float kSlowDownRadius = 0.75f;
+constexpr double kSlowSpeedThreshold = 0.3;
+constexpr double kSlowSpeed = 0.15;
 
 double signOf(double x) { return x < 0.0 ? -1.0 : 1.0; }
 
@@ -40,12 +44,21 @@ double DiffDriveController::inPlaceThreshold(const std::vector<Bubble>& band) co
          std::fabs(std::atan2(kBubbleRadiusFraction * band[1].expansion, d));
 }
 
-ControlOutput DiffDriveController::compute(const std::vector<Bubble>& band, double robot_yaw,
-                                           double goal_yaw, double max_vel_lin, double max_vel_th) {
+double DiffDriveController::slowedMaxVelLin(double max_vel_lin, Point2 to_goal) {
+  // eband takes the distance with sqrtf and compares it as a float.
+  const float d = std::sqrt(static_cast<float>(to_goal.x * to_goal.x + to_goal.y * to_goal.y));
+  if (!(d < kSlowDownRadius)) return max_vel_lin;
+  return max_vel_lin < kSlowSpeedThreshold ? kSlowSpeed : max_vel_lin / 2.0;
+}
+
+ControlOutput DiffDriveController::compute(const std::vector<Bubble>& band, double max_vel_lin,
+                                           double max_vel_th) {
   ControlOutput out;
   if (band.size() < 2) return out;
   out.valid = true;
   const double tol = config_.xy_goal_tolerance;
+  const double robot_yaw = band.front().theta;
+  const double goal_yaw = band.back().theta;
 
   // (1) Final turn at the end of the band.
   const Point2 to_end = inRobotFrame(band.front().center, band.back().center, robot_yaw);
@@ -87,8 +100,9 @@ ControlOutput DiffDriveController::compute(const std::vector<Bubble>& band, doub
 
   // (3) Drive toward bubble 1, faster in bigger bubbles, slower while turning.
   const double forward = signOf(to_next.x);
-  double v = config_.bubble_velocity_multiplier * kBubbleRadiusFraction * band[0].expansion *
-             max_vel_lin * std::cos(error);
+  const double vmax = slowedMaxVelLin(max_vel_lin, to_end);
+  double v = config_.bubble_velocity_multiplier * (kBubbleRadiusFraction * band[0].expansion) *
+             vmax * std::cos(error);
   if (std::fabs(v) > max_vel_lin) {
     v = forward * max_vel_lin;
   } else if (std::fabs(v) < config_.min_vel_lin) {

@@ -39,6 +39,18 @@ bool samePath(const std::vector<Point2>& a, const std::vector<Point2>& b) {
   return true;
 }
 
+// The plan's pose headings: the frame's when it has them, else those of a navfn or
+// global_planner plan, identity orientations with the goal pose appended at the end.
+void planHeadings(const PlanningFrame& frame, std::vector<double>& out) {
+  const std::size_t n = frame.path->size();
+  if (frame.headings != nullptr && frame.headings->size() == n) {
+    out = *frame.headings;
+    return;
+  }
+  out.assign(n, 0.0);
+  out.back() = frame.goal.theta;
+}
+
 }  // namespace
 
 EbandPlanner::EbandPlanner(const EbandFixedConfig& config, const Footprint& footprint)
@@ -56,6 +68,7 @@ void EbandPlanner::setParams(const std::vector<double>& values) {
 void EbandPlanner::reset() {
   band_.clear();
   path_.clear();
+  headings_.clear();
   have_band_ = false;
   window_start_ = window_end_ = 0;
   controller_.reset();
@@ -84,30 +97,34 @@ PlanResult EbandPlanner::fail(PlanResult& result, const char* reason) {
   return result;
 }
 
-bool EbandPlanner::setPlan(BandOptimizer& opt, const Costmap& map, Point2 robot,
+Bubble EbandPlanner::pathBubble(const BandOptimizer& opt, std::size_t i) const {
+  return {path_[i], opt.expansion(path_[i]), normalizeAngle(headings_[i])};
+}
+
+bool EbandPlanner::setPlan(BandOptimizer& opt, const Costmap& map, const Bubble& robot,
                            PlanResult& result) {
-  const Window w = pathWindow(path_, 0, map, robot);
+  const Window w = pathWindow(path_, 0, map, robot.center);
   if (w.start == w.end) {
     fail(result, "global path does not enter the local costmap");
     return false;
   }
   band_.clear();
   for (std::size_t i = w.start; i < w.end; ++i) {
-    const double e = opt.expansion(path_[i]);
-    if (e <= 0.0) {
+    const Bubble b = pathBubble(opt, i);
+    if (b.expansion <= 0.0) {
       fail(result, "global path in collision in the local costmap");
       return false;
     }
-    band_.push_back({path_[i], e});
+    band_.push_back(b);
   }
-  if (band_.size() == 1) band_.insert(band_.begin(), Bubble{robot, opt.expansion(robot)});
+  if (band_.size() == 1) band_.insert(band_.begin(), robot);
   if (!opt.refine(band_)) {
     fail(result, opt.failure());
     return false;
   }
-  // eband's setPlan then optimises once and ignores the outcome.
-  spare_ = band_;
-  if (opt.optimize(spare_)) band_.swap(spare_);
+  // eband's setPlan then optimises the band in place once and ignores the outcome: after
+  // a failure the band stays as the optimisation left it (resized and refined).
+  opt.optimize(band_);
   window_start_ = w.start;
   window_end_ = w.end;
   have_band_ = true;
@@ -135,24 +152,27 @@ PlanResult EbandPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
     const BubbleSizer& sizer = sizerFor(map);
     sizer.resetLookups();
     BandOptimizer opt(config_, sizer, map, params_.eband_internal_force_gain,
-                      params_.eband_external_force_gain);
+                      params_.eband_external_force_gain, footprint_.circumscribedRadius());
     auto finish = [&]() {
       result.work.band_iterations = opt.work().passes;
       result.work.steps = opt.work().bubble_updates + opt.work().equilibrium_steps;
       result.work.footprint_checks = sizer.lookups();
       result.work.bubbles = static_cast<std::int64_t>(band_.size());
     };
-    const Point2 robot{pose.x, pose.y};
+    // The robot's bubble carries its heading and real expansion (eband's addFrames).
+    const Bubble robot{{pose.x, pose.y}, opt.expansion({pose.x, pose.y}), pose.theta};
+    planHeadings(frame, new_headings_);
 
-    if (!have_band_ || !samePath(path_, *frame.path)) {
+    if (!have_band_ || !samePath(path_, *frame.path) || headings_ != new_headings_) {
       path_ = *frame.path;
+      headings_.swap(new_headings_);
       if (!setPlan(opt, map, robot, result)) {
         finish();
         return result;
       }
     }
     // The robot must not stand in inscribed space (eband's addFrames rejects the pose).
-    if (opt.expansion(robot) <= 0.0) {
+    if (robot.expansion <= 0.0) {
       fail(result, "robot pose in collision (lethal or inscribed cell)");
       finish();
       return result;
@@ -163,7 +183,7 @@ PlanResult EbandPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
       return result;
     }
     // Path points that entered the moving window since the last cycle.
-    const Window w = pathWindow(path_, window_start_, map, robot);
+    const Window w = pathWindow(path_, window_start_, map, robot.center);
     if (w.start == w.end) {
       fail(result, "global path does not enter the local costmap");
       finish();
@@ -171,16 +191,16 @@ PlanResult EbandPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
     }
     window_start_ = w.start;
     if (w.end > window_end_) {
-      new_points_.clear();
+      new_bubbles_.clear();
       for (std::size_t i = std::max(window_end_, w.start); i < w.end; ++i) {
-        if (opt.expansion(path_[i]) <= 0.0) {
+        new_bubbles_.push_back(pathBubble(opt, i));
+        if (new_bubbles_.back().expansion <= 0.0) {
           fail(result, "global path in collision in the local costmap");
           finish();
           return result;
         }
-        new_points_.push_back(path_[i]);
       }
-      if (!opt.appendBack(band_, new_points_)) {
+      if (!opt.appendBack(band_, new_bubbles_)) {
         fail(result, opt.failure());
         finish();
         return result;
@@ -192,8 +212,7 @@ PlanResult EbandPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
       finish();
       return result;
     }
-    const ControlOutput out = controller_.compute(band_, pose.theta, frame.goal.theta,
-                                                  params_.max_vel_lin, params_.max_vel_th);
+    const ControlOutput out = controller_.compute(band_, params_.max_vel_lin, params_.max_vel_th);
     finish();
     if (!out.valid) return fail(result, "band has fewer than two bubbles");
     result.valid = true;

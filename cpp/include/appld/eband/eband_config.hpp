@@ -39,6 +39,11 @@ struct EbandFixedConfig {
   int eband_equilibrium_approx_max_recursion_depth = 4;
   double eband_equilibrium_relative_overshoot = 0.75;
   double eband_significant_force_lower_bound = 0.15;
+  // eband's overshoot test (applyForces, moveApproximateEquilibrium) measures the force
+  // before the move as sqrt(fx^2 + fx^2 + tz^2), reading fx where fy was meant; that is
+  // what the exported parameters are tuned against. true: the real norm
+  // sqrt(fx^2 + fy^2 + tz^2) instead (not eband).
+  bool true_overshoot_norm = false;
   // Costmap pricing of bubble centres. The BWIBot's inflation radius is not in the
   // paper; 0.5 m is our choice (the segbot eband config in the eband repository uses
   // 0.55). cost_scaling_factor is costmap_2d's default.
@@ -55,10 +60,11 @@ struct EbandFixedConfig {
   double bubble_velocity_multiplier = 2.0;
   double rotation_threshold_multiplier = 1.0;
   bool disallow_hysteresis = false;
-  // Not part of eband's differential-drive law (which has no braking): when true the
-  // forward speed is also capped by sqrt(2 * max_translational_acceleration * s), s the
-  // band length left to the goal, the braking bound eband's holonomic controller
-  // applies through getBubbleTargetVel. Off by default for fidelity.
+  // Not part of eband's differential-drive law (whose only braking is the fixed
+  // near-goal slow-down, see DiffDriveController): when true the forward speed is also
+  // capped by sqrt(2 * max_translational_acceleration * s), s the band length left to
+  // the goal, the braking bound eband's holonomic controller applies through
+  // getBubbleTargetVel. Off by default for fidelity.
   bool goal_braking = false;
   double max_translational_acceleration = 0.5;
 

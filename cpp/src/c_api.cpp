@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "appld/cycle.hpp"
+#include "appld/eband/eband_planner.hpp"
 #include "appld/ray_caster.hpp"
 #include "c_api_support.hpp"
 #include "c_api_types.hpp"
@@ -194,6 +195,37 @@ int appld_planner_set_params(appld_planner* planner, const double* values, int64
     requireNonNull(planner, "planner");
     requireNonNull(values, "values");
     planner->planner->setParams(std::vector<double>(values, values + n));
+  });
+}
+
+int appld_planner_reset(appld_planner* planner) {
+  return guarded([&] {
+    requireNonNull(planner, "planner");
+    planner->planner->reset();
+  });
+}
+
+int appld_planner_band(const appld_planner* planner, double* out, int64_t capacity,
+                       int64_t* n_out) {
+  return guarded([&] {
+    requireNonNull(planner, "planner");
+    requireNonNull(n_out, "n_out");
+    if (capacity < 0) throw appld::Error("band capacity must not be negative");
+    if (capacity > 0) requireNonNull(out, "out");
+    const auto* eband = dynamic_cast<const appld::eband::EbandPlanner*>(planner->planner.get());
+    if (eband == nullptr)
+      throw appld::Error("planner '" + planner->planner->kind() +
+                         "' has no band: only an 'eband' planner keeps one");
+    const auto& band = eband->band();
+    const auto n = static_cast<int64_t>(band.size());
+    for (int64_t i = 0; i < std::min(n, capacity); ++i) {
+      const auto& b = band[static_cast<std::size_t>(i)];
+      out[4 * i] = b.center.x;
+      out[4 * i + 1] = b.center.y;
+      out[4 * i + 2] = b.theta;
+      out[4 * i + 3] = b.expansion;
+    }
+    *n_out = n;
   });
 }
 

@@ -161,3 +161,135 @@ TEST(EbandBand, ConnectFrontPrunesPassedBubbles) {
   EXPECT_LT(band.size(), n);
   for (std::size_t i = 1; i < band.size(); ++i) EXPECT_GT(band[i].center.x, -0.8);
 }
+
+// Hand-worked from eband's calcInternalForces / calcBubbleDifference /
+// suppressTangentialForces, r_c = 0.3, internal gain 1, free space (no external force):
+// prev (0, 0), bubble (1, 0.5), next (2, 0), planar distances sqrt(1.25).
+// All headings 0: f = ((-1 + 1), (-0.5 - 0.5), 0) / sqrt(1.25) = (0, -0.894427, 0), normal
+// to the neighbour difference (-2, 0, 0).
+// Next bubble turned to 1 rad: its difference gains a torque 0.3 / sqrt(1.25) = 0.268328,
+// and the neighbour difference becomes (-2, 0, -0.3); projecting removes
+// (f . d / d . d) d = (-0.0804984 / 4.09) d, leaving (-0.0393635, -0.894427, 0.262424):
+// the heading alone gives the force an x component.
+TEST(EbandBand, BubbleHeadingsChangeTheNormalForce) {
+  const auto map = scenes::costmap([](double, double) { return false; });
+  const BubbleSizer sizer = sizerFor();
+  const EbandFixedConfig config;
+  BandOptimizer opt(config, sizer, map, 1.0, 2.0, kCircumscribed);
+  ASSERT_NEAR(kCircumscribed, 0.3, 1e-12);
+  const double e = sizer.maxExpansion();
+  std::vector<Bubble> band = {{{0, 0}, e, 0.0}, {{1, 0.5}, e, 0.0}, {{2, 0}, e, 0.0}};
+  const auto ext = opt.externalForce(band[1]);
+  ASSERT_EQ(ext.x, 0.0);
+  ASSERT_EQ(ext.y, 0.0);
+  EXPECT_EQ(ext.torque, 0.0);  // eband's external torque is always zero
+
+  const auto flat = opt.forceAt(band, 1, band[1]);
+  EXPECT_NEAR(flat.x, 0.0, 1e-12);
+  EXPECT_NEAR(flat.y, -0.8944271910, 1e-9);
+  EXPECT_NEAR(flat.torque, 0.0, 1e-12);
+
+  band[2].theta = 1.0;
+  const auto internal = opt.internalForce(band, 1, band[1]);
+  EXPECT_NEAR(internal.torque, 0.3 / std::sqrt(1.25), 1e-12);
+  const auto turned = opt.forceAt(band, 1, band[1]);
+  EXPECT_NEAR(turned.x, -0.0393635439, 1e-9);
+  EXPECT_NEAR(turned.y, -0.8944271910, 1e-9);
+  EXPECT_NEAR(turned.torque, 0.2624236257, 1e-9);
+
+  // The previous bubble at 0.4 rad as well: torque (0.4 * 0.3 + 0.3) / sqrt(1.25) before
+  // the projection on (-2, 0, -0.18).
+  band[0].theta = 0.4;
+  const auto both = opt.forceAt(band, 1, band[1]);
+  EXPECT_NEAR(both.x, -0.0335376925, 1e-9);
+  EXPECT_NEAR(both.torque, 0.3726410279, 1e-9);
+}
+
+TEST(EbandBand, ForceStepTurnsTheBubbleTowardItsNeighbours) {
+  const auto map = scenes::costmap([](double, double) { return false; });
+  const BubbleSizer sizer = sizerFor();
+  const EbandFixedConfig config;
+  BandOptimizer opt(config, sizer, map, 1.0, 2.0, kCircumscribed);
+  const double e = sizer.maxExpansion();
+  // A straight band whose middle bubble alone is turned: only the torque acts on it.
+  std::vector<Bubble> band = {{{0, 0}, e, 0.0}, {{0.5, 0}, e, 0.6}, {{1.0, 0}, e, 0.0}};
+  const auto f = opt.forceAt(band, 1, band[1]);
+  EXPECT_NEAR(f.x, 0.0, 1e-12);
+  EXPECT_NEAR(f.y, 0.0, 1e-12);
+  EXPECT_NEAR(f.torque, 2.0 * -0.6 * 0.3 / 0.5, 1e-12);
+  opt.modify(band);
+  // The position stays; the heading turns. Torque -1.2 theta, step e / r_c = 1.8431 times
+  // it. Forward visit: 0.6 - 1.3271 = -0.7271 reverses the torque with |0.8725| > 0.75 *
+  // 0.72, so the equilibrium search starts at half the step: -0.06353, whose torque
+  // 0.0762 points back too but is no overshoot (< 0.75 * 0.72), so it stays there.
+  // Backward visit: -0.06353 + 1.8431 * 0.0762 = 0.07699, torque -0.0924 below the
+  // significant force 0.15: accepted.
+  EXPECT_NEAR(band[1].center.x, 0.5, 1e-12);
+  EXPECT_NEAR(band[1].center.y, 0.0, 1e-12);
+  EXPECT_NEAR(band[1].theta, 0.0769856581, 1e-9);
+}
+
+// The overshoot test of eband's applyForces / moveApproximateEquilibrium: the force
+// after the move must point back (3-D dot product < 0) and exceed 0.75 of the old one
+// and 0.15. eband measures the old force as sqrt(fx^2 + fx^2 + tz^2).
+TEST(EbandBand, OvershootTestUsesEbandsOldForceNorm) {
+  const auto map = scenes::costmap([](double, double) { return false; });
+  const BubbleSizer sizer = sizerFor();
+  EbandFixedConfig config;
+  BandOptimizer opt(config, sizer, map, 1.0, 2.0, kCircumscribed);
+  // |fy| != |fx|: eband's norm sqrt(0.02) = 0.1414 -> threshold 0.106 < 0.2: overshoot;
+  // the true norm 0.5099 -> threshold 0.382 > 0.2: no overshoot.
+  const appld::eband::BandForce before{0.1, 0.5, 0.0};
+  const appld::eband::BandForce after{-0.2, 0.0, 0.0};
+  EXPECT_NEAR(opt.oldForceNorm(before), std::sqrt(0.02), 1e-15);
+  EXPECT_TRUE(opt.overshoots(before, after));
+  // The torque counts in both the zero crossing and the norms: the planar parts agree in
+  // sign (0.1 * 0.05 > 0) but the torques reverse, dot = 0.005 - 0.12 < 0; |after| =
+  // 0.4031 > 0.75 * sqrt(0.01 + 0.01 + 0.09) = 0.2487.
+  EXPECT_TRUE(opt.overshoots({0.1, 0.0, 0.3}, {0.05, 0.0, -0.4}));
+  EXPECT_FALSE(opt.overshoots({0.1, 0.0, 0.3}, {0.05, 0.0, 0.4}));
+  // Below the significant force 0.15 nothing counts as an overshoot.
+  EXPECT_FALSE(opt.overshoots({0.1, 0.0, 0.0}, {-0.14, 0.0, 0.0}));
+
+  config.true_overshoot_norm = true;
+  BandOptimizer fixed(config, sizer, map, 1.0, 2.0, kCircumscribed);
+  EXPECT_NEAR(fixed.oldForceNorm(before), std::sqrt(0.26), 1e-15);
+  EXPECT_FALSE(fixed.overshoots(before, after));
+}
+
+// eband's optimizeBand writes each expansion into the band until a bubble is found in
+// collision (that one keeps its old value), and refineBand hands back nothing on failure.
+TEST(EbandBand, FailedOptimisationLeavesTheBandAsEbandDoes) {
+  const auto map = scenes::costmap([](double x, double) { return std::fabs(x) < 0.05; });
+  const BubbleSizer sizer = sizerFor();
+  const EbandFixedConfig config;
+  BandOptimizer opt(config, sizer, map, 1.0, 2.0, kCircumscribed);
+  std::vector<Bubble> band = {{{-2, 0}, 0.123, 0.0}, {{0, 0}, 0.123, 0.0}, {{2, 0}, 0.123, 0.0}};
+  EXPECT_FALSE(opt.optimize(band));
+  ASSERT_EQ(band.size(), 3u);
+  EXPECT_NEAR(band[0].expansion, sizer.maxExpansion(), 1e-12);
+  EXPECT_EQ(band[1].expansion, 0.123);
+  EXPECT_EQ(band[2].expansion, 0.123);
+
+  std::vector<Bubble> gap = {{{-2, 0}, opt.expansion({-2, 0}), 0.0},
+                             {{2, 0}, opt.expansion({2, 0}), 0.0}};
+  const auto copy = gap;
+  EXPECT_FALSE(opt.refine(gap));
+  ASSERT_EQ(gap.size(), copy.size());
+  EXPECT_EQ(gap[1].center.x, copy[1].center.x);
+}
+
+TEST(EbandBand, GapFillingInterpolatesHeadings) {
+  const auto map = scenes::costmap([](double, double) { return false; });
+  const BubbleSizer sizer = sizerFor();
+  const EbandFixedConfig config;
+  BandOptimizer opt(config, sizer, map, 1.0, 2.0, kCircumscribed);
+  const double e = sizer.maxExpansion();
+  // 1.5 m apart (more than 0.7 * 2e = 0.774): one midpoint, its heading halfway round the
+  // short way, from 3.0 to -3.0 rad through pi.
+  std::vector<Bubble> band = {{{0, 0}, e, 3.0}, {{1.5, 0}, e, -3.0}};
+  ASSERT_TRUE(opt.refine(band));
+  ASSERT_EQ(band.size(), 3u);
+  EXPECT_NEAR(band[1].center.x, 0.75, 1e-12);
+  EXPECT_NEAR(std::fabs(band[1].theta), M_PI, 1e-12);
+}

@@ -75,3 +75,30 @@ TEST(EbandController, OptionalGoalBraking) {
   const auto out = ctrl.compute(band, 0.75, 1.0);
   EXPECT_NEAR(out.cmd.v, std::sqrt(2.0 * 0.5 * 0.07), 1e-12);
 }
+
+// getTwistDifferentialDrive within 0.75 m of the band's last bubble: max_vel_lin becomes
+// 0.15 when below 0.3, else half of it, while the clamps keep the configured value.
+TEST(EbandController, NearGoalSlowDown) {
+  using appld::Point2;
+  EXPECT_EQ(DiffDriveController::slowedMaxVelLin(0.25, Point2{0.7, 0.0}), 0.15);
+  EXPECT_EQ(DiffDriveController::slowedMaxVelLin(0.75, Point2{0.0, -0.7}), 0.375);
+  EXPECT_EQ(DiffDriveController::slowedMaxVelLin(0.3, Point2{0.7, 0.0}), 0.15);
+  EXPECT_EQ(DiffDriveController::slowedMaxVelLin(0.75, Point2{0.76, 0.0}), 0.75);
+  EXPECT_EQ(DiffDriveController::slowedMaxVelLin(0.75, Point2{0.6, 0.45}), 0.75);  // 0.75 m
+
+  DiffDriveController ctrl{EbandFixedConfig()};
+  // Straight ahead, 0.7 m to the last bubble, robot bubble 0.5: v = 2 * 0.7 * 0.5 * vmax.
+  const std::vector<Bubble> near = {{{0, 0}, 0.5}, {{0.35, 0}, 0.5}, {{0.7, 0}, 0.5}};
+  EXPECT_NEAR(ctrl.compute(near, 0.25, 1.0).cmd.v, 0.7 * 0.15, 1e-12);
+  EXPECT_NEAR(ctrl.compute(near, 0.75, 1.0).cmd.v, 0.7 * 0.375, 1e-12);
+  // 0.8 m away: no slow-down.
+  const std::vector<Bubble> far = {{{0, 0}, 0.5}, {{0.4, 0}, 0.5}, {{0.8, 0}, 0.5}};
+  EXPECT_NEAR(ctrl.compute(far, 0.25, 1.0).cmd.v, 0.7 * 0.25, 1e-12);
+  EXPECT_NEAR(ctrl.compute(far, 0.75, 1.0).cmd.v, 0.7 * 0.75, 1e-12);
+  // A robot bubble of 1 m: 1.4 * 0.15 = 0.21 is not clamped to 0.15 but to the unhalved
+  // 0.25 (it stays 0.21); a tiny one is raised to min_vel_lin 0.1.
+  const std::vector<Bubble> big = {{{0, 0}, 1.0}, {{0.35, 0}, 0.5}, {{0.7, 0}, 0.5}};
+  EXPECT_NEAR(ctrl.compute(big, 0.25, 1.0).cmd.v, 1.4 * 0.15, 1e-12);
+  const std::vector<Bubble> tiny = {{{0, 0}, 0.02}, {{0.35, 0}, 0.5}, {{0.7, 0}, 0.5}};
+  EXPECT_NEAR(ctrl.compute(tiny, 0.75, 1.0).cmd.v, 0.1, 1e-12);
+}

@@ -198,3 +198,70 @@ TEST(EbandPlanner, ClosedLoopPassesPostAndReachesGoal) {
   EXPECT_NEAR(pose.x, 3.0, 0.1);
   EXPECT_NEAR(pose.y, 0.0, 0.1);
 }
+
+// costmap_2d builds a round robot's footprint as a 16-gon of its radius, so its
+// inscribed radius is 0.3 cos(pi / 16) = 0.29424 m. A robot whose cell centre lies 6
+// cells (0.30 m) from the nearest lethal cell is therefore outside inscribed space: cost
+// (uint8)(252 exp(-10 (0.30 - 0.29424))) = 237, expansion -ln(237 / 252) / 10. With an
+// inscribed radius of 0.3 that cell would cost 253 and the robot would be in collision.
+TEST(EbandPlanner, RoundRobotInscribedRadiusIsThe16gons) {
+  EbandPlanner planner;
+  EXPECT_NEAR(planner.footprint().inscribedRadius(), 0.3 * std::cos(M_PI / 16.0), 1e-12);
+  EXPECT_NEAR(planner.footprint().circumscribedRadius(), 0.3, 1e-12);
+  // Lethal cells from x = 1.025 (cell centres) on; the robot at the cell centre 0.725
+  // facing -x, the path from 0.25 m behind it (beyond the inflation radius) to x = -2.
+  Scene s{scenes::costmap([](double x, double) { return x > 1.0; }),
+          line({0.475, 0.025}, {-2.0, 0.025}),
+          {-2.0, 0.025, M_PI}};
+  const auto r = planner.plan(s.view(), {0.725, 0.025, M_PI}, {0, 0});
+  ASSERT_TRUE(r.valid) << r.reason;
+  ASSERT_GE(planner.band().size(), 2u);
+  EXPECT_NEAR(planner.band()[0].expansion, -std::log(237.0 / 252.0) / 10.0, 1e-12);
+  EXPECT_GT(r.cmd.v, 0.0);
+}
+
+TEST(EbandPlanner, BubblesArePosesAndTheRobotHeadingShapesTheBand) {
+  const auto map = scenes::costmap(
+      [](double x, double y) { return std::fabs(y) > 1.0 || std::hypot(x - 1.0, y - 0.45) < 0.1; });
+  Scene s{map, line({-1, 0}, {3, 0}), {3.0, 0.0, 0.7}};
+  auto bandFor = [&](double heading) {
+    EbandPlanner planner;
+    const auto r = planner.plan(s.view(), {-1, 0, heading}, {0, 0});
+    EXPECT_TRUE(r.valid) << r.reason;
+    return planner.band();
+  };
+  const auto straight = bandFor(0.0);
+  const auto turned = bandFor(0.8);
+  // The robot's bubble carries its heading (and a real expansion); the plan of positions
+  // only has navfn's headings: the goal's yaw at its end.
+  EXPECT_EQ(turned.front().theta, 0.8);
+  EXPECT_GT(turned.front().expansion, 0.0);
+  EXPECT_NEAR(straight.back().theta, 0.7, 1e-12);
+  // The heading enters the force step: the bands differ beyond the robot's bubble.
+  ASSERT_GE(straight.size(), 3u);
+  double moved = 0.0;
+  for (std::size_t i = 1; i < std::min(straight.size(), turned.size()); ++i)
+    moved = std::max(moved, std::hypot(straight[i].center.x - turned[i].center.x,
+                                       straight[i].center.y - turned[i].center.y));
+  EXPECT_TRUE(straight.size() != turned.size() || moved > 1e-6);
+  EXPECT_NE(straight[1].theta, turned[1].theta);
+}
+
+TEST(EbandPlanner, PlanHeadingsFromTheFrame) {
+  const auto map = scenes::costmap([](double, double) { return false; });
+  Scene s{map, {{0, 0}, {1.5, 0}}, {1.5, 0.0, 0.0}};
+  const std::vector<double> headings = {0.0, 0.5};
+  appld::PlanningFrame f = s.view();
+  f.headings = &headings;
+  EbandPlanner planner;
+  const auto r = planner.plan(f, {0, 0, 0}, {0, 0});
+  ASSERT_TRUE(r.valid) << r.reason;
+  // setPlan fills the 1.5 m gap with one midpoint (heading 0.25); the robot's bubble then
+  // replaces the first, and nothing moves: every force is zero in free space.
+  const double e = std::log(252.0) / 10.0;
+  ASSERT_EQ(planner.band().size(), 3u);
+  EXPECT_NEAR(planner.band()[1].center.x, 0.75, 1e-12);
+  EXPECT_NEAR(planner.band()[1].theta, 0.25, 1e-12);
+  EXPECT_NEAR(planner.band()[2].theta, 0.5, 1e-12);
+  EXPECT_NEAR(r.cmd.v, 2.0 * 0.7 * e * 0.75, 1e-12);
+}

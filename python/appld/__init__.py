@@ -13,6 +13,7 @@ from appld.learn.replay import ReplayOutput, bc_loss, replay
 from appld.model import Context, Model, load_model
 from appld.native.planning import (
     DwaPlanner,
+    EbandPlanner,
     LaserScan,
     LidarConfig,
     LocalPlanner,
@@ -32,6 +33,7 @@ __all__ = [
     "Context",
     "Demonstration",
     "DwaPlanner",
+    "EbandPlanner",
     "LaserScan",
     "LidarConfig",
     "LocalPlanner",

@@ -119,6 +119,14 @@ int appld_planner_plan_costmap(appld_planner* planner, const uint8_t* lethal, in
                                int32_t height, double resolution, double origin_x, double origin_y,
                                const double* pose3, const double* velocity2, const double* path,
                                int64_t n_path, int32_t path_cols, appld_plan_result* out);
+/* Forgets the state a planner keeps between cycles (e-band's band), so the next cycle
+ * starts as on a new planner. */
+int appld_planner_reset(appld_planner* planner);
+/* The e-band planner's band after its last cycle: *n_out = number of bubbles, and the
+ * first min(*n_out, capacity) of them written to out as rows (x, y, theta, expansion);
+ * out may be NULL when capacity is 0. Empty (0) before the first cycle and after a reset.
+ * APPLD_ERR_INVALID for a planner of another kind. */
+int appld_planner_band(const appld_planner* planner, double* out, int64_t capacity, int64_t* n_out);
 /* A demonstration's arrays (row-major float64; map uint8, may be NULL). */
 typedef struct {
   const double* scan_times;

@@ -261,6 +261,11 @@ class LocalPlanner:
             path.shape[1],
         )
 
+    def reset(self) -> None:
+        """Forgets the state kept between cycles (e-band's band): the next cycle starts as
+        on a new planner."""
+        check(lib().appld_planner_reset(self._handle))
+
     def _call(self, plan, *args) -> tuple[float, float]:
         result = ffi.new("appld_plan_result *")
         check(plan(self._handle, *args, result))
@@ -272,6 +277,24 @@ class DwaPlanner(LocalPlanner):
     """base_local_planner's TrajectoryPlanner (dwa: true) with the Jackal's settings."""
 
     kind = "dwa"
+
+
+class EbandPlanner(LocalPlanner):
+    """eband_local_planner (differential drive) with the BWIBot's settings: a circular
+    robot of radius 0.3 m. The band persists between cycles until :meth:`reset`."""
+
+    kind = "eband"
+
+    def band(self) -> np.ndarray:
+        """The band after the last cycle as an (N, 4) array of bubble x, y, θ (heading)
+        and expansion (free radius, m), from the robot's bubble to the last; (0, 4)
+        before the first cycle and after :meth:`reset`."""
+        n = ffi.new("int64_t *")
+        check(lib().appld_planner_band(self._handle, ffi.NULL, 0, n))
+        out = np.empty((n[0], 4), dtype=np.float64)
+        if n[0]:
+            check(lib().appld_planner_band(self._handle, array_ptr(out, "band"), n[0], n))
+        return out
 
 
 def cycle_arguments(ranges, geometry, pose, velocity, goal, path):
@@ -325,6 +348,7 @@ def _vector(value, n: int, name: str) -> np.ndarray:
 
 __all__ = [
     "DwaPlanner",
+    "EbandPlanner",
     "LaserScan",
     "LidarConfig",
     "LocalPlanner",

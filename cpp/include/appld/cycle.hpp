@@ -22,7 +22,8 @@ APPLD_API PlanResult planFromScan(LocalPlanner& planner, const LaserScan& scan, 
 // One control cycle on a costmap the caller already has (what move_base's local costmap
 // hands the planner): `map` holds the lethal cells, the planner inflates them with its own
 // inflation_radius; `path` is the global plan in the map's frame, with an optional heading
-// per point (`headings` empty or one per point). The local goal is the last plan point
+// per point (`headings` empty or one per point; the frame carries them to the planner, and
+// the e-band's bubbles take them). The local goal is the last plan point
 // inside the map, facing its heading or else along the plan's last step into it. Throws
 // appld::Error for non-finite input or when no plan point lies inside the map.
 APPLD_API PlanResult planFromCostmap(LocalPlanner& planner, const Costmap& map, const Pose2D& pose,

@@ -234,7 +234,8 @@ class LocalPlanner:
         `lethal` is a 2-D array (row = y, column = x) whose non-zero cells are lethal
         (costmap_2d's 254 cells), `origin` the world (x, y) of cell (0, 0)'s lower-left
         corner, `path` the plan as an (N, 2) or (N, 3) array (x, y[, yaw]) in the same
-        frame, whose last point inside the grid is the local goal. The planner inflates
+        frame, whose last point inside the grid is the local goal (the e-band's bubbles
+        take the yaws; without them, 0 and the local goal's at the end). The planner inflates
         with θ's own inflation_radius and keeps its state between calls. A negative v is
         a back-up."""
         lethal = np.asarray(lethal)

@@ -13,6 +13,9 @@ double dot(const BandForce& a, const BandForce& b) {
   return a.x * b.x + a.y * b.y + a.torque * b.torque;
 }
 double norm(const BandForce& f) { return std::sqrt(dot(f, f)); }
+// eband's normalize_angle. Headings and their differences are nearly always in range
+// already (a navfn plan's are all 0); only the others pay for the fmod.
+double wrapAngle(double a) { return (a > -M_PI && a <= M_PI) ? a : normalizeAngle(a); }
 
 }  // namespace
 
@@ -37,7 +40,7 @@ bool BandOptimizer::overlap(const Bubble& a, const Bubble& b) const {
 Bubble BandOptimizer::interpolate(const Bubble& a, const Bubble& b) const {
   Bubble mid;
   mid.center = {(a.center.x + b.center.x) / 2.0, (a.center.y + b.center.y) / 2.0};
-  mid.theta = normalizeAngle(a.theta + normalizeAngle(b.theta - a.theta) / 2.0);
+  mid.theta = wrapAngle(a.theta + wrapAngle(b.theta - a.theta) / 2.0);
   mid.expansion = expansion(mid.center);
   return mid;
 }
@@ -160,7 +163,7 @@ void BandOptimizer::modify(std::vector<Bubble>& band) {
 
 BandForce BandOptimizer::difference(const Bubble& a, const Bubble& b) const {
   return {b.center.x - a.center.x, b.center.y - a.center.y,
-          normalizeAngle(b.theta - a.theta) * circumscribed_radius_};
+          wrapAngle(b.theta - a.theta) * circumscribed_radius_};
 }
 
 BandForce BandOptimizer::internalForce(const std::vector<Bubble>& band, std::size_t i,
@@ -221,7 +224,7 @@ bool BandOptimizer::overshoots(const BandForce& before, const BandForce& after) 
 Bubble BandOptimizer::displaced(const Bubble& b, const Pose2D& step) const {
   Bubble moved;
   moved.center = {b.center.x + step.x, b.center.y + step.y};
-  moved.theta = normalizeAngle(b.theta + step.theta);
+  moved.theta = wrapAngle(b.theta + step.theta);
   moved.expansion = expansion(moved.center);
   return moved;
 }
@@ -231,7 +234,7 @@ void BandOptimizer::applyForce(std::vector<Bubble>& band, std::size_t i, const B
   // Step size: the bubble's own expansion, so a bubble never jumps out of its free disc;
   // the torque turns the heading by the same fraction of r_c.
   const Pose2D jump{old.expansion * force.x, old.expansion * force.y,
-                    normalizeAngle(old.expansion / circumscribed_radius_ * force.torque)};
+                    wrapAngle(old.expansion / circumscribed_radius_ * force.torque)};
   Bubble moved = displaced(old, jump);
   if (moved.expansion <= config_.eband_tiny_bubble_expansion) return;  // would collide: keep
 

@@ -234,7 +234,10 @@ TEST(EbandPlanner, BubblesArePosesAndTheRobotHeadingShapesTheBand) {
   const auto turned = bandFor(0.8);
   // The robot's bubble carries its heading (and a real expansion); the plan of positions
   // only has navfn's headings: the goal's yaw at its end.
-  EXPECT_EQ(turned.front().theta, 0.8);
+  EXPECT_NEAR(turned.front().theta, 0.8, 1e-12);
+  EbandPlanner wound;  // a heading wound past pi is normalised, as PoseToPose2D does
+  ASSERT_TRUE(wound.plan(s.view(), {-1, 0, 0.8 + 4.0 * M_PI}, {0, 0}).valid);
+  EXPECT_NEAR(wound.band().front().theta, 0.8, 1e-12);
   EXPECT_GT(turned.front().expansion, 0.0);
   EXPECT_NEAR(straight.back().theta, 0.7, 1e-12);
   // The heading enters the force step: the bands differ beyond the robot's bubble.

@@ -160,7 +160,8 @@ PlanResult EbandPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
       result.work.bubbles = static_cast<std::int64_t>(band_.size());
     };
     // The robot's bubble carries its heading and real expansion (eband's addFrames).
-    const Bubble robot{{pose.x, pose.y}, opt.expansion({pose.x, pose.y}), pose.theta};
+    const Bubble robot{
+        {pose.x, pose.y}, opt.expansion({pose.x, pose.y}), normalizeAngle(pose.theta)};
     planHeadings(frame, new_headings_);
 
     if (!have_band_ || !samePath(path_, *frame.path) || headings_ != new_headings_) {

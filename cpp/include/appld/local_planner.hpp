@@ -21,6 +21,9 @@ struct PlanningFrame {
   // Optional: grids already built for this costmap and path, shared by the cycles that
   // plan on it (the DWA builds its own without).
   const MapGridCache* map_grids = nullptr;
+  // Optional yaw per path point (a plan's pose orientations); null or empty when the
+  // plan has positions only.
+  const std::vector<double>* headings = nullptr;
   Pose2D goal;
 };
 

@@ -205,8 +205,12 @@ PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
     return bestPath(map, grids, start, current,
                     std::hypot(plan_end.x - start.x, plan_end.y - start.y));
   }
-  // At the goal's position: done when facing the goal heading, else stop, then turn.
-  if (std::fabs(normalizeAngle(frame.goal.theta - pose.theta)) <= config().yaw_goal_tolerance) {
+  // At the goal's position: done when facing the heading of the plan's last point (the
+  // goal's, for a plan given as positions only), else stop, then turn.
+  const double goal_yaw = frame.headings != nullptr && frame.headings->size() > span.last
+                              ? (*frame.headings)[span.last]
+                              : frame.goal.theta;
+  if (std::fabs(normalizeAngle(goal_yaw - pose.theta)) <= config().yaw_goal_tolerance) {
     rotating_to_goal_ = false;
     result.valid = true;
     result.goal_reached = true;
@@ -225,8 +229,8 @@ PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
     cmd = stoppingCommand(velocity, config());
   } else {
     rotating_to_goal_ = true;
-    cmd = {0.0, goalRotation(pose.theta, velocity.omega, frame.goal.theta, params_.max_vel_theta,
-                             config())};
+    cmd = {0.0,
+           goalRotation(pose.theta, velocity.omega, goal_yaw, params_.max_vel_theta, config())};
   }
   // checkTrajectory: the command's own rollout from the unrounded pose and odometry.
   const Scored check = scoreRollout(map, grids, pose, velocity, cmd.v, cmd.omega);

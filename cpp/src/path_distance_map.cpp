@@ -1,6 +1,8 @@
 #include "appld/path_distance_map.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace appld {
 
@@ -97,6 +99,68 @@ void computePathGrid(const Costmap& map, const std::vector<Point2>& adjusted_pla
   if (queue.empty()) return;
   out.seeded = true;
   bfs(map, blocking, within_robot, queue, out.dist);
+}
+
+void openPathGrid(const Costmap& map, const MapGridBlocking& blocking,
+                  const std::vector<std::uint8_t>& within_robot,
+                  const std::vector<std::size_t>& opened, const DistanceGrid& base,
+                  DistanceGrid& out) {
+  out.dist = base.dist;
+  out.seeded = base.seeded;
+  out.goal_cell = base.goal_cell;
+  if (!base.seeded) return;
+  const int w = map.width(), h = map.height();
+  auto passable = [&](int j) {
+    const auto cell = static_cast<std::size_t>(j);
+    return within_robot[cell] || !blocking.blocked(map, cell);
+  };
+  auto neighbours = [&](int i, int(&nb)[4]) {
+    const int x = i % w, y = i / w;
+    nb[0] = x > 0 ? i - 1 : -1;
+    nb[1] = x + 1 < w ? i + 1 : -1;
+    nb[2] = y > 0 ? i - w : -1;
+    nb[3] = y + 1 < h ? i + w : -1;
+  };
+  // Each opened cell's distance through the cells the base search reached (opened cells
+  // are mutually relaxed below), sorted; then a breadth-first pass that always takes the
+  // smaller of the sorted list's and its own queue's heads, so cells leave in order of
+  // distance and each keeps the first (smallest) value it gets.
+  std::vector<std::pair<std::uint16_t, int>> starts;
+  for (std::size_t c : opened) {
+    const int i = static_cast<int>(c);
+    if (out.dist[i] != DistanceGrid::kUnreachable) continue;
+    int nb[4];
+    neighbours(i, nb);
+    std::uint32_t best = DistanceGrid::kUnreachable;
+    for (int j : nb) {
+      if (j >= 0 && base.dist[j] != DistanceGrid::kUnreachable)
+        best = std::min<std::uint32_t>(best, base.dist[j] + 1u);
+    }
+    if (best != DistanceGrid::kUnreachable) starts.push_back({static_cast<std::uint16_t>(best), i});
+  }
+  std::sort(starts.begin(), starts.end());
+  std::vector<int> queue;
+  std::size_t head = 0, next_start = 0;
+  while (head < queue.size() || next_start < starts.size()) {
+    int i;
+    if (next_start < starts.size() &&
+        (head == queue.size() || starts[next_start].first <= out.dist[queue[head]])) {
+      const auto [d, cell] = starts[next_start++];
+      if (d >= out.dist[cell]) continue;
+      out.dist[cell] = d;
+      i = cell;
+    } else {
+      i = queue[head++];
+    }
+    int nb[4];
+    neighbours(i, nb);
+    const std::uint16_t nd = static_cast<std::uint16_t>(out.dist[i] + 1);
+    for (int j : nb) {
+      if (j < 0 || nd >= out.dist[j] || !passable(j)) continue;
+      out.dist[j] = nd;
+      queue.push_back(j);
+    }
+  }
 }
 
 void computeGoalGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,

@@ -192,3 +192,38 @@ TEST(MapGridCache, OneEntryPerBlockingAndSpanEqualToADirectBuild) {
   EXPECT_EQ(c.goal.goal_cell, 4 * 7 + 3);
   EXPECT_EQ(cache.memoryBytes(), 3 * 2 * 35 * sizeof(std::uint16_t));
 }
+
+TEST(MapGrid, OpeningCellsEqualsSearchingWithThemOpen) {
+  // Random clutter, random plans, random footprint-sized patches of opened cells: the
+  // incremental update gives exactly the grid a fresh search with within_robot gives.
+  std::uint32_t rng = 12345;
+  auto next = [&rng] {
+    rng = rng * 1664525u + 1013904223u;
+    return rng >> 8;
+  };
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = 60, h = 50;
+    std::vector<std::uint8_t> lethal(w * h, 0);
+    for (int k = 0; k < 90; ++k) lethal[next() % (w * h)] = 1;
+    const appld::Costmap map(lethal, w, h, 0.05, {0.0, 0.0});
+    const MapGridBlocking blocking(InflationModel({0.12, 0.15, 10.0}, 0.05));
+    std::vector<appld::Point2> path;
+    for (int k = 0; k < 4; ++k) path.push_back({0.05 * (next() % w), 0.05 * (next() % h)});
+    const auto plan = appld::adjustPlanResolution(path, {0, path.size() - 1}, 0.05);
+    DistanceGrid base, fresh, opened_grid;
+    appld::computePathGrid(map, plan, blocking, nullptr, base);
+    std::vector<std::uint8_t> within(w * h, 0);
+    std::vector<std::size_t> opened;
+    const int cx = next() % (w - 12), cy = next() % (h - 12);
+    for (int y = cy; y < cy + 11; ++y) {
+      for (int x = cx; x < cx + 12; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y * w + x);
+        within[i] = 1;
+        if (blocking.blocked(map, i)) opened.push_back(i);
+      }
+    }
+    appld::computePathGrid(map, plan, blocking, &within, fresh);
+    appld::openPathGrid(map, blocking, within, opened, base, opened_grid);
+    ASSERT_EQ(fresh.dist, opened_grid.dist) << "trial " << trial;
+  }
+}

@@ -70,6 +70,13 @@ struct DistanceGrid {
 APPLD_API void computePathGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
                                const MapGridBlocking& blocking,
                                const std::vector<std::uint8_t>* within_robot, DistanceGrid& out);
+// The path grid computePathGrid gives with `within_robot` (one flag per cell), from
+// `base`, the one it gives without: the flagged cells that block are opened and only the
+// distances that fall are updated, in increasing order (the result is the same grid).
+APPLD_API void openPathGrid(const Costmap& map, const MapGridBlocking& blocking,
+                            const std::vector<std::uint8_t>& within_robot,
+                            const std::vector<std::size_t>& opened, const DistanceGrid& base,
+                            DistanceGrid& out);
 // The goal grid: BFS from the local goal's cell.
 APPLD_API void computeGoalGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
                                const MapGridBlocking& blocking, DistanceGrid& out);

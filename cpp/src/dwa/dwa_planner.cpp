@@ -80,33 +80,42 @@ DwaPlanner::Grids DwaPlanner::mapGrids(const PlanningFrame& frame, PlanSpan span
                                        const Pose2D& start) {
   const Costmap& map = *frame.costmap;
   const MapGridBlocking blocking(obstacle_.inflation());
-  std::vector<Point2> plan;
-  const MapGrids* base = nullptr;
-  if (frame.map_grids != nullptr) {
-    base = &frame.map_grids->get(map, *frame.path, blocking, span);
-  } else {
-    plan = adjustPlanResolution(*frame.path, span, map.resolution());
-    computePathGrid(map, plan, blocking, nullptr, own_.path);
-    computeGoalGrid(map, plan, blocking, own_.goal);
-    base = &own_;
-  }
-  // Cells under the footprint matter only when one of them would block the search.
+  // findBestPath flags the cells under the footprint within_robot; they change the path
+  // grid only when one of them would block the search.
   const std::vector<GridCell> cells = footprintCells(footprint_.polygon(), start, map);
-  bool covers_blocked = false;
+  opened_.clear();
   for (const GridCell& c : cells) {
-    if (map.inBounds(c.x, c.y) && blocking.blocked(map, map.index(c.x, c.y))) {
-      covers_blocked = true;
-      break;
+    if (!map.inBounds(c.x, c.y)) continue;
+    const std::size_t i = map.index(c.x, c.y);
+    if (blocking.blocked(map, i)) opened_.push_back(i);
+  }
+  const std::size_t n = static_cast<std::size_t>(map.width()) * map.height();
+  if (!opened_.empty()) {
+    if (within_robot_.size() != n) within_robot_.assign(n, 0);
+    for (const GridCell& c : cells) {
+      if (map.inBounds(c.x, c.y)) within_robot_[map.index(c.x, c.y)] = 1;
     }
   }
-  if (!covers_blocked) return {&base->path, &base->goal};
-  within_robot_.assign(static_cast<std::size_t>(map.width()) * map.height(), 0);
-  for (const GridCell& c : cells) {
-    if (map.inBounds(c.x, c.y)) within_robot_[map.index(c.x, c.y)] = 1;
+  Grids grids;
+  if (frame.map_grids != nullptr) {
+    const MapGrids& shared = frame.map_grids->get(map, *frame.path, blocking, span);
+    grids = {&shared.path, &shared.goal};
+    if (!opened_.empty()) {
+      openPathGrid(map, blocking, within_robot_, opened_, shared.path, own_.path);
+      grids.path = &own_.path;
+    }
+  } else {
+    const std::vector<Point2> plan = adjustPlanResolution(*frame.path, span, map.resolution());
+    computePathGrid(map, plan, blocking, opened_.empty() ? nullptr : &within_robot_, own_.path);
+    computeGoalGrid(map, plan, blocking, own_.goal);
+    grids = {&own_.path, &own_.goal};
   }
-  if (plan.empty()) plan = adjustPlanResolution(*frame.path, span, map.resolution());
-  computePathGrid(map, plan, blocking, &within_robot_, own_path_);
-  return {&own_path_, &base->goal};
+  if (!opened_.empty()) {
+    for (const GridCell& c : cells) {
+      if (map.inBounds(c.x, c.y)) within_robot_[map.index(c.x, c.y)] = 0;
+    }
+  }
+  return grids;
 }
 
 PlanResult DwaPlanner::bestPath(const Costmap& map, const Grids& grids, const Pose2D& start,

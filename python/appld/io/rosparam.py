@@ -36,6 +36,17 @@ DWA — base_local_planner's ``TrajectoryPlannerROS`` with ``dwa: true``::
         inflation_radius: 0.3     # the same plugin as jackal_navigation names it
     global_costmap: (the same as local_costmap)
 
+What ``meter_scoring: true`` does on the robot is not certain, and the export cannot fix it.
+TrajectoryPlannerROS multiplies the biases by the costmap resolution at start-up (noetic,
+melodic), which is what APPLD's planner assumes by default (``DwaBiasScaling::kResolution``:
+path and goal distances in metres). But dynamic_reconfigure calls the planner's
+``reconfigure()`` at start-up with the parameter server's unscaled values, and that rescales
+the biases only when TrajectoryPlanner's own ``meter_scoring_`` member reads true, a member
+its constructor never initialises. On a robot where it reads false the biases are used per
+cell: 20× heavier against ``occdist_scale`` at 0.05 m cells. Such a robot should be tuned
+with ``bias_scaling: none`` (``DwaBiasScaling::kNone``) so that the θ exported is the θ it
+runs.
+
 Why both bias names: at start-up base_local_planner reads ``path_distance_bias`` /
 ``goal_distance_bias`` and falls back to the deprecated ``pdist_scale`` / ``gdist_scale``,
 but its dynamic_reconfigure server (BaseLocalPlanner.cfg) still knows only the old names.

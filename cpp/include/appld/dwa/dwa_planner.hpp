@@ -73,10 +73,11 @@ class APPLD_API DwaPlanner : public LocalPlanner {
   std::vector<VelocitySample> samples_;
   OscillationState state_;
   bool rotating_to_goal_ = false;
-  // Grids built for one cycle when the frame's cache cannot serve it.
+  // Grids built for one cycle: both without a cache, the path grid when the footprint
+  // opens blocked cells.
   MapGrids own_;
-  DistanceGrid own_path_;
-  std::vector<std::uint8_t> within_robot_;
+  std::vector<std::uint8_t> within_robot_;  // all zero between cycles
+  std::vector<std::size_t> opened_;
 };
 
 }  // namespace appld::dwa

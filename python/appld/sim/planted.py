@@ -46,13 +46,17 @@ PLANTED_DWA_PARAMS = {
         "inflation_radius": 0.1,
     },
     # Corridor: slow (0.3 m/s) with many angular samples (46) to find the narrow way through.
+    # (With max_vel_theta 0.81 and pdist_scale 0.36 the ROS-exact planner cannot turn
+    # tightly enough at the bend and shuttles between a short advance and its escape until
+    # the run counts as stuck; with 1.2 alone it gets through but backs up near the exit,
+    # which CHAMP then sees as a context of its own.)
     "corridor": {
         "max_vel_x": 0.3,
-        "max_vel_theta": 0.81,
+        "max_vel_theta": 1.2,
         "vx_samples": 4,
         "vtheta_samples": 46,
         "occdist_scale": 0.54,
-        "pdist_scale": 0.36,
+        "pdist_scale": 0.6,
         "gdist_scale": 0.41,
         "inflation_radius": 0.29,
     },
@@ -70,7 +74,7 @@ PLANTED_DWA_PARAMS = {
 }
 """A known, deliberately distinct DWA θ per ``jackal_maze`` region (every parameter given,
 so the table is the whole answer).  With these the planted run completes the maze (seed-0
-world, about 74 s) and every cycle fits in the controller period, so replaying a region's
+world, about 76 s) and every cycle fits in the controller period, so replaying a region's
 span with its own θ reproduces the run's commands.  (The DWA defaults get stuck in the
 obstacle field of that world.)"""
 

@@ -10,7 +10,7 @@ status=0
 mapfile -t cxx < <(git ls-files 'cpp/*.hpp' 'cpp/*.cpp' 'cpp/*.h' 'examples/*.cpp' 'tools/*.cpp' 'tools/*.hpp')
 clang-format --dry-run --Werror "${cxx[@]}" || status=1
 if [ "$status" -ne 0 ]; then
-  echo "lint: findings above. Fix with: .venv/bin/ruff check --fix python tools;" \
-       ".venv/bin/ruff format python tools; clang-format -i \$(git ls-files 'cpp/*.[ch]pp' 'cpp/*.h' 'examples/*.cpp' 'tools/*.cpp')" >&2
+  echo "lint: findings above. Fix with: .venv/bin/ruff check --fix --config python/pyproject.toml python tools;" \
+       ".venv/bin/ruff format --config python/pyproject.toml python tools; clang-format -i \$(git ls-files 'cpp/*.[ch]pp' 'cpp/*.h' 'examples/*.cpp' 'tools/*.cpp')" >&2
 fi
 exit "$status"

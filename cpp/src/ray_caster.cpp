@@ -6,6 +6,10 @@
 
 namespace appld {
 
+namespace {
+constexpr double kHitDepth = 1e-6;  // metres past the boundary; far below any sensor noise
+}  // namespace
+
 double castRay(const World& world, double x, double y, double angle, double max_range) {
   const double res = world.resolution();
   const double dx = std::cos(angle);
@@ -38,7 +42,10 @@ double castRay(const World& world, double x, double y, double angle, double max_
       cy += step_y;
     }
     if (t > max_t) return inf;
-    if (world.occupiedCell(cx, cy)) return t * res;
+    // The entry point lies on the occupied cell's boundary, where floor() (costmap_2d's
+    // worldToMap) files it under the free cell in front whenever the beam travels toward
+    // -x or -y. A return a hair past the boundary is inside the cell it hit.
+    if (world.occupiedCell(cx, cy)) return t * res + kHitDepth;
   }
 }
 

@@ -18,7 +18,7 @@ appld::World wallWorld() {
 
 TEST(RayCaster, WallAtKnownDistance) {
   const appld::World world = wallWorld();
-  EXPECT_NEAR(appld::castRay(world, 5.0, 5.0, 0.0, 30.0), 2.0, 1e-9);
+  EXPECT_NEAR(appld::castRay(world, 5.0, 5.0, 0.0, 30.0), 2.0, 1e-5);
   // At 60 degrees the beam travels 2 / cos(60) = 4 m to the wall.
   EXPECT_NEAR(appld::castRay(world, 5.0, 5.0, M_PI / 3, 30.0), 4.0, 0.06);
 }

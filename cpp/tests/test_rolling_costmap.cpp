@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "appld/ray_caster.hpp"
 #include "appld/rolling_costmap.hpp"
 
 namespace {
@@ -70,4 +71,32 @@ TEST(RollingCostmap, DistanceFieldOfSnapshot) {
   ASSERT_TRUE(m.worldToCell(1.52, 0.01, cx, cy));
   // The mark is in the cell whose centre is (2.025, 0.025); this cell's centre is (1.525, 0.025).
   EXPECT_NEAR(m.distanceAt(cx, cy), 0.5, 1e-4);
+}
+
+TEST(RollingCostmap, BeamHittingAWallAtACellBoundaryMarksTheWallsCell) {
+  // A wall column x in [2.0, 2.05) seen from both sides: from the left the beam enters
+  // at x = 2.0, from the right at x = 2.05, both exactly on cell boundaries.
+  const int w = 120, h = 120;
+  std::vector<std::uint8_t> cells(w * h, 0);
+  for (int y = 0; y < h; ++y) cells[y * w + 40] = 1;
+  const appld::World world(cells, w, h, 0.05, {0.0, 0.0});
+  appld::LidarConfig lidar;
+  lidar.noise_std = 0.0;
+  for (const appld::Pose2D pose : {appld::Pose2D{1.0, 3.0, 0.0}, appld::Pose2D{3.0, 3.0, M_PI}}) {
+    const appld::LaserScan scan = appld::castScan(world, pose, lidar, 0);
+    const appld::Costmap map = appld::costmapFromScan(scan, pose);
+    int marked = 0;
+    for (int cy = 0; cy < map.height(); ++cy) {
+      for (int cx = 0; cx < map.width(); ++cx) {
+        if (!map.lethal()[map.index(cx, cy)]) continue;
+        const appld::Point2 c = map.cellCenter(cx, cy);
+        ++marked;
+        EXPECT_TRUE(world.occupiedAt(c.x, c.y)) << "marked free cell at " << c.x << ", " << c.y;
+      }
+    }
+    EXPECT_GT(marked, 20);
+    // The beam straight at the wall marks the wall's own cell.
+    EXPECT_TRUE(lethalAt(map, 2.025, 3.025));
+    EXPECT_FALSE(lethalAt(map, pose.x < 2.0 ? 1.975 : 2.075, 3.025));
+  }
 }

@@ -241,3 +241,35 @@ def test_barn_world(monkeypatch):
     cyl = w.meta["cylinders"]
     assert w.occupied_at(cyl[:, 0], cyl[:, 1]).all()
     assert clearance_at(w, w.route).min() > 0.1
+
+
+def test_disc_covers_the_cells_whose_centres_are_inside_it():
+    from appld.sim.geometry import Canvas
+
+    canvas = Canvas(1.0, 1.0, fill=0)
+    # centred on a cell centre: the 3 x 3 block (the diagonal centres lie 0.0707 m away)
+    canvas.fill_shape({"kind": "disc", "x": 0.525, "y": 0.525, "r": 0.075}, inflate=0.0)
+    rows, cols = np.nonzero(canvas.occ)
+    assert sorted(zip(rows.tolist(), cols.tolist())) == [(r, c) for r in (9, 10, 11) for c in (9, 10, 11)]
+    # off the lattice: exactly the cells with a centre within 0.075 m, worked by hand
+    canvas = Canvas(1.0, 1.0, fill=0)
+    canvas.fill_shape({"kind": "disc", "x": 0.5, "y": 0.5, "r": 0.075}, inflate=0.0)
+    rows, cols = np.nonzero(canvas.occ)
+    assert sorted(zip(rows.tolist(), cols.tolist())) == [(9, 9), (9, 10), (10, 9), (10, 10)]
+
+
+@pytest.mark.skipif(not os.path.exists(BARN_PATH), reason="BARN data not available")
+def test_barn_cylinders_rasterised_by_true_geometry():
+    w = make_world("barn_0", barn_path=BARN_PATH)
+    cyl, r = w.meta["cylinders"], w.meta["cylinder_radius"]
+    h, wd = w.occupancy.shape
+    xs = w.origin[0] + (np.arange(wd) + 0.5) * w.resolution
+    ys = w.origin[1] + (np.arange(h) + 0.5) * w.resolution
+    expected = np.zeros((h, wd), dtype=bool)
+    for cx, cy in cyl:
+        expected |= np.hypot(xs[None, :] - cx, ys[:, None] - cy) <= r
+    inner = (slice(1, -1), slice(1, -1))  # the closing frame aside
+    assert ((w.occupancy != 0)[inner] == expected[inner]).all()
+    # BARN's cylinders sit on cell centres of a 0.15 m lattice: each covers its own 3 x 3
+    # block (the touching rule gave each a 5 x 5 block less its corners, overlapping)
+    assert (w.occupancy != 0)[inner].sum() == 9 * len(cyl)

@@ -53,17 +53,8 @@ def barn_world(index: int, path: str) -> WorldSpec:
     x0, y0 = math.floor(x0 / RESOLUTION) * RESOLUTION, math.floor(y0 / RESOLUTION) * RESOLUTION
     canvas = Canvas(x1 - x0, y1 - y0, origin=(x0, y0), fill=0)
     for cx, cy in cyl:
-        # occupy every cell the disc overlaps
-        sl, gx, gy = canvas._window(
-            cx - radius - RESOLUTION,
-            cy - radius - RESOLUTION,
-            cx + radius + RESOLUTION,
-            cy + radius + RESOLUTION,
-        )
-        half = RESOLUTION / 2
-        ddx = np.maximum(np.abs(gx - cx) - half, 0.0)
-        ddy = np.maximum(np.abs(gy - cy) - half, 0.0)
-        canvas.occ[sl][ddx**2 + ddy**2 <= radius**2] = OCCUPIED
+        # true geometry: a cell is occupied when its centre lies inside the cylinder
+        canvas.fill_shape({"kind": "disc", "x": cx, "y": cy, "r": radius}, inflate=0.0)
     canvas.occ[0, :] = canvas.occ[-1, :] = OCCUPIED
     canvas.occ[:, 0] = canvas.occ[:, -1] = OCCUPIED
     # The stored reference paths can begin with a detour away from the start; join the start

@@ -233,7 +233,7 @@ def _jackal_maze(seed: int) -> WorldSpec:
         trial = Canvas(*_MAZE_SIZE)
         trial.occ[:] = canvas.occ
         for p in posts:
-            trial.fill_shape(p, inflate=canvas.res / 2)
+            trial.fill_shape(p, inflate=0.0)
         # a human-like line: the medial Dijkstra path, thinned to ~0.6 m and corner-cut
         coarse = resample(raw, 0.6)
         skeleton = np.vstack(

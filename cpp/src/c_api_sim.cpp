@@ -25,6 +25,7 @@ void runConfigFields(C& c, Cpp& cpp, Copy copy) {
   copy(c.odom_rate, cpp.odom_rate);
   copy(c.scan_rate, cpp.scan_rate);
   copy(c.controller_frequency, cpp.controller_frequency);
+  copy(c.planner_frequency, cpp.planner_frequency);
   copy(c.epsilon, cpp.epsilon);
   copy(c.time_limit, cpp.time_limit);
   copy(c.goal_tolerance, cpp.goal_tolerance);
@@ -32,6 +33,7 @@ void runConfigFields(C& c, Cpp& cpp, Copy copy) {
   copy(c.stuck_distance, cpp.stuck_distance);
   copy(c.jitter, cpp.compute.jitter);
   copy(c.seed, cpp.seed);
+  copy(c.replan_every_scan, cpp.replan_every_scan);
 }
 
 }  // namespace
@@ -41,6 +43,8 @@ ClosedLoopConfig readRunConfig(const appld_run_config* c) {
   if (c == nullptr) return out;
   runConfigFields(*c, out, copyFromC);
   if (!(out.compute.jitter >= 0.0)) throw appld::Error("run config: jitter must be >= 0");
+  if (!(out.planner_frequency >= 0.0))
+    throw appld::Error("run config: planner_frequency must be >= 0");
   return out;
 }
 

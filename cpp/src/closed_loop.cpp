@@ -33,12 +33,30 @@ constexpr std::uint64_t kJitterSeedSalt = 0xA5A5A5A5ull;
 // (5.5 h at 50 Hz) gives every (seed, tick) its own noise.
 constexpr std::uint64_t kScanSeedStride = 1000003ull;
 
-struct Frame {
-  Costmap costmap;
-  std::vector<Point2> path;
-  MapGridCache map_grids;
-  bool has_path = false;
+// move_base's kept global plan: replanned from the robot's pose at planner_frequency
+// (and after a cycle without a valid command, when move_base falls back to PLANNING),
+// pruned by the local planner in between.
+struct KeptPlan {
+  std::vector<Point2> points;
+  bool valid = false;
+  bool replan = true;
+  double planned_at = -std::numeric_limits<double>::infinity();
+
+  bool due(double s, double planner_frequency) const {
+    return replan || !valid || (planner_frequency > 0 && s >= planned_at + 1.0 / planner_frequency);
+  }
 };
+
+void tracePlan(KeptPlan& plan, const NavigationFunction& nav, const Point2& from, double t) {
+  try {
+    plan.points = nav.pathFrom(from);
+    plan.valid = true;
+  } catch (const Error&) {
+    plan.valid = false;
+  }
+  plan.planned_at = t;
+  plan.replan = false;
+}
 
 }  // namespace
 
@@ -65,7 +83,10 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
   RollingCostmap rolling(config.costmap);
   ControllerSchedule schedule(kControllerPhase, config.controller_frequency, config.compute,
                               config.seed ^ kJitterSeedSalt);
-  std::unique_ptr<Frame> frame;
+  std::unique_ptr<Costmap> frame;  // the newest scan's local costmap
+  KeptPlan plan;
+  // Grids for the current costmap and plan; rebuilt whenever either changes.
+  std::unique_ptr<MapGridCache> map_grids;
   LaserScan latest_scan;
   Pose2D odom_pose = start;
   Velocity odom_vel{};
@@ -117,14 +138,9 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
                              latest_scan.range_max,
                              {}};
         rolling.update(latest_scan, p);
-        frame = std::make_unique<Frame>();
-        frame->costmap = rolling.snapshot();
-        try {
-          frame->path = nav.pathFrom({p.x, p.y});
-          frame->has_path = true;
-        } catch (const Error&) {
-          frame->has_path = false;
-        }
+        frame = std::make_unique<Costmap>(rolling.snapshot());
+        map_grids.reset();
+        if (config.replan_every_scan) tracePlan(plan, nav, {p.x, p.y}, tick_time);
       }
       history.push_back({tick_time, {p.x, p.y}});
       while (!history.empty() && history.front().first < tick_time - config.stuck_window)
@@ -144,15 +160,24 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
       const double s = schedule.cycleStart();
       int context = -1;
       if (policy) context = policy({s, &latest_scan, odom_pose}, planner);
+      if (!config.replan_every_scan) {
+        if (plan.due(s, config.planner_frequency)) {
+          tracePlan(plan, nav, {odom_pose.x, odom_pose.y}, s);
+          map_grids.reset();
+        }
+        if (plan.valid && prunePlan(odom_pose, plan.points)) map_grids.reset();
+      }
+      if (!map_grids) map_grids = std::make_unique<MapGridCache>();
       PlanResult r;
-      if (frame->has_path) {
+      if (plan.valid) {
         PlanningFrame view;
-        view.costmap = &frame->costmap;
-        view.map_grids = &frame->map_grids;
-        view.path = &frame->path;
+        view.costmap = frame.get();
+        view.map_grids = map_grids.get();
+        view.path = &plan.points;
         view.goal = goal;
         r = planner.plan(view, odom_pose, odom_vel);
       }
+      if (!r.valid) plan.replan = true;
       const double published = schedule.finishCycle(r.work);
       // A command computed from a state older than its own lifetime is stale on
       // arrival; the base discards it (the same rule as replay's matching).

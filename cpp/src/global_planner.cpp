@@ -123,6 +123,17 @@ GlobalPlannerConfig globalPlannerFor(double inscribed_radius) {
   return c;
 }
 
+bool prunePlan(const Pose2D& robot, std::vector<Point2>& plan) {
+  std::size_t keep = 0;
+  while (keep < plan.size()) {
+    const double dx = robot.x - plan[keep].x, dy = robot.y - plan[keep].y;
+    if (dx * dx + dy * dy < 1.0) break;
+    ++keep;
+  }
+  plan.erase(plan.begin(), plan.begin() + static_cast<std::ptrdiff_t>(keep));
+  return keep > 0;
+}
+
 std::vector<Point2> planGlobalPath(const Costmap& map, const Point2& start, const Point2& goal,
                                    const GlobalPlannerConfig& config) {
   return NavigationFunction(map, goal, config).pathFrom(start);

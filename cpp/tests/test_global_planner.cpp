@@ -45,3 +45,23 @@ TEST(GlobalPlanner, UnreachableGoalIsAClearError) {
   EXPECT_THROW(appld::planGlobalPath(wallMap(false), {1.0, 1.0}, {30.0, 1.0}, config),
                appld::Error);
 }
+
+TEST(GlobalPlanner, PrunePlanDropsTheFrontWhileOneMetreOrMoreAway) {
+  // Points every 0.5 m along x from 0 to 3; the robot at x = 2.2: the points at 0, 0.5,
+  // 1.0 lie >= 1 m away, 1.5 lies 0.7 m away and stops the pruning (the points past the
+  // robot stay too).
+  std::vector<appld::Point2> plan;
+  for (int i = 0; i <= 6; ++i) plan.push_back({0.5 * i, 0.0});
+  EXPECT_TRUE(appld::prunePlan({2.2, 0.0, 0.0}, plan));
+  ASSERT_EQ(plan.size(), 4u);
+  EXPECT_DOUBLE_EQ(plan.front().x, 1.5);
+  EXPECT_FALSE(appld::prunePlan({2.2, 0.0, 0.0}, plan));
+  // Exactly 1 m counts as far (ROS compares distance_sq < 1).
+  std::vector<appld::Point2> edge{{0.0, 0.0}, {0.5, 0.0}};
+  EXPECT_TRUE(appld::prunePlan({1.0, 0.0, 0.0}, edge));
+  ASSERT_EQ(edge.size(), 1u);
+  // No point within 1 m: the plan is emptied.
+  std::vector<appld::Point2> far{{0.0, 0.0}, {0.5, 0.0}};
+  EXPECT_TRUE(appld::prunePlan({5.0, 0.0, 0.0}, far));
+  EXPECT_TRUE(far.empty());
+}

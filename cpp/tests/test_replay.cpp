@@ -56,6 +56,8 @@ struct RoomRun {
     appld::dwa::DwaPlanner dwa;
     appld::ClosedLoopConfig config;
     config.time_limit = 40.0;
+    // Replay traces each frame's path from its scan pose; the run plans the same way.
+    config.replan_every_scan = true;
     result = appld::runClosedLoop(sim, dwa, start, goal, config);
   }
 };

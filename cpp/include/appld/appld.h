@@ -202,6 +202,7 @@ typedef struct {
   double odom_rate;
   double scan_rate;
   double controller_frequency;
+  double planner_frequency; /* move_base's: replan every 1/f s; 0 = only after a failed cycle */
   double epsilon;
   double time_limit;
   double goal_tolerance;
@@ -209,6 +210,7 @@ typedef struct {
   double stuck_distance;
   double jitter;
   uint64_t seed;
+  int32_t replan_every_scan; /* 1: the path re-traced at every scan, as replay plans it */
 } appld_run_config;
 
 enum {

@@ -1,7 +1,9 @@
 // The closed loop: the simulated robot driven by a local planner under the controller
 // schedule. Odometry is sampled at odom_rate, scans at scan_rate (on odometry ticks);
-// each scan updates the rolling costmap and, as in replay, that frame's global path
-// (traced from the goal's navigation function on the world map) and path/goal maps.
+// each scan updates the rolling costmap. The global plan is move_base's: traced from
+// the goal's navigation function on the world map at the robot's pose every
+// 1/planner_frequency (and after a cycle without a valid command), kept in between and
+// pruned by the local planner's prunePlan as the robot advances.
 // A cycle starting at s_k plans from the newest frame and odometry at or before s_k;
 // its command reaches the wheels at s_k + c_k (the compute model's latency) and holds
 // for epsilon, after which the base halts. The run ends at the goal, on collision,
@@ -24,6 +26,13 @@ struct ClosedLoopConfig {
   double odom_rate = 50.0;
   double scan_rate = 10.0;
   double controller_frequency = 20.0;
+  // move_base's planner_frequency: 20 Hz in the BARN Challenge's Jackal move_base
+  // parameters (jackal_helper/configs/params/move_base_params.yaml); 0, move_base's own
+  // default, plans once and replans only when the controller fails.
+  double planner_frequency = 20.0;
+  // Instead: the path re-traced from every scan's pose, kept unpruned until the next
+  // scan, as replay plans it (for runs that are replayed, e.g. planted demonstrations).
+  bool replan_every_scan = false;
   double epsilon = 0.25;
   double time_limit = 60.0;
   double goal_tolerance = 0.35;

@@ -48,6 +48,12 @@ class APPLD_API NavigationFunction {
 // to 0.25 m past the inscribed radius, so paths keep that clearance where there is room.
 APPLD_API GlobalPlannerConfig globalPlannerFor(double inscribed_radius);
 
+// base_local_planner's prunePlan (prune_plan: true): drops points from the front of the
+// kept plan while they lie 1 m or more from the robot, stopping at the first one nearer.
+// A plan with no point within 1 m is emptied, as ROS empties it. Returns whether any
+// point went.
+APPLD_API bool prunePlan(const Pose2D& robot, std::vector<Point2>& plan);
+
 // One-shot form: the path from `start` to `goal`.
 APPLD_API std::vector<Point2> planGlobalPath(const Costmap& costmap, const Point2& start,
                                              const Point2& goal, const GlobalPlannerConfig& config);

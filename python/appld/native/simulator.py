@@ -32,11 +32,12 @@ def _run_default(name):
 class RunConfig:
     """Closed-loop settings; `jitter` is the compute model's relative noise. The defaults
     are the C library's (``appld_run_config_default``): 50 Hz odometry, 10 Hz scans, a
-    20 Hz controller, ε 0.25 s, a 60 s limit."""
+    20 Hz controller, move_base replanning at 20 Hz, ε 0.25 s, a 60 s limit."""
 
     odom_rate: float = _run_default("odom_rate")
     scan_rate: float = _run_default("scan_rate")
     controller_frequency: float = _run_default("controller_frequency")
+    planner_frequency: float = _run_default("planner_frequency")
     epsilon: float = _run_default("epsilon")
     time_limit: float = _run_default("time_limit")
     goal_tolerance: float = _run_default("goal_tolerance")
@@ -44,14 +45,19 @@ class RunConfig:
     stuck_distance: float = _run_default("stuck_distance")
     jitter: float = _run_default("jitter")
     seed: int = _run_default("seed")
+    replan_every_scan: bool = bool(_run_default("replan_every_scan"))
 
     def _c(self):
         c = ffi.new("appld_run_config *")
         for f in fields(self):
-            if f.name != "seed":
+            if f.name not in _INTEGER_FIELDS:
                 setattr(c, f.name, float(getattr(self, f.name)))
         c.seed = int(self.seed) & 0xFFFFFFFFFFFFFFFF
+        c.replan_every_scan = int(bool(self.replan_every_scan))
         return c
+
+
+_INTEGER_FIELDS = ("seed", "replan_every_scan")
 
 
 @dataclass(frozen=True, eq=False)

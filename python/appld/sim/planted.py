@@ -117,7 +117,8 @@ def planted(
         raise TypeError("params_by_region must be a mapping region name → θ, a sequence, or None")
     region_params = [param_vector(planner.kind, p) for p in region_params]
     if config is None:
-        config = RunConfig(time_limit=180.0, seed=int(seed))
+        # a planted demonstration is tuned by replay, which traces a path per scan
+        config = RunConfig(time_limit=180.0, seed=int(seed), replan_every_scan=True)
     sim = Simulator(world_spec)
     result = sim.run(planner, world_spec.start, world_spec.goal, config, region_params=region_params)
     if not result.success:

@@ -9,7 +9,9 @@
 namespace appld {
 
 RobotModel RobotModel::byName(const std::string& name) {
-  if (name == "jackal") return {name, Footprint::jackal(), RobotLimits{}, LidarConfig{}};
+  if (name == "jackal") {
+    return {name, Footprint::jackal(), RobotLimits{2.0, 4.0, 20.0, 25.0}, LidarConfig{}};
+  }
   if (name == "bwibot") {
     LidarConfig hokuyo;
     hokuyo.fov = 4.18879020478639;  // 240 degrees

@@ -30,16 +30,6 @@ TEST(Simulator, StraightRunEndsWhereKinematicsSays) {
   EXPECT_NEAR(sim.pose().theta, M_PI / 2, 1e-6);
 }
 
-TEST(Simulator, AccelerationLimitsHold) {
-  appld::Simulator sim(box(false), appld::RobotModel::byName("jackal"));
-  sim.reset({2.0, 5.0, 0.0});
-  sim.step({2.0, 3.0}, 0.1);
-  EXPECT_NEAR(sim.velocity().v, 0.4, 1e-9);      // 4 m/s^2 * 0.1 s
-  EXPECT_NEAR(sim.velocity().omega, 0.8, 1e-9);  // 8 rad/s^2 * 0.1 s
-  sim.step({5.0, 0.0}, 2.0);
-  EXPECT_NEAR(sim.velocity().v, 2.0, 1e-9);  // top speed
-}
-
 TEST(Simulator, RunIntoAWallIsACollision) {
   appld::Simulator sim(box(true), appld::RobotModel::byName("jackal"));
   sim.reset({5.0, 5.0, 0.0}, {1.0, 0.0});
@@ -52,4 +42,25 @@ TEST(Simulator, RunIntoAWallIsACollision) {
 
 TEST(Simulator, UnknownRobotIsAnError) {
   EXPECT_THROW(appld::RobotModel::byName("pr2"), appld::Error);
+}
+
+TEST(Simulator, BaseFollowsItsRobotsOwnLimits) {
+  // The Jackal's wheel controller: 20 m/s^2 and 25 rad/s^2, capped at 2 m/s and 4 rad/s.
+  appld::Simulator jackal(box(false), appld::RobotModel::byName("jackal"));
+  jackal.reset({2.0, 5.0, 0.0});
+  jackal.step({5.0, 9.0}, 0.05);
+  EXPECT_NEAR(jackal.velocity().v, 1.0, 1e-9);
+  EXPECT_NEAR(jackal.velocity().omega, 1.25, 1e-9);
+  jackal.step({5.0, 9.0}, 1.0);
+  EXPECT_NEAR(jackal.velocity().v, 2.0, 1e-9);
+  EXPECT_NEAR(jackal.velocity().omega, 4.0, 1e-9);
+  // The BWIBot: 1.5 m/s^2 and 3 rad/s^2, capped at 1 m/s and 2 rad/s.
+  appld::Simulator bwibot(box(false), appld::RobotModel::byName("bwibot"));
+  bwibot.reset({2.0, 5.0, 0.0});
+  bwibot.step({5.0, 9.0}, 0.2);
+  EXPECT_NEAR(bwibot.velocity().v, 0.3, 1e-9);
+  EXPECT_NEAR(bwibot.velocity().omega, 0.6, 1e-9);
+  bwibot.step({5.0, 9.0}, 2.0);
+  EXPECT_NEAR(bwibot.velocity().v, 1.0, 1e-9);
+  EXPECT_NEAR(bwibot.velocity().omega, 2.0, 1e-9);
 }

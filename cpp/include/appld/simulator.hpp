@@ -13,11 +13,14 @@
 
 namespace appld {
 
+// What the base itself can do, whatever the planner asks: the wheel controller's
+// velocity and acceleration limits. They belong to the robot, not to the planner's
+// acc_lim_x / acc_lim_theta, which only shape the planner's velocity window.
 struct RobotLimits {
-  double max_v = 2.0;      // m/s (Jackal top speed)
-  double max_omega = 4.0;  // rad/s
-  double acc_v = 4.0;      // m/s^2
-  double acc_omega = 8.0;  // rad/s^2
+  double max_v;      // m/s
+  double max_omega;  // rad/s
+  double acc_v;      // m/s^2
+  double acc_omega;  // rad/s^2
 };
 
 struct APPLD_API RobotModel {
@@ -26,7 +29,10 @@ struct APPLD_API RobotModel {
   RobotLimits limits;
   LidarConfig lidar;
 
-  // "jackal": padded 0.62 x 0.53 m rectangle, 2 m/s; "bwibot": 0.3 m circle, 1 m/s.
+  // "jackal": padded 0.62 x 0.53 m rectangle; limits of jackal_control's
+  // jackal_velocity_controller (control.yaml: 2 m/s, 20 m/s^2, 4 rad/s, 25 rad/s^2).
+  // "bwibot": 0.3 m circle; 1 m/s, 1.5 m/s^2, 2 rad/s, 3 rad/s^2 (the Segway-based
+  // BWIBot, for which no controller file is public: the project's own estimate).
   static RobotModel byName(const std::string& name);
 };
 

@@ -13,8 +13,23 @@ using appld::capi::requireNonNull;
 static_assert(APPLD_OUTCOME_SUCCESS == static_cast<int>(appld::Outcome::Success) &&
                   APPLD_OUTCOME_COLLISION == static_cast<int>(appld::Outcome::Collision) &&
                   APPLD_OUTCOME_STUCK == static_cast<int>(appld::Outcome::Stuck) &&
-                  APPLD_OUTCOME_TIMEOUT == static_cast<int>(appld::Outcome::Timeout),
+                  APPLD_OUTCOME_TIMEOUT == static_cast<int>(appld::Outcome::Timeout) &&
+                  APPLD_OUTCOME_ABORTED == static_cast<int>(appld::Outcome::Aborted),
               "appld_run_outcome reports appld::Outcome's values");
+static_assert(APPLD_RECOVERY_CONSERVATIVE_RESET ==
+                      static_cast<int>(appld::RecoveryBehavior::ConservativeReset) &&
+                  APPLD_RECOVERY_ROTATE ==
+                      static_cast<int>(appld::RecoveryBehavior::RotateRecovery) &&
+                  APPLD_RECOVERY_AGGRESSIVE_RESET ==
+                      static_cast<int>(appld::RecoveryBehavior::AggressiveReset),
+              "the RECOVERIES table codes appld::RecoveryBehavior's values");
+static_assert(APPLD_TRIGGER_NONE == static_cast<int>(appld::RecoveryTrigger::None) &&
+                  APPLD_TRIGGER_PLANNING == static_cast<int>(appld::RecoveryTrigger::Planning) &&
+                  APPLD_TRIGGER_CONTROLLING ==
+                      static_cast<int>(appld::RecoveryTrigger::Controlling) &&
+                  APPLD_TRIGGER_OSCILLATION ==
+                      static_cast<int>(appld::RecoveryTrigger::Oscillation),
+              "the RECOVERIES table codes appld::RecoveryTrigger's values");
 
 namespace appld::capi {
 
@@ -34,6 +49,11 @@ void runConfigFields(C& c, Cpp& cpp, Copy copy) {
   copy(c.jitter, cpp.compute.jitter);
   copy(c.seed, cpp.seed);
   copy(c.replan_every_scan, cpp.replan_every_scan);
+  copy(c.controller_patience, cpp.move_base.controller_patience);
+  copy(c.planner_patience, cpp.move_base.planner_patience);
+  copy(c.oscillation_timeout, cpp.move_base.oscillation_timeout);
+  copy(c.oscillation_distance, cpp.move_base.oscillation_distance);
+  copy(c.recovery_behavior_enabled, cpp.move_base.recovery_behavior_enabled);
 }
 
 }  // namespace
@@ -45,6 +65,7 @@ ClosedLoopConfig readRunConfig(const appld_run_config* c) {
   if (!(out.compute.jitter >= 0.0)) throw appld::Error("run config: jitter must be >= 0");
   if (!(out.planner_frequency >= 0.0))
     throw appld::Error("run config: planner_frequency must be >= 0");
+  appld::MoveBase{out.move_base};  // its constructor rejects bad patience or oscillation values
   return out;
 }
 
@@ -120,8 +141,19 @@ int appld_sim_scan(const appld_sim* sim, uint64_t seed, double* ranges_out, int6
 }
 
 const char* appld_outcome_name(int32_t outcome) {
-  if (outcome < APPLD_OUTCOME_SUCCESS || outcome > APPLD_OUTCOME_TIMEOUT) return nullptr;
+  if (outcome < APPLD_OUTCOME_SUCCESS || outcome > APPLD_OUTCOME_ABORTED) return nullptr;
   return appld::outcomeName(static_cast<appld::Outcome>(outcome));
+}
+
+const char* appld_recovery_name(int32_t behavior) {
+  if (behavior < APPLD_RECOVERY_CONSERVATIVE_RESET || behavior > APPLD_RECOVERY_AGGRESSIVE_RESET)
+    return nullptr;
+  return appld::recoveryName(static_cast<appld::RecoveryBehavior>(behavior));
+}
+
+const char* appld_trigger_name(int32_t trigger) {
+  if (trigger < APPLD_TRIGGER_NONE || trigger > APPLD_TRIGGER_OSCILLATION) return nullptr;
+  return appld::triggerName(static_cast<appld::RecoveryTrigger>(trigger));
 }
 
 void appld_run_config_default(appld_run_config* out) {
@@ -173,6 +205,32 @@ int appld_run_outcome(const appld_run* run, int32_t* outcome_out, double* time_o
   });
 }
 
+int appld_run_reason(const appld_run* run, const char** reason_out) {
+  return guarded([&] {
+    requireNonNull(run, "run");
+    requireNonNull(reason_out, "reason_out");
+    *reason_out = run->result.reason.c_str();
+  });
+}
+
+int appld_run_reason_count(const appld_run* run, int32_t* count_out) {
+  return guarded([&] {
+    requireNonNull(run, "run");
+    requireNonNull(count_out, "count_out");
+    *count_out = static_cast<int32_t>(run->result.reasons.size());
+  });
+}
+
+int appld_run_cycle_reason(const appld_run* run, int32_t index, const char** reason_out) {
+  return guarded([&] {
+    requireNonNull(run, "run");
+    requireNonNull(reason_out, "reason_out");
+    if (index < 0 || index >= static_cast<int32_t>(run->result.reasons.size()))
+      throw appld::Error("reason index " + std::to_string(index) + " out of range");
+    *reason_out = run->result.reasons[static_cast<std::size_t>(index)].c_str();
+  });
+}
+
 int appld_run_table_shape(const appld_run* run, int32_t which, int64_t* rows_out,
                           int64_t* cols_out) {
   return guarded([&] {
@@ -194,7 +252,10 @@ int appld_run_table_shape(const appld_run* run, int32_t which, int64_t* rows_out
         *rows_out = static_cast<int64_t>(r.scan_times.size()), *cols_out = r.beams;
         break;
       case APPLD_RUN_CYCLES:
-        *rows_out = static_cast<int64_t>(r.cycle_start.size()), *cols_out = 5;
+        *rows_out = static_cast<int64_t>(r.cycle_start.size()), *cols_out = 6;
+        break;
+      case APPLD_RUN_RECOVERIES:
+        *rows_out = static_cast<int64_t>(r.recoveries.size()), *cols_out = 3;
         break;
       default:
         throw appld::Error("unknown run table " + std::to_string(which));
@@ -232,6 +293,12 @@ int appld_run_table_copy(const appld_run* run, int32_t which, double* out, int64
           row[0] = r.cycle_start[i], row[1] = r.publish[i], row[2] = r.out_v[i],
           row[3] = r.out_omega[i];
           row[4] = r.cycle_context[i];
+          row[5] = r.cycle_reason[i];
+          break;
+        case APPLD_RUN_RECOVERIES:
+          row[0] = r.recoveries[i].time;
+          row[1] = static_cast<double>(r.recoveries[i].behavior);
+          row[2] = static_cast<double>(r.recoveries[i].trigger);
           break;
       }
     }

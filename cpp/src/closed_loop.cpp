@@ -6,7 +6,9 @@
 #include <limits>
 #include <memory>
 
+#include "appld/dwa/dwa_planner.hpp"
 #include "appld/global_planner.hpp"
+#include "appld/move_base.hpp"
 
 namespace appld {
 
@@ -20,6 +22,8 @@ const char* outcomeName(Outcome outcome) {
       return "stuck";
     case Outcome::Timeout:
       return "timeout";
+    case Outcome::Aborted:
+      return "aborted";
   }
   return "unknown";
 }
@@ -47,15 +51,36 @@ struct KeptPlan {
   }
 };
 
-void tracePlan(KeptPlan& plan, const NavigationFunction& nav, const Point2& from, double t) {
+// A failed attempt leaves the kept plan (if any) in force, as move_base keeps the
+// controller's plan until a new one arrives.
+bool tracePlan(KeptPlan& plan, const NavigationFunction& nav, const Point2& from, double t) {
+  plan.planned_at = t;
+  plan.replan = false;
   try {
     plan.points = nav.pathFrom(from);
     plan.valid = true;
+    return true;
   } catch (const Error&) {
-    plan.valid = false;
+    return false;
   }
-  plan.planned_at = t;
-  plan.replan = false;
+}
+
+// rotate_recovery reads TrajectoryPlannerROS's turning limits: a DWA's own.
+RotateRecoveryConfig rotateConfigFor(const LocalPlanner& planner, RotateRecoveryConfig c) {
+  if (const auto* dwa = dynamic_cast<const dwa::DwaPlanner*>(&planner)) {
+    c.acc_lim_th = dwa->config().acc_lim_theta;
+    c.max_rotational_vel = dwa->dwaParams().max_vel_theta;
+    c.min_rotational_vel = dwa->config().min_in_place_vel_theta;
+    c.tolerance = dwa->config().yaw_goal_tolerance;
+  }
+  return c;
+}
+
+int internReason(ClosedLoopResult& out, const std::string& reason) {
+  for (std::size_t i = 0; i < out.reasons.size(); ++i)
+    if (out.reasons[i] == reason) return static_cast<int>(i);
+  out.reasons.push_back(reason);
+  return static_cast<int>(out.reasons.size()) - 1;
 }
 
 }  // namespace
@@ -87,6 +112,10 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
   KeptPlan plan;
   // Grids for the current costmap and plan; rebuilt whenever either changes.
   std::unique_ptr<MapGridCache> map_grids;
+  MoveBase move_base(config.move_base);
+  move_base.start(0.0, start);
+  const RotateRecoveryConfig rotate_config = rotateConfigFor(planner, config.move_base.rotate);
+  std::unique_ptr<RotateRecovery> rotation;  // while a rotate recovery is turning
   LaserScan latest_scan;
   Pose2D odom_pose = start;
   Velocity odom_vel{};
@@ -102,9 +131,10 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
 
   long tick = 0;
   double t = 0.0;
-  auto finish = [&](Outcome o) {
+  auto finish = [&](Outcome o, std::string reason) {
     out.outcome = o;
     out.time = t;
+    out.reason = std::move(reason);
   };
   const double inf = std::numeric_limits<double>::infinity();
   while (true) {
@@ -140,44 +170,82 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
         rolling.update(latest_scan, p);
         frame = std::make_unique<Costmap>(rolling.snapshot());
         map_grids.reset();
-        if (config.replan_every_scan) tracePlan(plan, nav, {p.x, p.y}, tick_time);
+        if (config.replan_every_scan) plan.valid = tracePlan(plan, nav, {p.x, p.y}, tick_time);
       }
       history.push_back({tick_time, {p.x, p.y}});
       while (!history.empty() && history.front().first < tick_time - config.stuck_window)
         history.pop_front();
       ++tick;
-      if (sim.collided()) return finish(Outcome::Collision), out;
+      if (sim.collided())
+        return finish(Outcome::Collision, "the footprint touched an obstacle"), out;
       if (std::hypot(p.x - goal.x, p.y - goal.y) <= config.goal_tolerance)
-        return finish(Outcome::Success), out;
-      if (tick_time >= config.stuck_window && !history.empty() &&
+        return finish(Outcome::Success, "within goal_tolerance of the goal"), out;
+      if (config.stuck_window > 0 && tick_time >= config.stuck_window && !history.empty() &&
           std::hypot(p.x - history.front().second.x, p.y - history.front().second.y) <
               config.stuck_distance) {
-        return finish(Outcome::Stuck), out;
+        return finish(Outcome::Stuck, "moved less than stuck_distance within stuck_window"), out;
       }
-      if (tick_time >= config.time_limit) return finish(Outcome::Timeout), out;
+      if (tick_time >= config.time_limit)
+        return finish(Outcome::Timeout, "time_limit reached"), out;
     }
     if (schedule.cycleStart() <= t && frame) {
       const double s = schedule.cycleStart();
       int context = -1;
-      if (policy) context = policy({s, &latest_scan, odom_pose}, planner);
-      if (!config.replan_every_scan) {
-        if (plan.due(s, config.planner_frequency)) {
-          tracePlan(plan, nav, {odom_pose.x, odom_pose.y}, s);
-          map_grids.reset();
-        }
-        if (plan.valid && prunePlan(odom_pose, plan.points)) map_grids.reset();
-      }
-      if (!map_grids) map_grids = std::make_unique<MapGridCache>();
       PlanResult r;
-      if (plan.valid) {
-        PlanningFrame view;
-        view.costmap = frame.get();
-        view.map_grids = map_grids.get();
-        view.path = &plan.points;
-        view.goal = goal;
-        r = planner.plan(view, odom_pose, odom_vel);
+      std::string why;
+      move_base.observe(s, odom_pose);
+      if (!rotation && move_base.state() == MoveBaseState::Clearing) {
+        RecoveryBehavior b;
+        if (!move_base.nextRecovery(b)) return finish(Outcome::Aborted, move_base.reason()), out;
+        out.recoveries.push_back({s, b, move_base.trigger()});
+        if (b == RecoveryBehavior::RotateRecovery) {
+          rotation = std::make_unique<RotateRecovery>(rotate_config, odom_pose.theta);
+        } else {
+          if (config.move_base.reset_clears_obstacle_layer)
+            rolling.clearOutside(odom_pose, move_base.resetDistance(b));
+          move_base.recovered(s);
+          why = recoveryName(b);
+        }
       }
-      if (!r.valid) plan.replan = true;
+      if (rotation) {
+        const RotateRecovery::Step step =
+            rotation->step(odom_pose, *frame, planner.footprint(), r.cmd);
+        why = step == RotateRecovery::Step::Blocked ? "rotate_recovery: blocked, gave up"
+                                                    : "rotate_recovery";
+        if (step != RotateRecovery::Step::Turning) {
+          rotation.reset();
+          move_base.recovered(s);
+        }
+      } else if (why.empty()) {
+        if (policy) context = policy({s, &latest_scan, odom_pose}, planner);
+        if (!config.replan_every_scan && (move_base.state() == MoveBaseState::Planning ||
+                                          plan.due(s, config.planner_frequency))) {
+          const bool found = tracePlan(plan, nav, {odom_pose.x, odom_pose.y}, s);
+          move_base.planned(s, found);
+          if (found) map_grids.reset();
+        } else if (config.replan_every_scan) {
+          move_base.planned(s, plan.valid);
+        }
+        if (!config.replan_every_scan && plan.valid && prunePlan(odom_pose, plan.points))
+          map_grids.reset();
+        if (move_base.state() == MoveBaseState::Controlling) {
+          if (!map_grids) map_grids = std::make_unique<MapGridCache>();
+          PlanningFrame view;
+          view.costmap = frame.get();
+          view.map_grids = map_grids.get();
+          view.path = &plan.points;
+          view.goal = goal;
+          r = planner.plan(view, odom_pose, odom_vel);
+          move_base.controlled(s, r.valid);
+          if (!r.valid) {
+            r.cmd = {};  // move_base publishes zero and goes back to planning
+            plan.replan = true;
+          }
+          why = r.reason;
+        } else {
+          why = "move_base: no global plan";
+        }
+      }
       const double published = schedule.finishCycle(r.work);
       // A command computed from a state older than its own lifetime is stale on
       // arrival; the base discards it (the same rule as replay's matching).
@@ -187,6 +255,7 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
       out.out_v.push_back(r.cmd.v);
       out.out_omega.push_back(r.cmd.omega);
       out.cycle_context.push_back(context);
+      out.cycle_reason.push_back(internReason(out, why));
       continue;  // a zero-latency output may be due now
     }
     double next = static_cast<double>(tick) * dt;

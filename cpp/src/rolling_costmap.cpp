@@ -19,6 +19,23 @@ void RollingCostmap::reset() {
   placed_ = false;
 }
 
+void RollingCostmap::clearOutside(const Pose2D& pose, double side) {
+  const double res = config_.resolution;
+  const double ox = static_cast<double>(origin_cx_) * res,
+               oy = static_cast<double>(origin_cy_) * res;
+  // worldToMapNoBounds truncates toward zero.
+  const int sx = static_cast<int>((pose.x - side / 2 - ox) / res);
+  const int sy = static_cast<int>((pose.y - side / 2 - oy) / res);
+  const int ex = static_cast<int>((pose.x + side / 2 - ox) / res);
+  const int ey = static_cast<int>((pose.y + side / 2 - oy) / res);
+  for (int y = 0; y < cells_y_; ++y) {
+    for (int x = 0; x < cells_x_; ++x) {
+      if (x > sx && x < ex && y > sy && y < ey) continue;
+      lethal_[static_cast<std::size_t>(y) * cells_x_ + x] = 0;
+    }
+  }
+}
+
 void RollingCostmap::rollTo(const Pose2D& pose) {
   const double res = config_.resolution;
   const long ncx = static_cast<long>(std::floor(pose.x / res)) - cells_x_ / 2;

@@ -86,10 +86,14 @@ TEST(CApi, UnreachableGoalIsInvalidNamingTheProblem) {
 TEST(CApi, OutcomeNames) {
   EXPECT_EQ(APPLD_OUTCOME_SUCCESS, static_cast<int>(appld::Outcome::Success));
   EXPECT_EQ(APPLD_OUTCOME_TIMEOUT, static_cast<int>(appld::Outcome::Timeout));
-  const char* names[] = {"success", "collision", "stuck", "timeout"};
-  for (int32_t i = 0; i < 4; ++i) EXPECT_STREQ(appld_outcome_name(i), names[i]);
+  const char* names[] = {"success", "collision", "stuck", "timeout", "aborted"};
+  for (int32_t i = 0; i < 5; ++i) EXPECT_STREQ(appld_outcome_name(i), names[i]);
   EXPECT_EQ(appld_outcome_name(-1), nullptr);
-  EXPECT_EQ(appld_outcome_name(APPLD_OUTCOME_TIMEOUT + 1), nullptr);
+  EXPECT_EQ(appld_outcome_name(APPLD_OUTCOME_ABORTED + 1), nullptr);
+  EXPECT_STREQ(appld_recovery_name(APPLD_RECOVERY_ROTATE), "rotate_recovery");
+  EXPECT_EQ(appld_recovery_name(3), nullptr);
+  EXPECT_STREQ(appld_trigger_name(APPLD_TRIGGER_OSCILLATION), "oscillation");
+  EXPECT_EQ(appld_trigger_name(-1), nullptr);
 }
 
 TEST(CApi, DefaultsAreTheCppOnes) {

@@ -211,6 +211,12 @@ typedef struct {
   double jitter;
   uint64_t seed;
   int32_t replan_every_scan; /* 1: the path re-traced at every scan, as replay plans it */
+  /* move_base (move_base.hpp): patience and oscillation in s and m; 0 timeout = never */
+  double controller_patience;
+  double planner_patience;
+  double oscillation_timeout;
+  double oscillation_distance;
+  int32_t recovery_behavior_enabled;
 } appld_run_config;
 
 enum {
@@ -218,8 +224,26 @@ enum {
   APPLD_RUN_COMMANDS = 1,   /* k x 3: t, v, omega at the wheels, per odometry tick */
   APPLD_RUN_SCAN_TIMES = 2, /* n x 1 */
   APPLD_RUN_RANGES = 3,     /* n x beams */
-  APPLD_RUN_CYCLES = 4      /* p x 5: cycle start, publish, v, omega, context */
+  APPLD_RUN_CYCLES = 4,     /* p x 6: cycle start, publish, v, omega, context, reason index */
+  APPLD_RUN_RECOVERIES = 5  /* r x 3: start time, behavior, trigger (APPLD_RECOVERY_*) */
 };
+
+/* Recovery behaviours and what triggered them, as the RECOVERIES table codes them. */
+enum {
+  APPLD_RECOVERY_CONSERVATIVE_RESET = 0,
+  APPLD_RECOVERY_ROTATE = 1,
+  APPLD_RECOVERY_AGGRESSIVE_RESET = 2
+};
+enum {
+  APPLD_TRIGGER_NONE = 0,
+  APPLD_TRIGGER_PLANNING = 1,
+  APPLD_TRIGGER_CONTROLLING = 2,
+  APPLD_TRIGGER_OSCILLATION = 3
+};
+/* "conservative_reset", "rotate_recovery", "aggressive_reset"; NULL for another value. */
+const char* appld_recovery_name(int32_t behavior);
+/* "none", "planning", "controlling", "oscillation"; NULL for another value. */
+const char* appld_trigger_name(int32_t trigger);
 
 int appld_sim_create(const appld_world* world, const char* robot, appld_sim** out);
 void appld_sim_destroy(appld_sim* sim);
@@ -236,9 +260,10 @@ enum {
   APPLD_OUTCOME_SUCCESS = 0,
   APPLD_OUTCOME_COLLISION = 1,
   APPLD_OUTCOME_STUCK = 2,
-  APPLD_OUTCOME_TIMEOUT = 3
+  APPLD_OUTCOME_TIMEOUT = 3,
+  APPLD_OUTCOME_ABORTED = 4 /* move_base gave up after its recovery behaviours */
 };
-/* "success", "collision", "stuck", "timeout"; NULL for another value. */
+/* "success", "collision", "stuck", "timeout", "aborted"; NULL for another value. */
 const char* appld_outcome_name(int32_t outcome);
 
 void appld_run_config_default(appld_run_config* out);
@@ -250,6 +275,11 @@ int appld_sim_run(appld_sim* sim, appld_planner* planner, const double* start3, 
                   const appld_run_config* config, const int32_t* region_map,
                   const double* region_params, int32_t n_regions, appld_run** out);
 int appld_run_outcome(const appld_run* run, int32_t* outcome_out, double* time_out);
+/* Why the run ended; the string lives as long as the run. */
+int appld_run_reason(const appld_run* run, const char** reason_out);
+/* The planner reasons the CYCLES table's reason column indexes ("" = a plain command). */
+int appld_run_reason_count(const appld_run* run, int32_t* count_out);
+int appld_run_cycle_reason(const appld_run* run, int32_t index, const char** reason_out);
 int appld_run_table_shape(const appld_run* run, int32_t which, int64_t* rows_out,
                           int64_t* cols_out);
 int appld_run_table_copy(const appld_run* run, int32_t which, double* out, int64_t n_values);

@@ -6,17 +6,23 @@
 // pruned by the local planner's prunePlan as the robot advances.
 // A cycle starting at s_k plans from the newest frame and odometry at or before s_k;
 // its command reaches the wheels at s_k + c_k (the compute model's latency) and holds
-// for epsilon, after which the base halts. The run ends at the goal, on collision,
-// when the robot is stuck, or at the time limit. Everything is recorded so a run can
-// serve as a demonstration (the planted demonstrator) or be scored (evaluation).
+// for epsilon, after which the base halts. move_base (MoveBase) decides between
+// planning, control and its recovery behaviours, which run here on the local costmap.
+// The run ends at the goal, on collision, when the robot is stuck (stuck_window > 0),
+// when move_base aborts, or at the time limit; `reason` says which, `recoveries` lists
+// the recovery behaviours that ran and each cycle records its planner's reason. Everything is
+// recorded so a run can serve as a demonstration (the planted demonstrator) or be scored
+// (evaluation).
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "appld/compute_model.hpp"
 #include "appld/local_planner.hpp"
+#include "appld/move_base.hpp"
 #include "appld/rolling_costmap.hpp"
 #include "appld/simulator.hpp"
 
@@ -36,14 +42,21 @@ struct ClosedLoopConfig {
   double epsilon = 0.25;
   double time_limit = 60.0;
   double goal_tolerance = 0.35;
-  double stuck_window = 10.0;    // seconds
+  double stuck_window = 10.0;    // seconds; 0 disables the check (the BARN protocol)
   double stuck_distance = 0.15;  // metres moved within the window
   ComputeModel compute;
   std::uint64_t seed = 0;  // sensor noise and compute jitter
   CostmapConfig costmap;
+  MoveBaseConfig move_base;
 };
 
-enum class Outcome { Success = 0, Collision = 1, Stuck = 2, Timeout = 3 };
+enum class Outcome { Success = 0, Collision = 1, Stuck = 2, Timeout = 3, Aborted = 4 };
+
+struct RecoveryEvent {
+  double time;
+  RecoveryBehavior behavior;
+  RecoveryTrigger trigger;
+};
 
 APPLD_API const char* outcomeName(Outcome outcome);
 
@@ -66,6 +79,10 @@ struct ClosedLoopResult {
   LaserScan scan_geometry;  // angles and limits (ranges empty)
   std::vector<double> cycle_start, publish, out_v, out_omega;
   std::vector<int> cycle_context;
+  std::vector<int> cycle_reason;     // index into `reasons`
+  std::vector<std::string> reasons;  // distinct cycle reasons ("" = a plain command)
+  std::vector<RecoveryEvent> recoveries;
+  std::string reason;  // why the run ended
 };
 
 APPLD_API ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose2D& start,

@@ -30,6 +30,9 @@ class APPLD_API RollingCostmap {
   void update(const LaserScan& scan, const Pose2D& pose);
   // Forgets every obstacle.
   void reset();
+  // clear_costmap_recovery's clearArea: forgets the obstacles outside the square of side
+  // `side` centred on `pose` (cells strictly inside its corner cells are kept).
+  void clearOutside(const Pose2D& pose, double side);
   // The current window with its distance field.
   Costmap snapshot() const;
 

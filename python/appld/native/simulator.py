@@ -17,7 +17,8 @@ from appld.native.planning import LidarConfig, LocalPlanner, World, _vector, par
 
 
 def outcome_name(outcome: int) -> str:
-    """The name of a closed-loop outcome code ("success", "collision", "stuck", "timeout")."""
+    """The name of a closed-loop outcome code ("success", "collision", "stuck", "timeout",
+    "aborted")."""
     name = lib().appld_outcome_name(int(outcome))
     if name == ffi.NULL:
         raise NativeError(f"unknown run outcome {outcome}")
@@ -32,7 +33,8 @@ def _run_default(name):
 class RunConfig:
     """Closed-loop settings; `jitter` is the compute model's relative noise. The defaults
     are the C library's (``appld_run_config_default``): 50 Hz odometry, 10 Hz scans, a
-    20 Hz controller, move_base replanning at 20 Hz, ε 0.25 s, a 60 s limit."""
+    20 Hz controller, move_base replanning at 20 Hz, ε 0.25 s, a 60 s limit, and move_base's
+    controller_patience 15 s, planner_patience 5 s, no oscillation timeout, recoveries on."""
 
     odom_rate: float = _run_default("odom_rate")
     scan_rate: float = _run_default("scan_rate")
@@ -46,6 +48,11 @@ class RunConfig:
     jitter: float = _run_default("jitter")
     seed: int = _run_default("seed")
     replan_every_scan: bool = bool(_run_default("replan_every_scan"))
+    controller_patience: float = _run_default("controller_patience")
+    planner_patience: float = _run_default("planner_patience")
+    oscillation_timeout: float = _run_default("oscillation_timeout")
+    oscillation_distance: float = _run_default("oscillation_distance")
+    recovery_behavior_enabled: bool = bool(_run_default("recovery_behavior_enabled"))
 
     def _c(self):
         c = ffi.new("appld_run_config *")
@@ -53,18 +60,22 @@ class RunConfig:
             if f.name not in _INTEGER_FIELDS:
                 setattr(c, f.name, float(getattr(self, f.name)))
         c.seed = int(self.seed) & 0xFFFFFFFFFFFFFFFF
-        c.replan_every_scan = int(bool(self.replan_every_scan))
+        for name in _INTEGER_FIELDS[1:]:
+            setattr(c, name, int(bool(getattr(self, name))))
         return c
 
 
-_INTEGER_FIELDS = ("seed", "replan_every_scan")
+_INTEGER_FIELDS = ("seed", "replan_every_scan", "recovery_behavior_enabled")
 
 
 @dataclass(frozen=True, eq=False)
 class RunResult:
-    """A closed-loop run: outcome ("success", "collision", "stuck", "timeout"), end time,
-    and the recorded streams (odometry rows t, x, y, yaw, v, ω; wheel commands per tick
-    t, v, ω; scans; planner cycles start, publish, v, ω, context)."""
+    """A closed-loop run: outcome ("success", "collision", "stuck", "timeout", "aborted"),
+    end time, why it ended (`reason`), and the recorded streams (odometry rows t, x, y,
+    yaw, v, ω; wheel commands per tick t, v, ω; scans; planner cycles start, publish, v,
+    ω, context, reason index). `cycle_reasons` names each cycle's planner reason ("" for
+    a plain command); `recoveries` lists move_base's recovery behaviours as (start time,
+    behaviour, trigger)."""
 
     outcome: str
     time: float
@@ -79,6 +90,13 @@ class RunResult:
     range_max: float
     goal: tuple
     static_map: StaticMap | None = None
+    reason: str = ""
+    reasons: tuple = ()
+    recoveries: tuple = ()
+
+    @property
+    def cycle_reasons(self) -> list:
+        return [self.reasons[int(k)] for k in self.cycles[:, 5]]
 
     @property
     def success(self) -> bool:
@@ -203,7 +221,7 @@ class Simulator:
         geometry = [ffi.new("double *") for _ in range(4)]
         check(lib().appld_run_scan_geometry(run, *geometry))
         c = lib()
-        odom, commands, scan_times, ranges, cycles = (
+        odom, commands, scan_times, ranges, cycles, recoveries = (
             _table(run, t)
             for t in (
                 c.APPLD_RUN_ODOM,
@@ -211,7 +229,25 @@ class Simulator:
                 c.APPLD_RUN_SCAN_TIMES,
                 c.APPLD_RUN_RANGES,
                 c.APPLD_RUN_CYCLES,
+                c.APPLD_RUN_RECOVERIES,
             )
+        )
+        text = ffi.new("const char **")
+        check(c.appld_run_reason(run, text))
+        reason = ffi.string(text[0]).decode()
+        count = ffi.new("int32_t *")
+        check(c.appld_run_reason_count(run, count))
+        reasons = []
+        for k in range(count[0]):
+            check(c.appld_run_cycle_reason(run, k, text))
+            reasons.append(ffi.string(text[0]).decode())
+        events = tuple(
+            (
+                float(t),
+                ffi.string(c.appld_recovery_name(int(b))).decode(),
+                ffi.string(c.appld_trigger_name(int(g))).decode(),
+            )
+            for t, b, g in recoveries
         )
         static_map = self.spec.static_map() if self.spec is not None else None
         return RunResult(
@@ -225,6 +261,9 @@ class Simulator:
             *(float(g[0]) for g in geometry),
             goal=tuple(goal.tolist()),
             static_map=static_map,
+            reason=reason,
+            reasons=tuple(reasons),
+            recoveries=events,
         )
 
 

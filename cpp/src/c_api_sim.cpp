@@ -56,12 +56,20 @@ void runConfigFields(C& c, Cpp& cpp, Copy copy) {
   copy(c.recovery_behavior_enabled, cpp.move_base.recovery_behavior_enabled);
 }
 
+// The global map travels as its code; out-of-range codes are rejected on the way in.
+void copyGlobalMap(const appld_run_config& c, ClosedLoopConfig& cpp) {
+  if (c.global_map != APPLD_GLOBAL_MAP_KNOWN && c.global_map != APPLD_GLOBAL_MAP_SENSED)
+    throw appld::Error("run config: unknown global_map " + std::to_string(c.global_map));
+  cpp.global_map = static_cast<appld::GlobalMap>(c.global_map);
+}
+
 }  // namespace
 
 ClosedLoopConfig readRunConfig(const appld_run_config* c) {
   appld::ClosedLoopConfig out;
   if (c == nullptr) return out;
   runConfigFields(*c, out, copyFromC);
+  copyGlobalMap(*c, out);
   if (!(out.compute.jitter >= 0.0)) throw appld::Error("run config: jitter must be >= 0");
   if (!(out.planner_frequency >= 0.0))
     throw appld::Error("run config: planner_frequency must be >= 0");
@@ -160,6 +168,12 @@ void appld_run_config_default(appld_run_config* out) {
   if (out == nullptr) return;
   const appld::ClosedLoopConfig d;
   appld::capi::runConfigFields(*out, d, appld::capi::copyToC);
+  out->global_map = static_cast<int32_t>(d.global_map);
+}
+
+const char* appld_global_map_name(int32_t global_map) {
+  if (global_map != APPLD_GLOBAL_MAP_KNOWN && global_map != APPLD_GLOBAL_MAP_SENSED) return nullptr;
+  return appld::globalMapName(static_cast<appld::GlobalMap>(global_map));
 }
 
 int appld_sim_run(appld_sim* sim, appld_planner* planner, const double* start3, const double* goal3,

@@ -28,6 +28,16 @@ const char* outcomeName(Outcome outcome) {
   return "unknown";
 }
 
+const char* globalMapName(GlobalMap map) {
+  switch (map) {
+    case GlobalMap::Known:
+      return "known";
+    case GlobalMap::Sensed:
+      return "sensed";
+  }
+  return "unknown";
+}
+
 namespace {
 
 // The compute jitter draws from the run's seed as the scan noise does; the salt keeps
@@ -51,9 +61,57 @@ struct KeptPlan {
   }
 };
 
+// The global planner's map: the world's, fixed, or the sensed costmap, whose navigation
+// function is rebuilt only when its cells have changed since the last one.
+class GlobalPlanSource {
+ public:
+  GlobalPlanSource(const World& world, const Pose2D& goal, double inscribed_radius,
+                   const ClosedLoopConfig& config)
+      : goal_(goal), planner_(globalPlannerFor(inscribed_radius)) {
+    if (config.global_map == GlobalMap::Known) {
+      map_ = std::make_unique<Costmap>(world.cells(), world.width(), world.height(),
+                                       world.resolution(), world.origin());
+      nav_ = std::make_unique<NavigationFunction>(*map_, Point2{goal.x, goal.y}, planner_);
+      return;
+    }
+    CostmapConfig c = config.costmap;
+    c.rolling_window = false;
+    c.width = world.width() * world.resolution();
+    c.height = world.height() * world.resolution();
+    c.resolution = world.resolution();
+    c.origin_x = world.origin().x;
+    c.origin_y = world.origin().y;
+    sensed_ = std::make_unique<RollingCostmap>(c);
+  }
+
+  void update(const LaserScan& scan, const Pose2D& pose) {
+    if (sensed_) sensed_->update(scan, pose);
+  }
+  void clearOutside(const Pose2D& pose, double side) {
+    if (sensed_) sensed_->clearOutside(pose, side);
+  }
+
+  // Throws appld::Error when no path exists.
+  std::vector<Point2> pathFrom(const Point2& from) {
+    if (sensed_ && (!nav_ || sensed_->lethal() != map_->lethal())) {
+      nav_.reset();
+      map_ = std::make_unique<Costmap>(sensed_->snapshot());
+      nav_ = std::make_unique<NavigationFunction>(*map_, Point2{goal_.x, goal_.y}, planner_);
+    }
+    return nav_->pathFrom(from);
+  }
+
+ private:
+  Pose2D goal_;
+  GlobalPlannerConfig planner_;
+  std::unique_ptr<RollingCostmap> sensed_;
+  std::unique_ptr<Costmap> map_;
+  std::unique_ptr<NavigationFunction> nav_;
+};
+
 // A failed attempt leaves the kept plan (if any) in force, as move_base keeps the
 // controller's plan until a new one arrives.
-bool tracePlan(KeptPlan& plan, const NavigationFunction& nav, const Point2& from, double t) {
+bool tracePlan(KeptPlan& plan, GlobalPlanSource& nav, const Point2& from, double t) {
   plan.planned_at = t;
   plan.replan = false;
   try {
@@ -96,11 +154,7 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
   const int ticks_per_scan =
       std::max(1, static_cast<int>(std::lround(config.odom_rate / config.scan_rate)));
   const double dt = 1.0 / config.odom_rate;
-  const World& world = sim.world();
-  const Costmap world_map(world.cells(), world.width(), world.height(), world.resolution(),
-                          world.origin());
-  const double r_in = planner.footprint().inscribedRadius();
-  const NavigationFunction nav(world_map, {goal.x, goal.y}, globalPlannerFor(r_in));
+  GlobalPlanSource nav(sim.world(), goal, planner.footprint().inscribedRadius(), config);
 
   ClosedLoopResult out;
   sim.reset(start);
@@ -168,6 +222,7 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
                              latest_scan.range_max,
                              {}};
         rolling.update(latest_scan, p);
+        nav.update(latest_scan, p);
         frame = std::make_unique<Costmap>(rolling.snapshot());
         map_grids.reset();
         if (config.replan_every_scan) plan.valid = tracePlan(plan, nav, {p.x, p.y}, tick_time);
@@ -201,8 +256,10 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
         if (b == RecoveryBehavior::RotateRecovery) {
           rotation = std::make_unique<RotateRecovery>(rotate_config, odom_pose.theta);
         } else {
-          if (config.move_base.reset_clears_obstacle_layer)
+          if (config.move_base.reset_clears_obstacle_layer) {
             rolling.clearOutside(odom_pose, move_base.resetDistance(b));
+            nav.clearOutside(odom_pose, move_base.resetDistance(b));
+          }
           move_base.recovered(s);
           why = recoveryName(b);
         }

@@ -38,6 +38,12 @@ void RollingCostmap::clearOutside(const Pose2D& pose, double side) {
 
 void RollingCostmap::rollTo(const Pose2D& pose) {
   const double res = config_.resolution;
+  if (!config_.rolling_window) {
+    origin_cx_ = static_cast<long>(std::lround(config_.origin_x / res));
+    origin_cy_ = static_cast<long>(std::lround(config_.origin_y / res));
+    placed_ = true;
+    return;
+  }
   const long ncx = static_cast<long>(std::floor(pose.x / res)) - cells_x_ / 2;
   const long ncy = static_cast<long>(std::floor(pose.y / res)) - cells_y_ / 2;
   if (placed_ && ncx == origin_cx_ && ncy == origin_cy_) return;

@@ -136,3 +136,32 @@ TEST(ClosedLoop, RobotWedgedFacingAWallRecoversAndReachesTheGoalBehindIt) {
   for (const int k : r.cycle_reason) freed |= r.reasons[k] == "no legal rollout: backing up";
   EXPECT_TRUE(freed);
 }
+
+TEST(ClosedLoop, SensedGlobalMapPlansOnlyAroundWhatTheScansHaveShown) {
+  // 8 m x 6 m; a wall x in [4.5, 4.55), y in [1.5, 4.5) between start and goal, 3.5 m
+  // ahead of the start: beyond obstacle_range (2.5 m), so the sensed map starts empty.
+  const int w = 160, h = 120;
+  std::vector<std::uint8_t> cells(w * h, 0);
+  for (int y = 30; y < 90; ++y) cells[y * w + 90] = 1;
+  const appld::World world(cells, w, h, 0.05, {0.0, 0.0});
+  auto lateral = [&](appld::GlobalMap map, appld::Outcome& outcome) {
+    appld::Simulator sim(world, appld::RobotModel::byName("jackal"));
+    appld::dwa::DwaPlanner dwa;
+    appld::ClosedLoopConfig config;
+    config.time_limit = 60.0;
+    config.global_map = map;
+    const auto r = appld::runClosedLoop(sim, dwa, {1.0, 3.0, 0.0}, {7.0, 3.0, 0.0}, config);
+    outcome = r.outcome;
+    double off = 0.0;  // how far it strayed from y = 3 over its first metre
+    for (std::size_t i = 0; i < r.odom_times.size(); ++i)
+      if (r.poses[3 * i] < 2.0) off = std::max(off, std::fabs(r.poses[3 * i + 1] - 3.0));
+    return off;
+  };
+  appld::Outcome known_outcome, sensed_outcome;
+  const double known = lateral(appld::GlobalMap::Known, known_outcome);
+  const double sensed = lateral(appld::GlobalMap::Sensed, sensed_outcome);
+  EXPECT_EQ(known_outcome, appld::Outcome::Success);
+  EXPECT_EQ(sensed_outcome, appld::Outcome::Success);
+  EXPECT_GT(known, 0.2);   // the known map's plan bends round the wall from the start
+  EXPECT_LT(sensed, 0.1);  // the sensed map's goes straight at it until the wall is seen
+}

@@ -53,3 +53,14 @@ def test_bad_move_base_settings_are_invalid():
         sim.run(
             LocalPlanner(kind="dwa"), (1.0, 2.0, 0.0), (3.0, 2.0, 0.0), RunConfig(controller_patience=-1.0)
         )
+
+
+def test_run_config_defaults_are_the_c_librarys():
+    c = RunConfig()
+    assert c.global_map == "known" and c.replan_every_scan is False and c.recovery_behavior_enabled is True
+    assert c.controller_patience == 15.0 and c.oscillation_timeout == 0.0
+    sim = Simulator(_room(False), "jackal")
+    r = sim.run(LocalPlanner(kind="dwa"), (1.0, 2.0, 0.0), (3.0, 2.0, 0.0), RunConfig(global_map="sensed"))
+    assert r.outcome == "success"
+    with pytest.raises(ValueError, match="global_map"):
+        RunConfig(global_map="maybe")._c()

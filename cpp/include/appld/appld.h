@@ -217,7 +217,15 @@ typedef struct {
   double oscillation_timeout;
   double oscillation_distance;
   int32_t recovery_behavior_enabled;
+  int32_t global_map; /* APPLD_GLOBAL_MAP_*: what the global planner plans on */
 } appld_run_config;
+
+enum {
+  APPLD_GLOBAL_MAP_KNOWN = 0, /* the whole world map */
+  APPLD_GLOBAL_MAP_SENSED = 1 /* a non-rolling costmap of the world's extent from the scans */
+};
+/* "known", "sensed"; NULL for another value. */
+const char* appld_global_map_name(int32_t global_map);
 
 enum {
   APPLD_RUN_ODOM = 0,       /* m x 6: t, x, y, yaw, v, omega */

@@ -1,7 +1,8 @@
 // The closed loop: the simulated robot driven by a local planner under the controller
 // schedule. Odometry is sampled at odom_rate, scans at scan_rate (on odometry ticks);
 // each scan updates the rolling costmap. The global plan is move_base's: traced from
-// the goal's navigation function on the world map at the robot's pose every
+// the goal's navigation function on the global map (the world's, or with
+// global_map = Sensed one built from the scans alone) at the robot's pose every
 // 1/planner_frequency (and after a cycle without a valid command), kept in between and
 // pruned by the local planner's prunePlan as the robot advances.
 // A cycle starting at s_k plans from the newest frame and odometry at or before s_k;
@@ -28,6 +29,13 @@
 
 namespace appld {
 
+// What the global planner plans on: the whole world map (known), or a costmap of the
+// world's extent built from the scans like the local one, non-rolling (sensed: BARN's
+// move_base, whose global costmap has only an obstacle layer fed by the LiDAR).
+enum class GlobalMap { Known = 0, Sensed = 1 };
+
+APPLD_API const char* globalMapName(GlobalMap map);
+
 struct ClosedLoopConfig {
   double odom_rate = 50.0;
   double scan_rate = 10.0;
@@ -39,6 +47,7 @@ struct ClosedLoopConfig {
   // Instead: the path re-traced from every scan's pose, kept unpruned until the next
   // scan, as replay plans it (for runs that are replayed, e.g. planted demonstrations).
   bool replan_every_scan = false;
+  GlobalMap global_map = GlobalMap::Known;
   double epsilon = 0.25;
   double time_limit = 60.0;
   double goal_tolerance = 0.35;

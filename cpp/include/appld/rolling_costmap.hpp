@@ -1,6 +1,6 @@
 // costmap_2d's rolling local window with an obstacle layer: the window stays centred
-// on the robot (its origin snapped to whole cells), obstacles persist between scans
-// until a ray clears them, and every scan first clears along its rays up to
+// on the robot (its origin snapped to whole cells; or fixed, without rolling_window), obstacles
+// persist between scans until a ray clears them, and every scan first clears along its rays up to
 // raytrace_range and then marks its returns within obstacle_range. A beam with no
 // return (inf, NaN, outside [range_min, range_max]) never marks; an inf beam clears
 // up to raytrace_range, as costmap_2d does with inf_is_valid.
@@ -20,6 +20,11 @@ struct CostmapConfig {
   double resolution = 0.05;
   double obstacle_range = 2.5;
   double raytrace_range = 3.0;
+  // costmap_2d's rolling_window: false keeps the window at origin_x/y (a global
+  // costmap built from the scans alone, as BARN's move_base has it).
+  bool rolling_window = true;
+  double origin_x = 0.0;
+  double origin_y = 0.0;
 };
 
 class APPLD_API RollingCostmap {
@@ -35,6 +40,8 @@ class APPLD_API RollingCostmap {
   void clearOutside(const Pose2D& pose, double side);
   // The current window with its distance field.
   Costmap snapshot() const;
+  // The lethal cells of the current window, row-major (no distance field computed).
+  const std::vector<std::uint8_t>& lethal() const { return lethal_; }
 
   const CostmapConfig& config() const { return config_; }
 

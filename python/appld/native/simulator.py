@@ -7,12 +7,12 @@ a `Demonstration` of it (the planted demonstrator uses that).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
 from appld.demonstration import Demonstration, StaticMap
-from appld.native.binding import NativeError, array_ptr, c_default, check, ffi, lib
+from appld.native.binding import NativeError, array_ptr, c_default, check, ffi, lib, struct_defaults
 from appld.native.planning import LidarConfig, LocalPlanner, World, _vector, param_vector
 
 
@@ -25,8 +25,19 @@ def outcome_name(outcome: int) -> str:
     return ffi.string(name).decode()
 
 
-def _run_default(name):
-    return c_default("appld_run_config", "appld_run_config_default", name)
+def _run_default(name, convert=None):
+    if convert is None:
+        return c_default("appld_run_config", "appld_run_config_default", name)
+    return field(
+        default_factory=lambda: convert(struct_defaults("appld_run_config", "appld_run_config_default")[name])
+    )
+
+
+def _global_map_name(code: int) -> str:
+    name = lib().appld_global_map_name(int(code))
+    if name == ffi.NULL:
+        raise NativeError(f"unknown global map code {code}")
+    return ffi.string(name).decode()
 
 
 @dataclass(frozen=True)
@@ -34,7 +45,8 @@ class RunConfig:
     """Closed-loop settings; `jitter` is the compute model's relative noise. The defaults
     are the C library's (``appld_run_config_default``): 50 Hz odometry, 10 Hz scans, a
     20 Hz controller, move_base replanning at 20 Hz, ε 0.25 s, a 60 s limit, and move_base's
-    controller_patience 15 s, planner_patience 5 s, no oscillation timeout, recoveries on."""
+    controller_patience 15 s, planner_patience 5 s, no oscillation timeout, recoveries on;
+    `global_map` "known" (the world map) or "sensed" (built from the scans)."""
 
     odom_rate: float = _run_default("odom_rate")
     scan_rate: float = _run_default("scan_rate")
@@ -47,12 +59,13 @@ class RunConfig:
     stuck_distance: float = _run_default("stuck_distance")
     jitter: float = _run_default("jitter")
     seed: int = _run_default("seed")
-    replan_every_scan: bool = bool(_run_default("replan_every_scan"))
+    replan_every_scan: bool = _run_default("replan_every_scan", bool)
     controller_patience: float = _run_default("controller_patience")
     planner_patience: float = _run_default("planner_patience")
     oscillation_timeout: float = _run_default("oscillation_timeout")
     oscillation_distance: float = _run_default("oscillation_distance")
-    recovery_behavior_enabled: bool = bool(_run_default("recovery_behavior_enabled"))
+    recovery_behavior_enabled: bool = _run_default("recovery_behavior_enabled", bool)
+    global_map: str = _run_default("global_map", _global_map_name)
 
     def _c(self):
         c = ffi.new("appld_run_config *")
@@ -60,12 +73,23 @@ class RunConfig:
             if f.name not in _INTEGER_FIELDS:
                 setattr(c, f.name, float(getattr(self, f.name)))
         c.seed = int(self.seed) & 0xFFFFFFFFFFFFFFFF
-        for name in _INTEGER_FIELDS[1:]:
+        for name in _INTEGER_FIELDS[1:-1]:
             setattr(c, name, int(bool(getattr(self, name))))
+        c.global_map = _global_map_code(self.global_map)
         return c
 
 
-_INTEGER_FIELDS = ("seed", "replan_every_scan", "recovery_behavior_enabled")
+_INTEGER_FIELDS = ("seed", "replan_every_scan", "recovery_behavior_enabled", "global_map")
+
+
+def _global_map_code(name: str) -> int:
+    """The C code of a global map name ("known" or "sensed")."""
+    code = 0
+    while (known := lib().appld_global_map_name(code)) != ffi.NULL:
+        if ffi.string(known).decode() == name:
+            return code
+        code += 1
+    raise ValueError(f"unknown global_map {name!r} (known: known, sensed)")
 
 
 @dataclass(frozen=True, eq=False)

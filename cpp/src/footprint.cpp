@@ -31,8 +31,10 @@ Footprint::Footprint(std::vector<Point2> polygon) : polygon_(std::move(polygon))
   if (!contains(origin)) throw Error("footprint: the robot's centre must lie inside the polygon");
 }
 
-Footprint Footprint::jackal() {
-  return Footprint({{0.21, 0.165}, {0.21, -0.165}, {-0.21, -0.165}, {-0.21, 0.165}}).padded(0.1);
+Footprint Footprint::jackal() { return jackalBody().padded(0.1); }
+
+Footprint Footprint::jackalBody() {
+  return Footprint({{0.21, 0.165}, {0.21, -0.165}, {-0.21, -0.165}, {-0.21, 0.165}});
 }
 
 Footprint Footprint::circle(double radius, int sides) {

@@ -10,7 +10,7 @@ namespace appld {
 
 RobotModel RobotModel::byName(const std::string& name) {
   if (name == "jackal") {
-    return {name, Footprint::jackal(), RobotLimits{2.0, 4.0, 20.0, 25.0}, LidarConfig{}};
+    return {name, Footprint::jackalBody(), RobotLimits{2.0, 4.0, 20.0, 25.0}, LidarConfig{}};
   }
   if (name == "bwibot") {
     LidarConfig hokuyo;
@@ -43,10 +43,10 @@ bool Simulator::collides(const Pose2D& pose) const {
   if (world_.occupiedCell(cx, cy)) return true;
   const double res = world_.resolution();
   const double clearance = distance_[static_cast<std::size_t>(cy) * world_.width() + cx];
-  if (clearance > robot_.footprint.circumscribedRadius() + 2.0 * res) return false;
+  if (clearance > robot_.body.circumscribedRadius() + 2.0 * res) return false;
   // Sample the outline at a quarter cell; obstacles cannot hide inside a footprint
   // that moves less than a cell per sub-step.
-  const std::vector<Point2> v = robot_.footprint.at(pose);
+  const std::vector<Point2> v = robot_.body.at(pose);
   for (std::size_t i = 0; i < v.size(); ++i) {
     const Point2& a = v[i];
     const Point2& b = v[(i + 1) % v.size()];

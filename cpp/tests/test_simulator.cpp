@@ -35,8 +35,9 @@ TEST(Simulator, RunIntoAWallIsACollision) {
   sim.reset({5.0, 5.0, 0.0}, {1.0, 0.0});
   sim.step({1.0, 0.0}, 2.0);
   EXPECT_TRUE(sim.collided());
-  // Stopped where the front (0.31 m ahead) touched the wall at x = 6.0.
-  EXPECT_NEAR(sim.pose().x + 0.31, 6.0, 0.02);
+  // Stopped where the body's front (0.21 m ahead; padding is no body) touched the wall
+  // at x = 6.0.
+  EXPECT_NEAR(sim.pose().x + 0.21, 6.0, 0.02);
   EXPECT_EQ(sim.velocity().v, 0.0);
 }
 

@@ -135,7 +135,7 @@ def test_profiles_on_an_absolute_clock(setup, tmp_path):
         odom=run.odom + np.eye(6)[0] * shift,
         commands=run.commands + np.eye(3)[0] * shift,
         scan_times=run.scan_times + shift,
-        cycles=run.cycles + np.array([shift, shift, 0, 0, 0]),
+        cycles=run.cycles + np.array([shift, shift, 0, 0, 0, 0]),
     )
     demo2 = moved.to_demonstration()
     model2 = dataclasses.replace(

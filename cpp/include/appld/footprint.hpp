@@ -14,6 +14,8 @@ class APPLD_API Footprint {
 
   // Jackal: +-0.21 m x +-0.165 m padded by 0.1 m.
   static Footprint jackal();
+  // The Jackal's own outline, unpadded (what touches an obstacle).
+  static Footprint jackalBody();
   // A regular polygon approximating a circular robot of the given radius.
   static Footprint circle(double radius, int sides = 16);
 

@@ -1,6 +1,6 @@
 // The simulated robot: a differential-drive base that tracks its commanded velocity
-// within acceleration limits, a ray-cast LiDAR, and footprint collision against the
-// world. Time advances by step(); a collision stops the robot where it touched.
+// within acceleration limits, a ray-cast LiDAR, and collision of the robot's unpadded
+// body against the world. Time advances by step(); a collision stops the robot where it touched.
 #pragma once
 
 #include <cstdint>
@@ -25,13 +25,15 @@ struct RobotLimits {
 
 struct APPLD_API RobotModel {
   std::string name;
-  Footprint footprint;
+  // What collides: the robot's own outline. Footprint padding is a planning margin the
+  // planners add, not part of the body.
+  Footprint body;
   RobotLimits limits;
   LidarConfig lidar;
 
-  // "jackal": padded 0.62 x 0.53 m rectangle; limits of jackal_control's
-  // jackal_velocity_controller (control.yaml: 2 m/s, 20 m/s^2, 4 rad/s, 25 rad/s^2).
-  // "bwibot": 0.3 m circle; 1 m/s, 1.5 m/s^2, 2 rad/s, 3 rad/s^2 (the Segway-based
+  // "jackal": its 0.42 x 0.33 m outline (the planners pad it to 0.62 x 0.53); limits of
+  // jackal_control's jackal_velocity_controller (control.yaml: 2 m/s, 20 m/s^2, 4 rad/s, 25
+  // rad/s^2). "bwibot": 0.3 m circle; 1 m/s, 1.5 m/s^2, 2 rad/s, 3 rad/s^2 (the Segway-based
   // BWIBot, for which no controller file is public: the project's own estimate).
   static RobotModel byName(const std::string& name);
 };
@@ -44,7 +46,7 @@ class APPLD_API Simulator {
   // Advances by dt seconds with `command` at the wheels (sub-stepped at <= 5 ms).
   void step(const Velocity& command, double dt);
   LaserScan scan(std::uint64_t seed) const;
-  // Whether the footprint at `pose` overlaps an occupied cell.
+  // Whether the robot's body at `pose` overlaps an occupied cell.
   bool collides(const Pose2D& pose) const;
 
   const Pose2D& pose() const { return pose_; }

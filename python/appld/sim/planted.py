@@ -6,6 +6,7 @@ commands, so it is the known answer for testing segmentation and parameter learn
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -87,7 +88,8 @@ def planted(
     ``"dwa"``, ``"eband"`` or a
     :class:`~appld.native.planning.LocalPlanner`.  ``config`` is the closed loop's
     :class:`~appld.native.simulator.RunConfig` (default: 50 Hz odometry, 10 Hz scans, 20 Hz
-    controller, a time limit of 180 s, ``seed``).  Raises :class:`DemonstrationFailed` if
+    controller, a time limit of 180 s, ``seed``), always with ``replan_every_scan`` on so that
+    replay plans the run's own paths.  Raises :class:`DemonstrationFailed` if
     the run does not succeed.
     """
     if not hasattr(world_spec, "regions"):
@@ -117,8 +119,9 @@ def planted(
         raise TypeError("params_by_region must be a mapping region name → θ, a sequence, or None")
     region_params = [param_vector(planner.kind, p) for p in region_params]
     if config is None:
-        # a planted demonstration is tuned by replay, which traces a path per scan
-        config = RunConfig(time_limit=180.0, seed=int(seed), replan_every_scan=True)
+        config = RunConfig(time_limit=180.0, seed=int(seed))
+    # a planted demonstration is tuned by replay, which traces a path per scan
+    config = dataclasses.replace(config, replan_every_scan=True)
     sim = Simulator(world_spec)
     result = sim.run(planner, world_spec.start, world_spec.goal, config, region_params=region_params)
     if not result.success:

@@ -11,6 +11,9 @@ Subcommands::
     appld evaluate model.json --world jackal_maze [--demo demo.npz] [--trials N] [-o DIR]
     appld plot demo.npz model.json -o DIR [--world jackal_maze]
     appld reproduce [-o DIR] [--trials N] [--max-evals N]   (the main job: both experiments; alias: demo)
+    appld benchmark barn --barn-path barn.npz [--worlds test|all|0,6,12] [--trials N]
+                         [--params default|model.json|params.yaml] [--planner dwa|eband]
+                         [--workers N] -o DIR
 
 Adding a subcommand is two functions: ``_add_<name>(subparsers)`` that builds its
 subparser and ends with ``parser.set_defaults(func=_cmd_<name>)``, and ``_cmd_<name>(args)``
@@ -505,8 +508,60 @@ def _cmd_reproduce(args) -> int:
     return EXIT_OK
 
 
+def _add_benchmark(subparsers) -> None:
+    p = subparsers.add_parser(
+        "benchmark",
+        help="benchmarks: the BARN worlds with the BARN Challenge's protocol",
+        description="Run a benchmark and write DIR/summary.json and DIR/worlds.csv.",
+    )
+    which = p.add_subparsers(dest="benchmark", required=True, metavar="BENCHMARK")
+    b = which.add_parser(
+        "barn",
+        help="BARN: start (-2.25, 3), goal 10 m ahead, 1 m radius, 100 s, no stuck detection",
+        description="The BARN benchmark with the BARN Challenge's run.py protocol: success "
+        "within 1 m of the goal, collision of the robot's body, timeout 100 s after the robot "
+        "first moved 0.1 m; move_base plans on a global costmap sensed from the scans.",
+    )
+    b.add_argument("--barn-path", required=True, help="the barn.npz data file")
+    b.add_argument("--worlds", default="test", help="test (0, 6, ..., 294), all, or a list like 0,6,12")
+    b.add_argument("--trials", type=int, default=10, help="seeds per world")
+    b.add_argument(
+        "--params",
+        default="default",
+        help="default, a tuned model (.json, run by the adaptive planner) or a parameter file (.yaml)",
+    )
+    b.add_argument("--planner", choices=("dwa", "eband"), default="dwa")
+    b.add_argument("--workers", type=int, default=None)
+    b.add_argument("-o", "--output", required=True)
+    b.set_defaults(func=_cmd_benchmark)
+
+
+def _cmd_benchmark(args) -> int:
+    from appld.paper import barn
+
+    worlds = barn.parse_worlds(args.worlds)
+    if not Path(args.barn_path).is_file():
+        raise CliError(f"BARN data {args.barn_path!r} does not exist")
+    params, model_path = None, None
+    if args.params.endswith(".json"):
+        if not Path(args.params).is_file():
+            raise CliError(f"model {args.params!r} does not exist")
+        model_path = args.params
+    elif args.params != "default":
+        params = _flat_params(_load_yaml_mapping(args.params), args.planner, args.params)
+    summary, paths = barn.benchmark(
+        args.barn_path, worlds, args.trials, args.planner, params, model_path, args.workers, args.output
+    )
+    print(barn.table(summary))
+    print(f"{summary['runs']} runs in {summary['wall_time_s']:.1f} s on {summary['workers']} workers")
+    for path in paths:
+        print(f"wrote {path}")
+    return EXIT_OK
+
+
 SUBCOMMANDS = [
     _add_simulate,
+    _add_benchmark,
     _add_import_bag,
     _add_tune,
     _add_export,

@@ -106,8 +106,8 @@ def run_benchmark(
 ) -> list[BarnRun]:
     """Runs `trials` seeds (0 … trials−1) in every world with the planner's `params`
     (a mapping, or None for the defaults) or, with `model_path`, a tuned model's adaptive
-    planner. Results come back (and go to `on_result` as they do) in (world, seed) order
-    whatever the number of workers."""
+    planner. Results come back (and go to `on_result` as they do) seed by seed, each in
+    the order of `worlds`, whatever the number of workers."""
     from appld.native.planning import LocalPlanner
     from appld.native.simulator import RunConfig, Simulator
     from appld.sim.worlds import make_world
@@ -115,7 +115,8 @@ def run_benchmark(
     if not isinstance(trials, int) or trials < 1:
         raise ValueError(f"trials must be a positive integer, got {trials!r}")
     specs = {w: make_world(f"barn_{w}", barn_path=barn_path) for w in worlds}
-    jobs = [(w, s) for w in worlds for s in range(trials)]
+    # seed-major, so that the runs finished so far always cover every world
+    jobs = [(w, s) for s in range(trials) for w in worlds]
 
     def run(job):
         world, seed = job

@@ -1,6 +1,7 @@
 // Simulated 2D LiDAR: casts each beam through the world's grid cell by cell
 // (Amanatides-Woo traversal) and reports the distance to the first occupied cell's
-// boundary, a micrometre inside that cell so the hit point belongs to the cell it hit. Beams that hit nothing within range_max are +inf, as real drivers report.
+// boundary, a micrometre inside that cell so the hit point belongs to the cell it hit.
+// Beams that hit nothing within range_max are +inf, as real drivers report.
 #pragma once
 
 #include <cstdint>

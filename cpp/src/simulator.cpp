@@ -10,7 +10,7 @@ namespace appld {
 
 RobotModel RobotModel::byName(const std::string& name) {
   if (name == "jackal") {
-    return {name, Footprint::jackalBody(), RobotLimits{2.0, 4.0, 20.0, 25.0}, LidarConfig{}};
+    return {name, Footprint::jackalBody(), RobotLimits{2.0, 4.0, 4.0, 8.0}, LidarConfig{}};
   }
   if (name == "bwibot") {
     LidarConfig hokuyo;

@@ -46,12 +46,12 @@ TEST(Simulator, UnknownRobotIsAnError) {
 }
 
 TEST(Simulator, BaseFollowsItsRobotsOwnLimits) {
-  // The Jackal's wheel controller: 20 m/s^2 and 25 rad/s^2, capped at 2 m/s and 4 rad/s.
+  // The Jackal: 4 m/s^2 and 8 rad/s^2, capped at 2 m/s and 4 rad/s.
   appld::Simulator jackal(box(false), appld::RobotModel::byName("jackal"));
   jackal.reset({2.0, 5.0, 0.0});
-  jackal.step({5.0, 9.0}, 0.05);
-  EXPECT_NEAR(jackal.velocity().v, 1.0, 1e-9);
-  EXPECT_NEAR(jackal.velocity().omega, 1.25, 1e-9);
+  jackal.step({5.0, 9.0}, 0.1);
+  EXPECT_NEAR(jackal.velocity().v, 0.4, 1e-9);
+  EXPECT_NEAR(jackal.velocity().omega, 0.8, 1e-9);
   jackal.step({5.0, 9.0}, 1.0);
   EXPECT_NEAR(jackal.velocity().v, 2.0, 1e-9);
   EXPECT_NEAR(jackal.velocity().omega, 4.0, 1e-9);

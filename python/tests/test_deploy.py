@@ -147,7 +147,7 @@ def test_run_model_records_the_filtered_context_of_the_newest_scan(world, model,
     curve = world.regions[0]
     run = run_model(Simulator(world), model_path, curve.start, curve.goal, RunConfig(time_limit=8.0))
     assert run.outcome in ("success", "timeout")
-    assert run.cycles.shape[1] == 5 and len(run.cycles) > 50
+    assert run.cycles.shape[1] == 6 and len(run.cycles) > 50
     filtered = model.filtered_contexts(run.ranges)  # one prediction per scan frame
     newest = np.searchsorted(run.scan_times, run.cycles[:, 0] + 1e-9, side="right") - 1
     assert np.all(newest >= 0)

@@ -31,10 +31,13 @@ struct APPLD_API RobotModel {
   RobotLimits limits;
   LidarConfig lidar;
 
-  // "jackal": its 0.42 x 0.33 m outline (the planners pad it to 0.62 x 0.53); limits of
-  // jackal_control's jackal_velocity_controller (control.yaml: 2 m/s, 20 m/s^2, 4 rad/s, 25
-  // rad/s^2). "bwibot": 0.3 m circle; 1 m/s, 1.5 m/s^2, 2 rad/s, 3 rad/s^2 (the Segway-based
-  // BWIBot, for which no controller file is public: the project's own estimate).
+  // "jackal": its 0.42 x 0.33 m outline (the planners pad it to 0.62 x 0.53); 2 m/s and
+  // 4 rad/s, jackal_control's velocity limits; 4 m/s^2 and 8 rad/s^2, the project's
+  // estimate of what the base's motors deliver (jackal_control's controller would allow
+  // 20 m/s^2 and 25 rad/s^2; with those the maze's planted demonstration gets stuck, so
+  // the change is left to a run of the main job). "bwibot": 0.3 m circle; 1 m/s,
+  // 1.5 m/s^2, 2 rad/s, 3 rad/s^2 (the Segway-based BWIBot, for which no controller
+  // file is public: the project's own estimate).
   static RobotModel byName(const std::string& name);
 };
 

@@ -30,26 +30,38 @@ TEST(Simulator, StraightRunEndsWhereKinematicsSays) {
   EXPECT_NEAR(sim.pose().theta, M_PI / 2, 1e-6);
 }
 
-TEST(Simulator, AccelerationLimitsHold) {
-  appld::Simulator sim(box(false), appld::RobotModel::byName("jackal"));
-  sim.reset({2.0, 5.0, 0.0});
-  sim.step({2.0, 3.0}, 0.1);
-  EXPECT_NEAR(sim.velocity().v, 0.4, 1e-9);      // 4 m/s^2 * 0.1 s
-  EXPECT_NEAR(sim.velocity().omega, 0.8, 1e-9);  // 8 rad/s^2 * 0.1 s
-  sim.step({5.0, 0.0}, 2.0);
-  EXPECT_NEAR(sim.velocity().v, 2.0, 1e-9);  // top speed
-}
-
 TEST(Simulator, RunIntoAWallIsACollision) {
   appld::Simulator sim(box(true), appld::RobotModel::byName("jackal"));
   sim.reset({5.0, 5.0, 0.0}, {1.0, 0.0});
   sim.step({1.0, 0.0}, 2.0);
   EXPECT_TRUE(sim.collided());
-  // Stopped where the front (0.31 m ahead) touched the wall at x = 6.0.
-  EXPECT_NEAR(sim.pose().x + 0.31, 6.0, 0.02);
+  // Stopped where the body's front (0.21 m ahead; padding is no body) touched the wall
+  // at x = 6.0.
+  EXPECT_NEAR(sim.pose().x + 0.21, 6.0, 0.02);
   EXPECT_EQ(sim.velocity().v, 0.0);
 }
 
 TEST(Simulator, UnknownRobotIsAnError) {
   EXPECT_THROW(appld::RobotModel::byName("pr2"), appld::Error);
+}
+
+TEST(Simulator, BaseFollowsItsRobotsOwnLimits) {
+  // The Jackal: 4 m/s^2 and 8 rad/s^2, capped at 2 m/s and 4 rad/s.
+  appld::Simulator jackal(box(false), appld::RobotModel::byName("jackal"));
+  jackal.reset({2.0, 5.0, 0.0});
+  jackal.step({5.0, 9.0}, 0.1);
+  EXPECT_NEAR(jackal.velocity().v, 0.4, 1e-9);
+  EXPECT_NEAR(jackal.velocity().omega, 0.8, 1e-9);
+  jackal.step({5.0, 9.0}, 1.0);
+  EXPECT_NEAR(jackal.velocity().v, 2.0, 1e-9);
+  EXPECT_NEAR(jackal.velocity().omega, 4.0, 1e-9);
+  // The BWIBot: 1.5 m/s^2 and 3 rad/s^2, capped at 1 m/s and 2 rad/s.
+  appld::Simulator bwibot(box(false), appld::RobotModel::byName("bwibot"));
+  bwibot.reset({2.0, 5.0, 0.0});
+  bwibot.step({5.0, 9.0}, 0.2);
+  EXPECT_NEAR(bwibot.velocity().v, 0.3, 1e-9);
+  EXPECT_NEAR(bwibot.velocity().omega, 0.6, 1e-9);
+  bwibot.step({5.0, 9.0}, 2.0);
+  EXPECT_NEAR(bwibot.velocity().v, 1.0, 1e-9);
+  EXPECT_NEAR(bwibot.velocity().omega, 2.0, 1e-9);
 }

@@ -202,6 +202,7 @@ typedef struct {
   double odom_rate;
   double scan_rate;
   double controller_frequency;
+  double planner_frequency; /* move_base's: replan every 1/f s; 0 = only after a failed cycle */
   double epsilon;
   double time_limit;
   double goal_tolerance;
@@ -209,15 +210,48 @@ typedef struct {
   double stuck_distance;
   double jitter;
   uint64_t seed;
+  int32_t replan_every_scan; /* 1: the path re-traced at every scan, as replay plans it */
+  /* move_base (move_base.hpp): patience and oscillation in s and m; 0 timeout = never */
+  double controller_patience;
+  double planner_patience;
+  double oscillation_timeout;
+  double oscillation_distance;
+  int32_t recovery_behavior_enabled;
+  int32_t global_map; /* APPLD_GLOBAL_MAP_*: what the global planner plans on */
 } appld_run_config;
+
+enum {
+  APPLD_GLOBAL_MAP_KNOWN = 0, /* the whole world map */
+  APPLD_GLOBAL_MAP_SENSED = 1 /* a non-rolling costmap of the world's extent from the scans */
+};
+/* "known", "sensed"; NULL for another value. */
+const char* appld_global_map_name(int32_t global_map);
 
 enum {
   APPLD_RUN_ODOM = 0,       /* m x 6: t, x, y, yaw, v, omega */
   APPLD_RUN_COMMANDS = 1,   /* k x 3: t, v, omega at the wheels, per odometry tick */
   APPLD_RUN_SCAN_TIMES = 2, /* n x 1 */
   APPLD_RUN_RANGES = 3,     /* n x beams */
-  APPLD_RUN_CYCLES = 4      /* p x 5: cycle start, publish, v, omega, context */
+  APPLD_RUN_CYCLES = 4,     /* p x 6: cycle start, publish, v, omega, context, reason index */
+  APPLD_RUN_RECOVERIES = 5  /* r x 3: start time, behavior, trigger (APPLD_RECOVERY_*) */
 };
+
+/* Recovery behaviours and what triggered them, as the RECOVERIES table codes them. */
+enum {
+  APPLD_RECOVERY_CONSERVATIVE_RESET = 0,
+  APPLD_RECOVERY_ROTATE = 1,
+  APPLD_RECOVERY_AGGRESSIVE_RESET = 2
+};
+enum {
+  APPLD_TRIGGER_NONE = 0,
+  APPLD_TRIGGER_PLANNING = 1,
+  APPLD_TRIGGER_CONTROLLING = 2,
+  APPLD_TRIGGER_OSCILLATION = 3
+};
+/* "conservative_reset", "rotate_recovery", "aggressive_reset"; NULL for another value. */
+const char* appld_recovery_name(int32_t behavior);
+/* "none", "planning", "controlling", "oscillation"; NULL for another value. */
+const char* appld_trigger_name(int32_t trigger);
 
 int appld_sim_create(const appld_world* world, const char* robot, appld_sim** out);
 void appld_sim_destroy(appld_sim* sim);
@@ -234,9 +268,10 @@ enum {
   APPLD_OUTCOME_SUCCESS = 0,
   APPLD_OUTCOME_COLLISION = 1,
   APPLD_OUTCOME_STUCK = 2,
-  APPLD_OUTCOME_TIMEOUT = 3
+  APPLD_OUTCOME_TIMEOUT = 3,
+  APPLD_OUTCOME_ABORTED = 4 /* move_base gave up after its recovery behaviours */
 };
-/* "success", "collision", "stuck", "timeout"; NULL for another value. */
+/* "success", "collision", "stuck", "timeout", "aborted"; NULL for another value. */
 const char* appld_outcome_name(int32_t outcome);
 
 void appld_run_config_default(appld_run_config* out);
@@ -248,6 +283,11 @@ int appld_sim_run(appld_sim* sim, appld_planner* planner, const double* start3, 
                   const appld_run_config* config, const int32_t* region_map,
                   const double* region_params, int32_t n_regions, appld_run** out);
 int appld_run_outcome(const appld_run* run, int32_t* outcome_out, double* time_out);
+/* Why the run ended; the string lives as long as the run. */
+int appld_run_reason(const appld_run* run, const char** reason_out);
+/* The planner reasons the CYCLES table's reason column indexes ("" = a plain command). */
+int appld_run_reason_count(const appld_run* run, int32_t* count_out);
+int appld_run_cycle_reason(const appld_run* run, int32_t index, const char** reason_out);
 int appld_run_table_shape(const appld_run* run, int32_t which, int64_t* rows_out,
                           int64_t* cols_out);
 int appld_run_table_copy(const appld_run* run, int32_t which, double* out, int64_t n_values);

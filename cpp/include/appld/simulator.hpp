@@ -1,6 +1,6 @@
 // The simulated robot: a differential-drive base that tracks its commanded velocity
-// within acceleration limits, a ray-cast LiDAR, and footprint collision against the
-// world. Time advances by step(); a collision stops the robot where it touched.
+// within acceleration limits, a ray-cast LiDAR, and collision of the robot's unpadded
+// body against the world. Time advances by step(); a collision stops the robot where it touched.
 #pragma once
 
 #include <cstdint>
@@ -13,20 +13,31 @@
 
 namespace appld {
 
+// What the base itself can do, whatever the planner asks: the wheel controller's
+// velocity and acceleration limits. They belong to the robot, not to the planner's
+// acc_lim_x / acc_lim_theta, which only shape the planner's velocity window.
 struct RobotLimits {
-  double max_v = 2.0;      // m/s (Jackal top speed)
-  double max_omega = 4.0;  // rad/s
-  double acc_v = 4.0;      // m/s^2
-  double acc_omega = 8.0;  // rad/s^2
+  double max_v;      // m/s
+  double max_omega;  // rad/s
+  double acc_v;      // m/s^2
+  double acc_omega;  // rad/s^2
 };
 
 struct APPLD_API RobotModel {
   std::string name;
-  Footprint footprint;
+  // What collides: the robot's own outline. Footprint padding is a planning margin the
+  // planners add, not part of the body.
+  Footprint body;
   RobotLimits limits;
   LidarConfig lidar;
 
-  // "jackal": padded 0.62 x 0.53 m rectangle, 2 m/s; "bwibot": 0.3 m circle, 1 m/s.
+  // "jackal": its 0.42 x 0.33 m outline (the planners pad it to 0.62 x 0.53); 2 m/s and
+  // 4 rad/s, jackal_control's velocity limits; 4 m/s^2 and 8 rad/s^2, the project's
+  // estimate of what the base's motors deliver (jackal_control's controller would allow
+  // 20 m/s^2 and 25 rad/s^2; with those the maze's planted demonstration gets stuck, so
+  // the change is left to a run of the main job). "bwibot": 0.3 m circle; 1 m/s,
+  // 1.5 m/s^2, 2 rad/s, 3 rad/s^2 (the Segway-based BWIBot, for which no controller
+  // file is public: the project's own estimate).
   static RobotModel byName(const std::string& name);
 };
 
@@ -38,7 +49,7 @@ class APPLD_API Simulator {
   // Advances by dt seconds with `command` at the wheels (sub-stepped at <= 5 ms).
   void step(const Velocity& command, double dt);
   LaserScan scan(std::uint64_t seed) const;
-  // Whether the footprint at `pose` overlaps an occupied cell.
+  // Whether the robot's body at `pose` overlaps an occupied cell.
   bool collides(const Pose2D& pose) const;
 
   const Pose2D& pose() const { return pose_; }

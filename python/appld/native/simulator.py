@@ -7,36 +7,51 @@ a `Demonstration` of it (the planted demonstrator uses that).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
 from appld.demonstration import Demonstration, StaticMap
-from appld.native.binding import NativeError, array_ptr, c_default, check, ffi, lib
+from appld.native.binding import NativeError, array_ptr, c_default, check, ffi, lib, struct_defaults
 from appld.native.planning import LidarConfig, LocalPlanner, World, _vector, param_vector
 
 
 def outcome_name(outcome: int) -> str:
-    """The name of a closed-loop outcome code ("success", "collision", "stuck", "timeout")."""
+    """The name of a closed-loop outcome code ("success", "collision", "stuck", "timeout",
+    "aborted")."""
     name = lib().appld_outcome_name(int(outcome))
     if name == ffi.NULL:
         raise NativeError(f"unknown run outcome {outcome}")
     return ffi.string(name).decode()
 
 
-def _run_default(name):
-    return c_default("appld_run_config", "appld_run_config_default", name)
+def _run_default(name, convert=None):
+    if convert is None:
+        return c_default("appld_run_config", "appld_run_config_default", name)
+    return field(
+        default_factory=lambda: convert(struct_defaults("appld_run_config", "appld_run_config_default")[name])
+    )
+
+
+def _global_map_name(code: int) -> str:
+    name = lib().appld_global_map_name(int(code))
+    if name == ffi.NULL:
+        raise NativeError(f"unknown global map code {code}")
+    return ffi.string(name).decode()
 
 
 @dataclass(frozen=True)
 class RunConfig:
     """Closed-loop settings; `jitter` is the compute model's relative noise. The defaults
     are the C library's (``appld_run_config_default``): 50 Hz odometry, 10 Hz scans, a
-    20 Hz controller, ε 0.25 s, a 60 s limit."""
+    20 Hz controller, move_base replanning at 20 Hz, ε 0.25 s, a 60 s limit, and move_base's
+    controller_patience 15 s, planner_patience 5 s, no oscillation timeout, recoveries on;
+    `global_map` "known" (the world map) or "sensed" (built from the scans)."""
 
     odom_rate: float = _run_default("odom_rate")
     scan_rate: float = _run_default("scan_rate")
     controller_frequency: float = _run_default("controller_frequency")
+    planner_frequency: float = _run_default("planner_frequency")
     epsilon: float = _run_default("epsilon")
     time_limit: float = _run_default("time_limit")
     goal_tolerance: float = _run_default("goal_tolerance")
@@ -44,21 +59,47 @@ class RunConfig:
     stuck_distance: float = _run_default("stuck_distance")
     jitter: float = _run_default("jitter")
     seed: int = _run_default("seed")
+    replan_every_scan: bool = _run_default("replan_every_scan", bool)
+    controller_patience: float = _run_default("controller_patience")
+    planner_patience: float = _run_default("planner_patience")
+    oscillation_timeout: float = _run_default("oscillation_timeout")
+    oscillation_distance: float = _run_default("oscillation_distance")
+    recovery_behavior_enabled: bool = _run_default("recovery_behavior_enabled", bool)
+    global_map: str = _run_default("global_map", _global_map_name)
 
     def _c(self):
         c = ffi.new("appld_run_config *")
         for f in fields(self):
-            if f.name != "seed":
+            if f.name not in _INTEGER_FIELDS:
                 setattr(c, f.name, float(getattr(self, f.name)))
         c.seed = int(self.seed) & 0xFFFFFFFFFFFFFFFF
+        for name in _INTEGER_FIELDS[1:-1]:
+            setattr(c, name, int(bool(getattr(self, name))))
+        c.global_map = _global_map_code(self.global_map)
         return c
+
+
+_INTEGER_FIELDS = ("seed", "replan_every_scan", "recovery_behavior_enabled", "global_map")
+
+
+def _global_map_code(name: str) -> int:
+    """The C code of a global map name ("known" or "sensed")."""
+    code = 0
+    while (known := lib().appld_global_map_name(code)) != ffi.NULL:
+        if ffi.string(known).decode() == name:
+            return code
+        code += 1
+    raise ValueError(f"unknown global_map {name!r} (known: known, sensed)")
 
 
 @dataclass(frozen=True, eq=False)
 class RunResult:
-    """A closed-loop run: outcome ("success", "collision", "stuck", "timeout"), end time,
-    and the recorded streams (odometry rows t, x, y, yaw, v, ω; wheel commands per tick
-    t, v, ω; scans; planner cycles start, publish, v, ω, context)."""
+    """A closed-loop run: outcome ("success", "collision", "stuck", "timeout", "aborted"),
+    end time, why it ended (`reason`), and the recorded streams (odometry rows t, x, y,
+    yaw, v, ω; wheel commands per tick t, v, ω; scans; planner cycles start, publish, v,
+    ω, context, reason index). `cycle_reasons` names each cycle's planner reason ("" for
+    a plain command); `recoveries` lists move_base's recovery behaviours as (start time,
+    behaviour, trigger)."""
 
     outcome: str
     time: float
@@ -73,6 +114,13 @@ class RunResult:
     range_max: float
     goal: tuple
     static_map: StaticMap | None = None
+    reason: str = ""
+    reasons: tuple = ()
+    recoveries: tuple = ()
+
+    @property
+    def cycle_reasons(self) -> list:
+        return [self.reasons[int(k)] for k in self.cycles[:, 5]]
 
     @property
     def success(self) -> bool:
@@ -197,7 +245,7 @@ class Simulator:
         geometry = [ffi.new("double *") for _ in range(4)]
         check(lib().appld_run_scan_geometry(run, *geometry))
         c = lib()
-        odom, commands, scan_times, ranges, cycles = (
+        odom, commands, scan_times, ranges, cycles, recoveries = (
             _table(run, t)
             for t in (
                 c.APPLD_RUN_ODOM,
@@ -205,7 +253,25 @@ class Simulator:
                 c.APPLD_RUN_SCAN_TIMES,
                 c.APPLD_RUN_RANGES,
                 c.APPLD_RUN_CYCLES,
+                c.APPLD_RUN_RECOVERIES,
             )
+        )
+        text = ffi.new("const char **")
+        check(c.appld_run_reason(run, text))
+        reason = ffi.string(text[0]).decode()
+        count = ffi.new("int32_t *")
+        check(c.appld_run_reason_count(run, count))
+        reasons = []
+        for k in range(count[0]):
+            check(c.appld_run_cycle_reason(run, k, text))
+            reasons.append(ffi.string(text[0]).decode())
+        events = tuple(
+            (
+                float(t),
+                ffi.string(c.appld_recovery_name(int(b))).decode(),
+                ffi.string(c.appld_trigger_name(int(g))).decode(),
+            )
+            for t, b, g in recoveries
         )
         static_map = self.spec.static_map() if self.spec is not None else None
         return RunResult(
@@ -219,6 +285,9 @@ class Simulator:
             *(float(g[0]) for g in geometry),
             goal=tuple(goal.tolist()),
             static_map=static_map,
+            reason=reason,
+            reasons=tuple(reasons),
+            recoveries=events,
         )
 
 

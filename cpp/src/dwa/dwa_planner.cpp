@@ -77,9 +77,8 @@ DwaPlanner::Scored DwaPlanner::scoreRollout(const Costmap& map, const Grids& gri
 }
 
 DwaPlanner::Grids DwaPlanner::mapGrids(const PlanningFrame& frame, PlanSpan span,
-                                       const Pose2D& start) {
+                                       const Pose2D& start, const MapGridBlocking& blocking) {
   const Costmap& map = *frame.costmap;
-  const MapGridBlocking blocking(obstacle_.inflation());
   // findBestPath flags the cells under the footprint within_robot; they change the path
   // grid only when one of them would block the search.
   const std::vector<GridCell> cells = footprintCells(footprint_.polygon(), start, map);
@@ -118,12 +117,12 @@ DwaPlanner::Grids DwaPlanner::mapGrids(const PlanningFrame& frame, PlanSpan span
   return grids;
 }
 
-PlanResult DwaPlanner::bestPath(const Costmap& map, const Grids& grids, const Pose2D& start,
+PlanResult DwaPlanner::bestPath(const Costmap& map, const Grids& grids,
+                                const MapGridBlocking& blocking, const Pose2D& start,
                                 const Velocity& current, double plan_end_distance) {
   PlanResult result;
   const VelocityWindow window = computeWindow(current, params_, config(), plan_end_distance);
   sampleVelocities(window, params_, config(), samples_);
-  const MapGridBlocking blocking(obstacle_.inflation());
 
   double best_cost = -1.0;
   VelocitySample best{0.0, 0.0, false, 0.0};
@@ -208,10 +207,11 @@ PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
   const Pose2D start{asRosFloat(pose.x), asRosFloat(pose.y), asRosAngle(pose.theta)};
   const Velocity current{asRosFloat(velocity.v), asRosAngle(velocity.omega)};
   const Point2 plan_end = (*frame.path)[span.last];
+  const MapGridBlocking blocking(obstacle_.inflation());
 
   if (std::hypot(plan_end.x - pose.x, plan_end.y - pose.y) > config().xy_goal_tolerance) {
-    const Grids grids = mapGrids(frame, span, start);
-    return bestPath(map, grids, start, current,
+    const Grids grids = mapGrids(frame, span, start, blocking);
+    return bestPath(map, grids, blocking, start, current,
                     std::hypot(plan_end.x - start.x, plan_end.y - start.y));
   }
   // At the goal's position: done when facing the heading of the plan's last point (the
@@ -228,9 +228,9 @@ PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
   }
   // TrajectoryPlannerROS runs findBestPath here for its grids; its command is dropped but
   // its work and its effect on the oscillation state are real.
-  const Grids grids = mapGrids(frame, span, start);
-  result =
-      bestPath(map, grids, start, current, std::hypot(plan_end.x - start.x, plan_end.y - start.y));
+  const Grids grids = mapGrids(frame, span, start, blocking);
+  result = bestPath(map, grids, blocking, start, current,
+                    std::hypot(plan_end.x - start.x, plan_end.y - start.y));
   result.valid = false;
   result.reason = "";
   Velocity cmd{0.0, 0.0};

@@ -4,8 +4,9 @@
 through the C++ planner with parameters θ under the controller schedule and the compute
 model, matches every demonstrated command to the newest output published within the
 last ε seconds (else zero), and returns the mean weighted squared error. The θ-free part
-of the replay (costmaps, distance fields, global paths, path maps) is built once per
-demonstration and planner footprint and shared by every call and thread.
+of the replay (costmaps, distance fields, global paths) is built once per demonstration and
+planner footprint and shared by every call and thread; the DWA's MapGrid grids are added to
+it as evaluations need them.
 """
 
 from __future__ import annotations

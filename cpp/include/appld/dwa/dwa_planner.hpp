@@ -60,10 +60,11 @@ class APPLD_API DwaPlanner : public LocalPlanner {
   };
   Scored scoreRollout(const Costmap& map, const Grids& grids, const Pose2D& pose,
                       const Velocity& velocity, double vx, double vtheta) const;
-  Grids mapGrids(const PlanningFrame& frame, PlanSpan span, const Pose2D& start);
+  Grids mapGrids(const PlanningFrame& frame, PlanSpan span, const Pose2D& start,
+                 const MapGridBlocking& blocking);
   // findBestPath: the chosen command, or an invalid result; updates the state.
-  PlanResult bestPath(const Costmap& map, const Grids& grids, const Pose2D& start,
-                      const Velocity& current, double plan_end_distance);
+  PlanResult bestPath(const Costmap& map, const Grids& grids, const MapGridBlocking& blocking,
+                      const Pose2D& start, const Velocity& current, double plan_end_distance);
 
   Footprint footprint_;
   TrajectoryGenerator generator_;

@@ -33,7 +33,7 @@ struct VelocitySample {
 
 // createTrajectories with dwa: true. max_vel_x is first capped at
 // plan_end_distance / sim_time (the distance to the last point of the plan, see
-// localPlanEnd; infinity: no cap), then
+// localPlanSpan; infinity: no cap), then
 //   max_vx = max(min(max_vel_x, v + acc_lim_x * period), min_vel_x)
 //   min_vx = max(min_vel_x, v - acc_lim_x * period)
 //   max_vtheta = min(max_vel_theta, omega + acc_lim_theta * period)

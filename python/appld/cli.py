@@ -451,10 +451,11 @@ def _cmd_evaluate(args) -> int:
 def _add_plot(subparsers) -> None:
     p = subparsers.add_parser(
         "plot",
-        help="figures: Fig. 3 profiles, loss bars, top view",
+        help="figures: Fig. 3 profiles, loss bars, convergence, top view",
         description="Write the paper's Fig. 3 for this project (laser heat map with "
         "changepoints; v and ω of the demonstration, DEFAULT, no context and APPLD), "
-        "per-context loss bars and, with --world, a top view of the world.",
+        "per-context loss bars, the optimiser's convergence (loss against evaluations) "
+        "and, with --world, a top view of the world.",
     )
     p.add_argument("demo")
     p.add_argument("model")
@@ -467,11 +468,13 @@ def _add_plot(subparsers) -> None:
 def _cmd_plot(args) -> int:
     from appld.demonstration import Demonstration
     from appld.model import load_model
-    from appld.paper.plots import plot_loss_bars, plot_profiles, plot_top_view
+    from appld.paper.plots import plot_convergence, plot_loss_bars, plot_profiles, plot_top_view
 
     demo, model = Demonstration.load(args.demo), load_model(args.model)
     out = Path(args.output)
     paths = [plot_profiles(demo, model, out / "profiles.png"), plot_loss_bars(model, out / "loss_bars.png")]
+    if model.report.get("convergence"):
+        paths.append(plot_convergence(model, out / "convergence.png"))
     if args.world:
         paths.append(
             plot_top_view(_world(args.world, args.world_seed), out / "top_view.png", demo=demo, model=model)

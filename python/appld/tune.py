@@ -56,7 +56,7 @@ def tune(
     window: int = 5,
     epsilon: float | None = None,
     weights=None,
-    restarts: int = 0,
+    restarts: int | None = None,
     sigma0: float = 0.3,
     progress: bool | None = None,
 ) -> Model:
@@ -65,8 +65,13 @@ def tune(
     `segmenter(demo)` returns the segments as (t0, t1) slices (default: CHAMP through
     `appld.learn.segment.segment`); each becomes one context. `max_evals` is the CMA-ES budget
     per context (and for the no-context baseline unless `no_context_evals` is given);
-    `window` is the mode filter's p, in scan frames. The same inputs and seed give the
-    same model for any number of `workers`.
+    `window` is the mode filter's p, in scan frames. The whole demonstration's θ (the
+    no-context baseline) is searched first, from the defaults; each context's search
+    starts from the better of the defaults and that θ, and restarts (IPOP) until its
+    budget is spent or its loss is flat (`restarts` caps the restarts; see
+    `appld.learn.optimize.optimize`). The report's "convergence" holds each search's best
+    loss against its evaluations. The same inputs and seed give the same model for any
+    number of `workers`.
     """
     spec = planner_spec(planner)
     if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
@@ -80,6 +85,7 @@ def tune(
     segments = _check_segments((segmenter or champ_segment)(demo), demo)
     k_total = len(segments)
 
+    defaults = planner_preset(planner, "default")
     search = functools.partial(
         optimize,
         demo,
@@ -91,18 +97,31 @@ def tune(
         weights=weights,
         progress=progress,
     )
-    results = [
-        search([seg], seed=seed + k, max_evals=max_evals, label=f"context {k + 1}/{k_total}")
-        for k, seg in enumerate(segments)
-    ]
     if k_total == 1:
         # One context is the no-context problem: the paper reports them as one.
-        whole = results[0]
+        only = search([segments[0]], seed=seed, max_evals=max_evals, starts=[defaults], label="context 1/1")
+        results = [only]
+        whole = only
     else:
+        # The whole demonstration's θ first: each context's search then starts from the
+        # better of it and the defaults.
         whole = search(
-            None, seed=seed + _NO_CONTEXT_SEED_OFFSET, max_evals=no_context_evals, label="no context"
+            None,
+            seed=seed + _NO_CONTEXT_SEED_OFFSET,
+            max_evals=no_context_evals,
+            starts=[defaults],
+            label="no context",
         )
-    defaults = planner_preset(planner, "default")
+        results = [
+            search(
+                [seg],
+                seed=seed + k,
+                max_evals=max_evals,
+                starts=[defaults, whole.params],
+                label=f"context {k + 1}/{k_total}",
+            )
+            for k, seg in enumerate(segments)
+        ]
     contexts = []
     for k, (seg, r) in enumerate(zip(segments, results)):
         contexts.append(
@@ -122,6 +141,9 @@ def tune(
     report = {
         "segments": [list(s) for s in segments],
         "evaluations": [r.evaluations for r in results] + ([whole.evaluations] if k_total > 1 else []),
+        # (distinct evaluations, best loss so far) per search: context k, then no context.
+        "convergence": [[list(p) for p in r.curve] for r in results]
+        + ([[list(p) for p in whole.curve]] if k_total > 1 else []),
         "whole_demo_loss": {
             "default": pieces_bc_loss(demo, planner, [(defaults, s) for s in segments], epsilon, weights),
             "no_context": whole.loss,

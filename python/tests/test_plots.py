@@ -96,6 +96,17 @@ def test_loss_bars(setup, tmp_path):
     check_png(plots.plot_loss_bars(model, tmp_path / "a" / "bars.png"), min_kb=10)
 
 
+def test_convergence(setup, tmp_path):
+    _spec, _run, _demo, model = setup
+    curves = model.report["convergence"]
+    assert len(curves) == len(model.contexts) + 1  # the contexts, then no context
+    check_png(plots.plot_convergence(model, tmp_path / "convergence.png"), min_kb=10)
+    bare = dataclasses.replace(model, report={})
+    with pytest.raises(ValueError, match="no convergence record"):
+        plots.plot_convergence(bare, tmp_path / "none.png")
+    assert not (tmp_path / "none.png").exists()
+
+
 def test_demo_outside_the_models_segments_is_an_error(setup, tmp_path):
     _spec, _run, demo, model = setup
     shifted = dataclasses.replace(

@@ -1,3 +1,4 @@
+import itertools
 import json
 
 import numpy as np
@@ -26,6 +27,27 @@ def test_own_parameters_give_zero_loss_and_cmaes_gets_close(demo):
     spec = {p.name: p for p in appld.planner_spec("dwa")}
     for name, value in result.params.items():
         assert spec[name].lower <= value <= spec[name].upper
+
+
+def test_a_warm_start_at_the_answer_is_kept_and_ends_the_search(demo):
+    # CURVE_THETA replays its own demonstration with loss 0: given as a start, it is
+    # evaluated as given, and a zero loss leaves nothing to search.
+    result = optimize(demo, "dwa", seed=0, max_evals=40, workers=2, starts=[None, CURVE_THETA])
+    assert result.loss == 0.0
+    assert result.params == CURVE_THETA
+    assert result.evaluations == 3 and result.runs == 0  # the midpoint, the defaults, CURVE_THETA
+
+
+def test_the_convergence_curve_is_the_running_best(demo):
+    result = optimize(demo, "dwa", seed=1, max_evals=30, workers=2, restarts=1, patience=2)
+    evals = [e for e, _ in result.curve]
+    losses = [v for _, v in result.curve]
+    assert evals[0] == 1  # the box's midpoint, the paper's start
+    assert evals == sorted(evals) and evals[-1] == result.evaluations <= 30
+    assert all(a >= b for a, b in itertools.pairwise(losses))
+    assert losses[-1] == result.loss
+    assert result.loss == pytest.approx(appld.bc_loss(demo, "dwa", result.params), rel=1e-12)
+    assert 1 <= result.runs <= 2
 
 
 def test_same_seed_same_model_for_one_and_two_workers(demo):
@@ -77,6 +99,12 @@ def test_bad_input(demo):
         appld.tune(demo, "teb")
     with pytest.raises(ValueError, match="max_evals"):
         appld.tune(demo, "dwa", max_evals=0)
+    with pytest.raises(ValueError, match="patience"):
+        optimize(demo, "dwa", patience=0)
+    with pytest.raises(ValueError, match="restarts"):
+        optimize(demo, "dwa", restarts=-1)
+    with pytest.raises(ValueError, match="unknown dwa parameter"):
+        optimize(demo, "dwa", starts=[{"max_speed": 1.0}])
     short = demo.slice(demo.scan_times[0], demo.scan_times[0] + 1.0)
     with pytest.raises(ValueError):
         appld.tune(short, "dwa", max_evals=2)

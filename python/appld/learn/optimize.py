@@ -25,7 +25,7 @@ import cma
 import numpy as np
 
 from appld.learn.replay import bc_loss, replay_cache
-from appld.native.planning import LocalPlanner, planner_spec
+from appld.native.planning import LocalPlanner, param_vector, planner_spec
 
 _RESTART_SEED_STRIDE = 1009
 """pycma's seed of restart r under seed s is s·1009 + r + 1: distinct for every (s, r) with
@@ -34,13 +34,17 @@ r < 1009, and never 0 (which pycma reads as "seed from the clock")."""
 
 @dataclass(frozen=True)
 class OptimizeResult:
-    """Best parameters found (name → value), their loss, and the search's record."""
+    """Best parameters found (name → value), their loss, and the search's record:
+    `curve` holds (distinct evaluations so far, best loss so far) after the warm starts
+    and after every generation, `runs` the number of CMA-ES runs (the first and its
+    restarts)."""
 
     params: dict
     loss: float
     evaluations: int
     generations: int
-    history: list = field(default_factory=list)  # best loss after each generation
+    curve: list = field(default_factory=list)
+    runs: int = 0
     wall_time: float = 0.0
 
 
@@ -68,7 +72,12 @@ class _Objective:
         replay_cache(demo, kind)  # build the shared cache once, before the threads start
 
     def theta(self, z) -> np.ndarray:
-        x = self.lower + np.clip(np.asarray(z, dtype=float), 0.0, 1.0) * (self.upper - self.lower)
+        z = np.clip(np.asarray(z, dtype=float), 0.0, 1.0)
+        return self.snap(self.lower + z * (self.upper - self.lower))
+
+    def snap(self, theta) -> np.ndarray:
+        """θ inside the bounds, integers rounded (a given θ is evaluated as it is)."""
+        x = np.array(theta, dtype=float)
         x[self.integer] = np.round(x[self.integer])
         return np.clip(x, self.lower, self.upper)
 
@@ -114,6 +123,10 @@ def _progress(total, desc, enabled):
     return tqdm(total=total, desc=desc, unit="eval", leave=False, dynamic_ncols=True)
 
 
+def _param_dict(spec, theta) -> dict:
+    return {p.name: (int(v) if p.integer else float(v)) for p, v in zip(spec, theta)}
+
+
 def optimize(
     demo,
     planner: str = "dwa",
@@ -125,7 +138,9 @@ def optimize(
     popsize: int | None = None,
     sigma0: float = 0.3,
     tol: float = 1e-4,
-    restarts: int = 0,
+    patience: int = 8,
+    restarts: int | None = None,
+    starts=(),
     epsilon: float | None = None,
     weights=None,
     progress: bool | None = None,
@@ -133,63 +148,107 @@ def optimize(
 ) -> OptimizeResult:
     """CMA-ES for the parameters of `planner` minimising the BC loss on `segments`
     (a list of (t0, t1); the whole demonstration when None), weighted by each
-    segment's number of demonstrated commands. `max_evals` bounds the distinct
-    evaluations over all restarts (a generation that would exceed it is not run); each
-    restart doubles the population (IPOP)."""
+    segment's number of demonstrated commands.
+
+    The box's midpoint (the paper's start) and every θ in `starts` (name → value mappings
+    or full vectors, e.g. the defaults and a solution found elsewhere) are evaluated
+    first, and each of these points, best first, centres one CMA-ES run: the integer
+    sample counts make the loss multimodal, and a warm start's neighbourhood is searched
+    even when the midpoint scores better. A run ends when pycma stops it or when its best
+    loss has not fallen by more than `tol` for `patience` generations. Then the runs
+    restart from the best θ so far with twice the population each time (IPOP). The
+    search ends when `max_evals` distinct evaluations are spent (a generation that would
+    exceed it is not run), after `restarts` restarts (None: no limit), when the loss
+    reaches 0, or when two IPOP runs in a row found nothing better (the loss is flat)."""
     if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
         raise ValueError(f"max_evals must be a positive integer, got {max_evals!r}")
-    if restarts < 0:
-        raise ValueError(f"restarts must be >= 0, got {restarts}")
+    if restarts is not None and (not isinstance(restarts, (int, np.integer)) or restarts < 0):
+        raise ValueError(f"restarts must be None or an integer >= 0, got {restarts!r}")
     if not 0 < sigma0 <= 1:
         raise ValueError(f"sigma0 is relative to the unit box and must lie in (0, 1], got {sigma0}")
+    if not isinstance(patience, (int, np.integer)) or patience < 1:
+        raise ValueError(f"patience must be a positive integer, got {patience!r}")
     segments = [None] if segments is None else [(float(a), float(b)) for a, b in segments]
     objective = _Objective(demo, planner, segments, epsilon, weights)
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
     n = len(objective.spec)
+    initial = [objective.theta(np.full(n, 0.5))]
+    initial += [objective.snap(param_vector(planner, s)) for s in starts]
     started = time.perf_counter()
     bar = _progress(max_evals, label or "tuning", progress)
-    best_theta, best_loss, history, generations = None, math.inf, [], 0
+    best_theta, best_loss, curve, generations, runs = None, math.inf, [], 0, 0
+
+    def evaluate(pool, thetas):
+        nonlocal best_theta, best_loss
+        before = objective.evaluations
+        losses = list(pool.map(objective.loss_of_theta, thetas))
+        k = int(np.argmin(losses))
+        if losses[k] < best_loss:
+            best_loss, best_theta = losses[k], thetas[k]
+        curve.append((objective.evaluations, float(best_loss)))
+        if bar is not None:
+            bar.update(objective.evaluations - before)
+            bar.set_postfix(best=f"{best_loss:.4f}")
+        return losses
+
     try:
         with ThreadPoolExecutor(max_workers=workers) as pool:
-            for restart in range(restarts + 1):
-                if objective.evaluations >= max_evals:
+            first = initial[: max(1, max_evals)]
+            first_losses = evaluate(pool, first)
+            centres = []
+            for i in sorted(range(len(first)), key=lambda i: first_losses[i]):
+                if not any(np.array_equal(first[i], c) for c in centres):
+                    centres.append(first[i])
+            base_pop = popsize or 4 + int(3 * math.log(n))
+            flat_runs = 0
+            while objective.evaluations < max_evals and best_loss > 0 and flat_runs < 2:
+                if restarts is not None and runs > restarts:
                     break
+                run_start_loss = best_loss
                 opts = {
                     "bounds": [0.0, 1.0],
-                    "seed": int(seed) * _RESTART_SEED_STRIDE + restart + 1,
+                    "seed": int(seed) * _RESTART_SEED_STRIDE + runs + 1,
                     "verbose": -9,
                     "tolfun": tol,
                     "tolx": 1e-6,
                     "integer_variables": list(np.flatnonzero(objective.integer)),
                 }
-                pop = int((popsize or 4 + int(3 * math.log(n))) * 2**restart)
+                if runs < len(centres):
+                    centre, pop = centres[runs], base_pop
+                else:
+                    centre, pop = best_theta, base_pop * 2 ** (runs - len(centres) + 1)
                 # A budget smaller than one generation shrinks the generation.
                 opts["popsize"] = max(2, min(pop, max_evals - objective.evaluations))
-                es = cma.CMAEvolutionStrategy(np.full(n, 0.5), sigma0, opts)
-                while not es.stop():
+                es = cma.CMAEvolutionStrategy(objective.unit(centre), sigma0, opts)
+                runs += 1
+                spent, stale, run_best = objective.evaluations, 0, math.inf
+                while not es.stop() and stale < patience and best_loss > 0:
                     zs = es.ask()
                     thetas = [objective.theta(z) for z in zs]
-                    before = objective.evaluations
-                    if before + objective.unseen(thetas) > max_evals:
+                    if objective.evaluations + objective.unseen(thetas) > max_evals:
                         break
-                    losses = list(pool.map(objective.loss_of_theta, thetas))
+                    losses = evaluate(pool, thetas)
                     es.tell(zs, losses)
                     generations += 1
-                    k = int(np.argmin(losses))
-                    if losses[k] < best_loss:
-                        best_loss, best_theta = losses[k], thetas[k]
-                    history.append(best_loss)
-                    if bar is not None:
-                        bar.update(objective.evaluations - before)
-                        bar.set_postfix(best=f"{best_loss:.4f}")
+                    if min(losses) < run_best - tol:
+                        run_best, stale = min(losses), 0
+                    else:
+                        stale += 1
+                if objective.evaluations == spent:
+                    break  # not even one generation fitted in what is left
+                if runs > len(centres):
+                    flat_runs = flat_runs + 1 if best_loss >= run_start_loss else 0
     finally:
         if bar is not None:
             bar.close()
-    if best_theta is None:
-        raise ValueError(f"max_evals = {max_evals} is too small for one generation")
-    params = {p.name: (int(v) if p.integer else float(v)) for p, v in zip(objective.spec, best_theta)}
     return OptimizeResult(
-        params, float(best_loss), objective.evaluations, generations, history, time.perf_counter() - started
+        _param_dict(objective.spec, best_theta),
+        float(best_loss),
+        objective.evaluations,
+        generations,
+        curve,
+        runs,
+        time.perf_counter() - started,
     )

@@ -133,7 +133,7 @@ def _demonstrate_and_tune(out, output_dir, world, planner, seed, workers, max_ev
 
 
 def _figures(output_dir, name, spec, demo, model, model_path, seed, runs=True):
-    from appld.paper.plots import plot_profiles, plot_top_view
+    from appld.paper.plots import plot_convergence, plot_profiles, plot_top_view
 
     paths = [
         plot_profiles(
@@ -141,7 +141,8 @@ def _figures(output_dir, name, spec, demo, model, model_path, seed, runs=True):
             model,
             os.path.join(output_dir, f"{name}_profiles.png"),
             title=f"{name}: demonstration, DEFAULT, no context and APPLD",
-        )
+        ),
+        plot_convergence(model, os.path.join(output_dir, f"{name}_convergence.png")),
     ]
     closed = None
     if runs:

@@ -541,3 +541,36 @@ def plot_loss_bars(model, path, *, title=None) -> str:
     ax.legend(fontsize=9, frameon=False, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     ax.set_title(title or f"{model.planner.upper()}: BC loss per context")
     return _save(fig, path)
+
+
+# --------------------------------------------------------------------------------------------
+# Convergence
+# --------------------------------------------------------------------------------------------
+
+
+def plot_convergence(model, path, *, title=None) -> str:
+    """Each search's best BC loss against its distinct evaluations (the model report's
+    "convergence": one curve per context, then the no-context search), with the defaults'
+    loss of each context as a dotted line in the same colour; log scale."""
+    curves = (model.report or {}).get("convergence")
+    if not curves:
+        raise ValueError("the model's report has no convergence record (tuned before it was kept)")
+    names = [c.name for c in model.contexts]
+    if len(curves) > len(names):
+        names.append("no context")
+    fig = _figure(figsize=(7.0, 4.2))
+    ax = fig.add_subplot(1, 1, 1)
+    for k, (name, curve) in enumerate(zip(names, curves)):
+        points = np.asarray(curve, float).reshape(-1, 2)
+        colour = NO_CONTEXT_COLOUR if k >= len(model.contexts) else _context_colour(k)
+        values = np.maximum(points[:, 1], 1e-6)
+        ax.step(points[:, 0], values, where="post", color=colour, label=f"{name}: {points[-1, 1]:.4g}")
+        if k < len(model.contexts):
+            ax.axhline(max(model.contexts[k].default_loss, 1e-6), color=colour, linestyle=":", linewidth=1)
+    ax.set_yscale("log")
+    ax.set_xlabel("distinct evaluations")
+    ax.set_ylabel("best BC loss so far")
+    ax.grid(True, alpha=0.3, which="both")
+    ax.legend(fontsize=8, frameon=False, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    ax.set_title(title or f"{model.planner.upper()}: CMA-ES convergence (dotted: DEFAULT)")
+    return _save(fig, path)

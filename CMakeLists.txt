@@ -83,6 +83,8 @@ if(APPLD_BUILD_TESTS AND NOT SKBUILD)
   foreach(bench ${APPLD_BENCHES})
     get_filename_component(name ${bench} NAME_WE)
     add_executable(${name} ${bench})
+    # Benchmarks time the library against the tests' straightforward references.
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests)
     target_link_libraries(${name} PRIVATE appld_planner)
   endforeach()
 endif()

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "appld/global_planner.hpp"
+#include "reference_navigation.hpp"
 
 namespace {
 
@@ -64,4 +66,50 @@ TEST(GlobalPlanner, PrunePlanDropsTheFrontWhileOneMetreOrMoreAway) {
   std::vector<appld::Point2> far{{0.0, 0.0}, {0.5, 0.0}};
   EXPECT_TRUE(appld::prunePlan({5.0, 0.0, 0.0}, far));
   EXPECT_TRUE(far.empty());
+}
+
+TEST(GlobalPlanner, NavigationFunctionIsTheStraightforwardDijkstra) {
+  // Random maps (posts and walls, some cells on the inflation thresholds): every start's
+  // traced path is the reference search's chain of parents, point for point.
+  std::mt19937 rng(11);
+  const appld::GlobalPlannerConfig config = appld::globalPlannerFor(0.2);
+  int maps = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = 20 + static_cast<int>(rng() % 40), h = 20 + static_cast<int>(rng() % 40);
+    std::vector<std::uint8_t> lethal(static_cast<std::size_t>(w) * h, 0);
+    const int posts = static_cast<int>(rng() % 12);
+    for (int k = 0; k < posts; ++k) lethal[rng() % lethal.size()] = 1;
+    const int gx = static_cast<int>(rng() % w), gy = static_cast<int>(rng() % h);
+    lethal[static_cast<std::size_t>(gy) * w + gx] = 0;
+    const appld::Costmap map(lethal, w, h, 0.05, {0.0, 0.0});
+    // A goal in a free cell, so that neither search moves it.
+    if (map.distanceAt(gx, gy) <= config.inflation.inscribed_radius + appld::kDistanceTolerance)
+      continue;
+    const appld::Point2 goal = map.cellCenter(gx, gy);
+    const appld::NavigationFunction nav(map, goal, config);
+    const int goal_cell = static_cast<int>(map.index(gx, gy));
+    const appld_reference::Navigation ref = appld_reference::navigation(map, goal_cell, config);
+    int compared = 0;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = map.index(x, y);
+        if (!std::isfinite(ref.potential[i]) || static_cast<int>(i) == goal_cell) continue;
+        const appld::Point2 start = map.cellCenter(x, y);
+        const std::vector<appld::Point2> path = nav.pathFrom(start);
+        std::vector<appld::Point2> expected{start};
+        for (int c = static_cast<int>(i); c != goal_cell; c = ref.next[c])
+          expected.push_back(map.cellCenter(c % w, c / w));
+        expected.push_back(goal);
+        ASSERT_EQ(path.size(), expected.size()) << "trial " << trial << " cell " << x << "," << y;
+        for (std::size_t k = 0; k < path.size(); ++k) {
+          ASSERT_EQ(path[k].x, expected[k].x);
+          ASSERT_EQ(path[k].y, expected[k].y);
+        }
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 0);
+    ++maps;
+  }
+  EXPECT_GE(maps, 20);
 }

@@ -152,14 +152,17 @@ def optimize(
 
     The box's midpoint (the paper's start) and every θ in `starts` (name → value mappings
     or full vectors, e.g. the defaults and a solution found elsewhere) are evaluated
-    first, and each of these points, best first, centres one CMA-ES run: the integer
-    sample counts make the loss multimodal, and a warm start's neighbourhood is searched
-    even when the midpoint scores better. A run ends when pycma stops it or when its best
-    loss has not fallen by more than `tol` for `patience` generations. Then the runs
-    restart from the best θ so far with twice the population each time (IPOP). The
-    search ends when `max_evals` distinct evaluations are spent (a generation that would
-    exceed it is not run), after `restarts` restarts (None: no limit), when the loss
-    reaches 0, or when two IPOP runs in a row found nothing better (the loss is flat)."""
+    first, and each of these points, best first, centres one CMA-ES run over the
+    continuous parameters with the point's own integer sample counts: the sample counts
+    make the loss multimodal, and a search that may change them early leaves a good
+    start's neighbourhood before it has found its best (on the planted curve, 0.031
+    against 0.0096 in 150 evaluations from the defaults). A run ends when pycma stops it
+    or when its best loss has not fallen by more than `tol` for `patience` generations;
+    these runs share half of the budget. Then runs over every parameter restart from the
+    best θ so far with twice the population each time (IPOP). The search ends when
+    `max_evals` distinct evaluations are spent (a generation that would exceed it is not
+    run), after `restarts` restarts (None: no limit), when the loss reaches 0, or when two
+    IPOP runs in a row found nothing better (the loss is flat)."""
     if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
         raise ValueError(f"max_evals must be a positive integer, got {max_evals!r}")
     if restarts is not None and (not isinstance(restarts, (int, np.integer)) or restarts < 0):
@@ -219,12 +222,22 @@ def optimize(
                     centre, pop = centres[runs], base_pop
                 else:
                     centre, pop = best_theta, base_pop * 2 ** (runs - len(centres) + 1)
+                x0 = objective.unit(centre)
+                if runs < len(centres) and objective.integer.any():
+                    # A start's own sample counts, only the continuous parameters move.
+                    fixed = np.flatnonzero(objective.integer)
+                    opts["fixed_variables"] = {int(i): float(x0[i]) for i in fixed}
+                    del opts["integer_variables"]
                 # A budget smaller than one generation shrinks the generation.
                 opts["popsize"] = max(2, min(pop, max_evals - objective.evaluations))
-                es = cma.CMAEvolutionStrategy(objective.unit(centre), sigma0, opts)
+                es = cma.CMAEvolutionStrategy(x0, sigma0, opts)
                 runs += 1
                 spent, stale, run_best = objective.evaluations, 0, math.inf
+                # The starts' runs share half the budget, the restarts have the rest.
+                cap = max_evals // (2 * len(centres)) if runs <= len(centres) else max_evals
                 while not es.stop() and stale < patience and best_loss > 0:
+                    if objective.evaluations - spent >= cap:
+                        break
                     zs = es.ask()
                     thetas = [objective.theta(z) for z in zs]
                     if objective.evaluations + objective.unseen(thetas) > max_evals:

@@ -2,9 +2,9 @@
 // -> distance field -> path/goal maps -> DWA) and the planning part alone (costmap
 // precomputed), at the Jackal defaults and at vx_samples 20 x vtheta_samples 60.
 // The planning part is timed with both bias scalings (meter_scoring's quirk, see
-// DwaBiasScaling). Prints microseconds per cycle; the targets are <= 100 us (planning, defaults)
-// and
-// <= 2 ms (whole cycle).
+// DwaBiasScaling), and against the exhaustive search (DwaFixedConfig::exhaustive_search)
+// in the same run, whose commands and work counts must be the same. Prints microseconds
+// per cycle; the targets are <= 40 us (planning, defaults) and <= 2 ms (whole cycle).
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -49,8 +49,11 @@ int main() {
 
   appld::dwa::DwaFixedConfig unscaled_config;
   unscaled_config.bias_scaling = appld::dwa::DwaBiasScaling::kNone;
+  appld::dwa::DwaFixedConfig exhaustive_config;
+  exhaustive_config.exhaustive_search = true;
   appld::dwa::DwaPlanner dwa;
   appld::dwa::DwaPlanner unscaled(unscaled_config);
+  appld::dwa::DwaPlanner exhaustive(exhaustive_config);
   appld::RollingCostmap rolling;
   rolling.update(scan, pose);
   const appld::Costmap map = rolling.snapshot();
@@ -70,6 +73,7 @@ int main() {
   const Case cases[] = {{"defaults (6 x 20, 0.5 m/s)", 6, 20, 0.5},
                         {"dense (20 x 60, 2.0 m/s)", 20, 60, 2.0}};
   double plan_defaults = 0.0;
+  int status = 0;
   for (const Case& c : cases) {
     appld::dwa::DwaParams p;
     p.vx_samples = c.vx;
@@ -100,8 +104,24 @@ int main() {
         "%.2f)\n",
         c.name, plan_us, cycle_us, static_cast<long long>(last.work.rollouts),
         static_cast<long long>(last.work.steps), last.cmd.v, last.cmd.omega);
+    exhaustive.setParams(p.toVector());
+    appld::PlanResult ref;
+    const double ref_us = microsPerCall([&] { ref = exhaustive.plan(frame, pose, v); }, 200);
+    // The pruned search again, interleaved in time with the exhaustive one, for the ratio.
+    const double again_us = microsPerCall([&] { last = dwa.plan(frame, pose, v); }, 2000);
+    const bool same = ref.cmd.v == last.cmd.v && ref.cmd.omega == last.cmd.omega &&
+                      ref.work.rollouts == last.work.rollouts &&
+                      ref.work.steps == last.work.steps &&
+                      ref.work.footprint_checks == last.work.footprint_checks;
+    std::printf(
+        "%-28s planning %8.1f us   exhaustive %8.1f us   ratio %5.1fx   rollouts %lld steps %lld  "
+        "cmd (%.2f, %.2f)  %s\n",
+        c.name, again_us, ref_us, ref_us / again_us, static_cast<long long>(ref.work.rollouts),
+        static_cast<long long>(ref.work.steps), ref.cmd.v, ref.cmd.omega,
+        same ? "same" : "DIFFERENT");
+    if (!same) status = 1;
   }
-  std::printf("targets: planning <= 100 us at defaults (%.2fx of target), whole cycle <= 2000 us\n",
-              plan_defaults / 100.0);
-  return 0;
+  std::printf("targets: planning <= 40 us at defaults (%.2fx of target), whole cycle <= 2000 us\n",
+              plan_defaults / 40.0);
+  return status;
 }

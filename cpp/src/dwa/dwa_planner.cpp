@@ -1,5 +1,6 @@
 #include "appld/dwa/dwa_planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -26,6 +27,12 @@ InflationModel inflationFor(const Footprint& fp, const DwaParams& p, const DwaFi
                             double resolution) {
   return InflationModel({fp.inscribedRadius(), p.inflation_radius, c.cost_scaling_factor},
                         resolution);
+}
+
+void count(PlannerWork& work, int steps) {
+  work.rollouts += 1;
+  work.steps += steps;
+  work.footprint_checks += steps;
 }
 
 }  // namespace
@@ -117,62 +124,139 @@ DwaPlanner::Grids DwaPlanner::mapGrids(const PlanningFrame& frame, PlanSpan span
   return grids;
 }
 
+bool DwaPlanner::rotationQualifies(const Costmap& map, const Grids& grids,
+                                   const MapGridBlocking& blocking, const VelocitySample& s,
+                                   const VelocityWindow& window, const Pose2D& end,
+                                   double heading_dist, double& ahead) const {
+  if (!(s.sampled_vtheta > window.dvtheta || s.sampled_vtheta < -window.dvtheta)) return false;
+  const double ax = end.x + config().heading_lookahead * std::cos(end.theta);
+  const double ay = end.y + config().heading_lookahead * std::sin(end.theta);
+  int cx, cy;
+  if (!map.worldToCell(ax, ay, cx, cy)) return false;
+  // A blocked or unreached cell has a large but finite distance in MapGrid, so it
+  // still counts.
+  ahead = mapGridGoalDistance(*grids.goal, map, blocking, cx, cy);
+  return ahead < heading_dist && state_.allowsRotation(s.sampled_vtheta);
+}
+
+DwaPlanner::Choice DwaPlanner::searchExhaustive(const Costmap& map, const Grids& grids,
+                                                const MapGridBlocking& blocking,
+                                                const Pose2D& start, const Velocity& current,
+                                                const VelocityWindow& window,
+                                                PlannerWork& work) const {
+  Choice best;
+  double heading_dist = std::numeric_limits<double>::max();
+  const bool escaping = state_.escaping();
+  for (const VelocitySample& s : samples_) {
+    // During an escape createTrajectories does not try moving forward.
+    if (!s.in_place && escaping) continue;
+    const Scored scored = scoreRollout(map, grids, start, current, s.vx, s.vtheta);
+    count(work, scored.steps);
+    if (scored.cost < 0) continue;
+    if (!s.in_place) {
+      if (best.cost < 0 || scored.cost < best.cost) best = {scored.cost, s};
+      continue;
+    }
+    // In-place rotations: taken when no worse than the best so far (and qualified).
+    if (!(best.cost < 0 || scored.cost <= best.cost)) continue;
+    double ahead;
+    if (!rotationQualifies(map, grids, blocking, s, window, scored.end, heading_dist, ahead)) {
+      continue;
+    }
+    heading_dist = ahead;
+    best = {scored.cost, s};
+  }
+  return best;
+}
+
+DwaPlanner::Choice DwaPlanner::searchPruned(const Costmap& map, const Grids& grids,
+                                            const MapGridBlocking& blocking, const Pose2D& start,
+                                            const Velocity& current, const VelocityWindow& window,
+                                            PlannerWork& work) {
+  const RolloutScreener screener(generator_, obstacle_, map, *grids.path, *grids.goal, blocking,
+                                 mapGridUnit(config(), map.resolution()));
+  auto screen = [&](const VelocitySample& s) {
+    const RolloutScreen r = screener.screen(start, current, s.vx, s.vtheta);
+    count(work, r.steps);
+    return r;
+  };
+  auto bound = [&](const RolloutScreen& r, float distance) {
+    return rolloutCost(params_, r.last, obstacle_.inflation().cost(distance));
+  };
+  // The outline at the pose nearest to obstacles usually holds the rollout's smallest
+  // distance, so measuring it there brings the bound close to the cost.
+  auto raised = [&](const RolloutScreen& r) {
+    return bound(r, obstacle_.outlineDistance(map, r.closest, r.closest_c, r.closest_s, r.probed));
+  };
+  auto cost = [&](const VelocitySample& s) {
+    return scoreRollout(map, grids, start, current, s.vx, s.vtheta).cost;
+  };
+  Choice best;
+  // Forward samples: ROS keeps the first of the smallest cost in sample order, i.e. the
+  // smallest (cost, index). Visited by (bound, index), the search ends at the first
+  // candidate whose bound cannot beat the best found.
+  std::size_t best_index = 0;
+  screens_.resize(samples_.size());
+  candidates_.clear();
+  // During an escape createTrajectories does not try moving forward.
+  if (!state_.escaping()) {
+    for (std::size_t i = 0; i < samples_.size(); ++i) {
+      if (samples_[i].in_place) continue;
+      screens_[i] = screen(samples_[i]);
+      if (screens_[i].legal) candidates_.push_back({bound(screens_[i], screens_[i].probed), i});
+    }
+  }
+  std::sort(candidates_.begin(), candidates_.end());
+  auto beats = [&](double c, std::size_t i) {
+    return best.cost < 0 || c < best.cost || (c == best.cost && i < best_index);
+  };
+  for (const auto& [lower, i] : candidates_) {
+    if (!beats(lower, i)) break;
+    if (best.cost >= 0 && !beats(raised(screens_[i]), i)) continue;
+    const double c = cost(samples_[i]);
+    if (beats(c, i)) {
+      best = {c, samples_[i]};
+      best_index = i;
+    }
+  }
+  // In-place rotations in sample order: each is measured against the best at its turn.
+  double heading_dist = std::numeric_limits<double>::max();
+  for (const VelocitySample& s : samples_) {
+    if (!s.in_place) continue;
+    const RolloutScreen r = screen(s);
+    if (!r.legal) continue;
+    if (best.cost >= 0 && bound(r, r.probed) > best.cost) continue;
+    double ahead;
+    if (!rotationQualifies(map, grids, blocking, s, window, r.end, heading_dist, ahead)) continue;
+    if (best.cost >= 0 && raised(r) > best.cost) continue;
+    const double c = cost(s);
+    if (best.cost >= 0 && c > best.cost) continue;
+    heading_dist = ahead;
+    best = {c, s};
+  }
+  return best;
+}
+
 PlanResult DwaPlanner::bestPath(const Costmap& map, const Grids& grids,
                                 const MapGridBlocking& blocking, const Pose2D& start,
                                 const Velocity& current, double plan_end_distance) {
   PlanResult result;
   const VelocityWindow window = computeWindow(current, params_, config(), plan_end_distance);
   sampleVelocities(window, params_, config(), samples_);
-
-  double best_cost = -1.0;
-  VelocitySample best{0.0, 0.0, false, 0.0};
-  double heading_dist = std::numeric_limits<double>::max();
-  const bool escaping = state_.escaping();
-  auto count = [&](const Scored& s) {
-    result.work.rollouts += 1;
-    result.work.steps += s.steps;
-    result.work.footprint_checks += s.steps;
-  };
-  for (const VelocitySample& s : samples_) {
-    // During an escape createTrajectories does not try moving forward.
-    if (!s.in_place && escaping) continue;
-    const Scored scored = scoreRollout(map, grids, start, current, s.vx, s.vtheta);
-    count(scored);
-    if (scored.cost < 0) continue;
-    if (!s.in_place) {
-      if (best_cost < 0 || scored.cost < best_cost) {
-        best_cost = scored.cost;
-        best = s;
-      }
-      continue;
-    }
-    // In-place rotations: taken when no worse than the best so far, turning by more
-    // than one v_theta step, and looking (heading_lookahead past the end pose) at a
-    // map cell with a smaller goal distance than the last rotation taken. A blocked or
-    // unreached cell has a large but finite distance in MapGrid, so it still counts.
-    if (!(best_cost < 0 || scored.cost <= best_cost)) continue;
-    if (!(s.sampled_vtheta > window.dvtheta || s.sampled_vtheta < -window.dvtheta)) continue;
-    const double ax = scored.end.x + config().heading_lookahead * std::cos(scored.end.theta);
-    const double ay = scored.end.y + config().heading_lookahead * std::sin(scored.end.theta);
-    int cx, cy;
-    if (!map.worldToCell(ax, ay, cx, cy)) continue;
-    const double ahead = mapGridGoalDistance(*grids.goal, map, blocking, cx, cy);
-    if (ahead < heading_dist && state_.allowsRotation(s.sampled_vtheta)) {
-      heading_dist = ahead;
-      best_cost = scored.cost;
-      best = s;
-    }
-  }
-  if (best_cost >= 0) {
-    state_.afterLegal(best.vx, best.vtheta, start, config());
+  const Choice choice =
+      config().exhaustive_search
+          ? searchExhaustive(map, grids, blocking, start, current, window, result.work)
+          : searchPruned(map, grids, blocking, start, current, window, result.work);
+  if (choice.cost >= 0) {
+    state_.afterLegal(choice.sample.vx, choice.sample.vtheta, start, config());
     result.valid = true;
-    result.cmd = {best.vx, best.vtheta};
+    result.cmd = {choice.sample.vx, choice.sample.vtheta};
     return result;
   }
   // Nothing legal: roll out escape_vel straight back, and back up even when the
   // footprint hits (ROS turns that rollout's -1 into a cost of 1).
   const Scored backup = scoreRollout(map, grids, start, current, config().escape_vel, 0.0);
-  count(backup);
+  count(result.work, backup.steps);
   state_.afterEscape(backup.cost > -2.0, start, config());
   if (backup.cost <= -2.0) {
     result.reason = grids.path->seeded ? "no legal rollout, and backing up cannot reach the plan"
@@ -243,9 +327,7 @@ PlanResult DwaPlanner::plan(const PlanningFrame& frame, const Pose2D& pose,
   }
   // checkTrajectory: the command's own rollout from the unrounded pose and odometry.
   const Scored check = scoreRollout(map, grids, pose, velocity, cmd.v, cmd.omega);
-  result.work.rollouts += 1;
-  result.work.steps += check.steps;
-  result.work.footprint_checks += check.steps;
+  count(result.work, check.steps);
   if (check.cost < 0) {
     result.cmd = {0.0, 0.0};
     result.reason = "at the goal position, but turning to its heading is not legal";

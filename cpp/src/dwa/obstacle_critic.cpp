@@ -57,6 +57,62 @@ float edgeDistance(const Costmap& map, int x0, int y0, float d0, int x1, int y1,
   return std::min(even, odd);
 }
 
+// costmap_2d's LineIterator from (x0, y0) to (x1, y1) as random access: after k major
+// steps the error term, started at den / 2 and raised by numadd per step, has
+// overflowed (den / 2 + k * numadd) / den times (numadd <= den, so at most once a step).
+struct LineCells {
+  LineCells(int from_x, int from_y, int to_x, int to_y)
+      : x0(from_x), y0(from_y), sx(to_x >= from_x ? 1 : -1), sy(to_y >= from_y ? 1 : -1) {
+    const int adx = std::abs(to_x - from_x), ady = std::abs(to_y - from_y);
+    x_major = adx >= ady;
+    den = x_major ? adx : ady;
+    numadd = x_major ? ady : adx;
+  }
+  int minor(int k) const { return (den / 2 + k * numadd) / den; }
+  std::size_t index(int k, int m, int width) const {
+    const int x = x_major ? x0 + sx * k : x0 + sx * m;
+    const int y = x_major ? y0 + sy * m : y0 + sy * k;
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x;
+  }
+
+  int x0, y0, sx, sy;
+  bool x_major;
+  int den, numadd;
+};
+
+// Whether no cell strictly between the line's ends (distances d0, d1 > 0) is lethal.
+// A lethal cell p between cells a and b lies in their bounding box, where
+// |p - a| + |p - b| <= their Manhattan extent, and is at least d_a from a and d_b
+// from b (the field is 1-Lipschitz over cell centres); so when d_a + d_b exceeds the
+// extent there is none. The margin covers the field's float rounding.
+bool edgeClear(const float* field, int width, const LineCells& line, float d0, float d1, double res,
+               float& probed) {
+  struct Span {
+    int ka, kb, ma, mb;
+    float da, db;
+  };
+  // Depth-first with the second half pushed first: the stack never holds more than one
+  // pending half per level, and a level halves the span.
+  Span stack[64];
+  int top = 0;
+  stack[top++] = {0, line.den, 0, line.numadd, d0, d1};
+  const double unit = res * (1.0 + 1e-6);
+  while (top > 0) {
+    const Span sp = stack[--top];
+    if (sp.kb - sp.ka <= 1) continue;
+    const int extent = (sp.kb - sp.ka) + (sp.mb - sp.ma);
+    if (static_cast<double>(sp.da) + sp.db > unit * extent) continue;
+    const int km = sp.ka + (sp.kb - sp.ka) / 2;
+    const int mm = line.minor(km);
+    const float dm = field[line.index(km, mm, width)];
+    probed = std::min(probed, dm);
+    if (dm <= 0.0f) return false;
+    stack[top++] = {km, sp.kb, mm, sp.mb, dm, sp.db};
+    stack[top++] = {sp.ka, km, sp.ma, mm, sp.da, dm};
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ObstacleCritic::visit(const Costmap& map, const Pose2D& pose, double cos_theta,
@@ -69,7 +125,7 @@ bool ObstacleCritic::visit(const Costmap& map, const Pose2D& pose, double cos_th
   if (d_center <= 0.0f) return false;
   state.min_dist = std::min(state.min_dist, d_center);
   // Every outline cell is within `reach` of the centre cell's centre.
-  const double reach = footprint_.circumscribedRadius() + 1.5 * M_SQRT2 * res;
+  const double reach = this->reach(res);
   const Point2 c = map.cellCenter(cx, cy);
   const bool inside = c.x - map.origin().x > reach && c.y - map.origin().y > reach &&
                       map.origin().x + map.width() * res - c.x > reach &&
@@ -79,6 +135,42 @@ bool ObstacleCritic::visit(const Costmap& map, const Pose2D& pose, double cos_th
   const float d = outlineDistance(map, pose, cos_theta, sin_theta, state.min_dist);
   if (d <= 0.0f) return false;
   state.min_dist = d;
+  return true;
+}
+
+ObstacleCritic::ClearZone ObstacleCritic::clearZone(const Costmap& map) const {
+  const double reach = this->reach(map.resolution());
+  // A vertex lies within reach of its centre cell's centre, so one cell more than reach
+  // from the edges keeps every vertex on the map.
+  const int margin = static_cast<int>(std::ceil(reach / map.resolution())) + 1;
+  return {reach, margin, map.width() - 1 - margin, map.height() - 1 - margin};
+}
+
+bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double c, double s,
+                                  float& probed) const {
+  const std::vector<Point2>& poly = footprint_.polygon();
+  constexpr std::size_t kMax = 32;
+  int v[2 * kMax];
+  const std::size_t n = std::min(poly.size(), kMax);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wx = pose.x + c * poly[i].x - s * poly[i].y;
+    const double wy = pose.y + s * poly[i].x + c * poly[i].y;
+    if (!map.worldToCell(wx, wy, v[2 * i], v[2 * i + 1])) return false;
+  }
+  float vd[kMax];
+  for (std::size_t i = 0; i < n; ++i) {
+    vd[i] = map.distanceAt(v[2 * i], v[2 * i + 1]);
+    probed = std::min(probed, vd[i]);
+    if (vd[i] <= 0.0f) return false;
+  }
+  const float* field = map.distance().data();
+  for (std::size_t e = 0; e < n; ++e) {
+    const std::size_t f = (e + 1) % n;
+    const LineCells line(v[2 * e], v[2 * e + 1], v[2 * f], v[2 * f + 1]);
+    if (!edgeClear(field, map.width(), line, vd[e], vd[f], map.resolution(), probed)) {
+      return false;
+    }
+  }
   return true;
 }
 

@@ -74,6 +74,13 @@ struct DwaFixedConfig {
   double footprint_padding = 0.1;
   DwaSampling sampling = DwaSampling::kRos;
   DwaBiasScaling bias_scaling = DwaBiasScaling::kResolution;
+  // Not a robot setting: how the planner finds ROS's choice. false (the default):
+  // every sample is rolled out and checked for legality, but the smallest footprint
+  // distance is measured only for rollouts whose cost bound can still win (branch and
+  // bound, rollout_screen.hpp). true: every rollout is scored in full, as ROS does; the
+  // reference the pruned search is tested against. Both give the same command, reason,
+  // oscillation state and PlannerWork (which counts ROS's work, not ours).
+  bool exhaustive_search = false;
 };
 
 APPLD_API const std::vector<ParamSpec>& dwaParamSpec();

@@ -14,14 +14,17 @@
 // no legal rollout it backs up at escape_vel (OscillationState), even into a lethal
 // cell, unless backing up cannot reach the plan either (then the command is zero).
 // State between cycles (oscillation flags, escape, rotating to the goal) persists
-// across setParams and is forgotten by reset().
+// across setParams and is forgotten by reset(). How the samples are searched is
+// DwaFixedConfig::exhaustive_search; the answer is the same either way.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "appld/dwa/dwa_config.hpp"
 #include "appld/dwa/obstacle_critic.hpp"
 #include "appld/dwa/oscillation_state.hpp"
+#include "appld/dwa/rollout_screen.hpp"
 #include "appld/dwa/trajectory_generator.hpp"
 #include "appld/dwa/velocity_window.hpp"
 #include "appld/local_planner.hpp"
@@ -60,6 +63,26 @@ class APPLD_API DwaPlanner : public LocalPlanner {
   };
   Scored scoreRollout(const Costmap& map, const Grids& grids, const Pose2D& pose,
                       const Velocity& velocity, double vx, double vtheta) const;
+  // The sample createTrajectories ends with; cost < 0: no legal one.
+  struct Choice {
+    double cost = -1.0;
+    VelocitySample sample{0.0, 0.0, false, 0.0};
+  };
+  // Every rollout scored in full, in sample order.
+  Choice searchExhaustive(const Costmap& map, const Grids& grids, const MapGridBlocking& blocking,
+                          const Pose2D& start, const Velocity& current,
+                          const VelocityWindow& window, PlannerWork& work) const;
+  // Every rollout screened, the ones whose bound can still win scored in full.
+  Choice searchPruned(const Costmap& map, const Grids& grids, const MapGridBlocking& blocking,
+                      const Pose2D& start, const Velocity& current, const VelocityWindow& window,
+                      PlannerWork& work);
+  // An in-place rotation's rules besides its cost, for one that ends at `end`: it turns
+  // by more than one v_theta step, the oscillation flags allow it, and it looks
+  // (heading_lookahead past `end`) at a map cell with a goal distance `ahead` below
+  // `heading_dist`.
+  bool rotationQualifies(const Costmap& map, const Grids& grids, const MapGridBlocking& blocking,
+                         const VelocitySample& s, const VelocityWindow& window, const Pose2D& end,
+                         double heading_dist, double& ahead) const;
   Grids mapGrids(const PlanningFrame& frame, PlanSpan span, const Pose2D& start,
                  const MapGridBlocking& blocking);
   // findBestPath: the chosen command, or an invalid result; updates the state.
@@ -79,6 +102,10 @@ class APPLD_API DwaPlanner : public LocalPlanner {
   MapGrids own_;
   std::vector<std::uint8_t> within_robot_;  // all zero between cycles
   std::vector<std::size_t> opened_;
+  // The pruned search's screens (one per sample) and its legal forward samples as
+  // (bound, sample index).
+  std::vector<RolloutScreen> screens_;
+  std::vector<std::pair<double, std::size_t>> candidates_;
 };
 
 }  // namespace appld::dwa

@@ -8,6 +8,13 @@
 // so far from obstacles that no outline cell can come nearer than the smallest
 // distance already met (the field is 1-Lipschitz), or than the inflation cutoff, is
 // skipped, and so is any edge whose end points bound it the same way.
+//
+// The search (rollout_screen.hpp) asks two cheaper questions: only whether a pose is
+// legal, and the smallest outline distance at one pose. Legality needs no minimum: an
+// edge is clear when its end points' distances add up to more than its Manhattan
+// extent (a lethal cell between them would be nearer to one of them), else it is split
+// at its middle cell (a LineIterator cell is computable directly from its index) and
+// the halves are tested the same way, so most edges cost a lookup or two.
 #pragma once
 
 #include <cmath>
@@ -37,6 +44,31 @@ class APPLD_API ObstacleCritic {
   // The rollout's occ_cost so far.
   double cost(const RolloutObstacleState& state) const { return inflation_.cost(state.min_dist); }
 
+  // Where legal() needs no outline: a centre cell farther than `reach` from obstacles
+  // and within [lo, hi_x] x [lo, hi_y] (a cell more than reach from the map's edges).
+  struct ClearZone {
+    double reach;
+    int lo, hi_x, hi_y;
+  };
+  ClearZone clearZone(const Costmap& costmap) const;
+
+  // Whether the footprint at `pose`, whose centre lies in cell (cx, cy) at distance
+  // d_center > 0, is legal (what visit decides). `probed` is lowered to every distance
+  // read on the outline, so it stays >= the outline's smallest distance.
+  bool legal(const Costmap& costmap, const ClearZone& zone, const Pose2D& pose, double cos_theta,
+             double sin_theta, int cx, int cy, float d_center, float& probed) const {
+    if (d_center > zone.reach && cx >= zone.lo && cy >= zone.lo && cx <= zone.hi_x &&
+        cy <= zone.hi_y) {
+      return true;
+    }
+    return outlineClear(costmap, pose, cos_theta, sin_theta, probed);
+  }
+
+  // min(bound, smallest distance on the outline), or -1 when a vertex leaves the map;
+  // past the inflation cutoff it may return any distance that is also past it.
+  float outlineDistance(const Costmap& costmap, const Pose2D& pose, double c, double s,
+                        float bound) const;
+
   // The single-pose form: -1 when illegal, else max(outline cost, centre cell cost).
   double footprintCost(const Costmap& costmap, const Pose2D& pose) const;
 
@@ -44,9 +76,13 @@ class APPLD_API ObstacleCritic {
   const InflationModel& inflation() const { return inflation_; }
 
  private:
-  // min(bound, smallest distance on the outline), or -1 when a vertex leaves the map.
-  float outlineDistance(const Costmap& costmap, const Pose2D& pose, double c, double s,
-                        float bound) const;
+  // How far from its centre cell's centre an outline cell can lie.
+  double reach(double resolution) const {
+    return footprint_.circumscribedRadius() + 1.5 * M_SQRT2 * resolution;
+  }
+  // Whether every vertex lies in the map and no outline cell is lethal.
+  bool outlineClear(const Costmap& costmap, const Pose2D& pose, double c, double s,
+                    float& probed) const;
 
   Footprint footprint_;
   InflationModel inflation_;

@@ -1,0 +1,90 @@
+#include "appld/dwa/rollout_screen.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace appld::dwa {
+
+RolloutScreener::RolloutScreener(const TrajectoryGenerator& generator, const ObstacleCritic& critic,
+                                 const Costmap& map, const DistanceGrid& path,
+                                 const DistanceGrid& goal, const MapGridBlocking& blocking,
+                                 double unit)
+    : generator_(generator),
+      critic_(critic),
+      map_(map),
+      path_(path),
+      goal_(goal),
+      unit_(unit),
+      zone_(critic.clearZone(map)) {
+  const double res = map.resolution();
+  // A cell is blocked only at d <= res * sqrt(key + 0.5): beyond, the squared cell
+  // distance rounds above key.
+  const double blocked = res * std::sqrt(blocking.key() + 0.5) * (1.0 + 1e-9);
+  // A pose and its cell's centre are at most half a diagonal apart, at both ends of the
+  // move; the rest covers the float field.
+  free_margin_ = std::max(zone_.reach, blocked) + M_SQRT2 * res + 1e-6;
+}
+
+RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& current, double vx,
+                                      double vtheta) const {
+  RolloutScreen r;
+  r.end = start;
+  r.closest = start;
+  bool legal = true;
+  float probed = std::numeric_limits<float>::infinity();
+  float closest = probed;
+  std::size_t last = 0;
+  const float* field = map_.distance().data();
+  const double res = map_.resolution();
+  const int n = generator_.stepCount(vx, vtheta);
+  // The speed ramps between the current one and the sample's, so no step moves the
+  // centre farther than this (the heading's cosine and sine keep unit length).
+  const double step_length = std::max(std::fabs(current.v), std::fabs(vx)) *
+                             (generator_.config().sim_time / n) * (1.0 + 1e-9);
+  int step = 0;
+  int unchecked = 0;
+  r.steps =
+      generator_.rollout(start, current, vx, vtheta, [&](const Pose2D& p, double c, double s) {
+        ++step;
+        r.end = p;
+        // The last step is always checked: its cell gives the grid distances.
+        if (unchecked > 0 && step < n) {
+          --unchecked;
+          return true;
+        }
+        int cx, cy;
+        if (!map_.worldToCell(p.x, p.y, cx, cy)) return legal = false;
+        const std::size_t cell = map_.index(cx, cy);
+        const float d = field[cell];
+        if (d <= 0.0f || path_.dist[cell] == DistanceGrid::kUnreachable ||
+            goal_.dist[cell] == DistanceGrid::kUnreachable) {
+          return legal = false;
+        }
+        if (!critic_.legal(map_, zone_, p, c, s, cx, cy, d, probed)) return legal = false;
+        // The first step is always checked; a map without obstacles has infinite distances.
+        if (d < closest || step == 1) {
+          closest = d;
+          r.closest = p;
+          r.closest_c = c;
+          r.closest_s = s;
+        }
+        last = cell;
+        // A cell shift along an axis is at most the move in cells plus one.
+        const int zone_cells =
+            std::min({cx - zone_.lo, cy - zone_.lo, zone_.hi_x - cx, zone_.hi_y - cy});
+        const double free = std::min(d - free_margin_, (zone_cells - 1) * res);
+        if (free > 0.0) {
+          unchecked = step_length > 0.0 ? static_cast<int>(std::min(free / step_length, 1e9)) : n;
+        }
+        return true;
+      });
+  r.legal = legal;
+  if (legal) {
+    r.last = mapGridScore(path_, goal_, last, unit_);
+    r.probed = std::min(probed, closest);
+  }
+  return r;
+}
+
+}  // namespace appld::dwa

@@ -80,35 +80,25 @@ struct LineCells {
   int den, numadd;
 };
 
-// Whether no cell strictly between the line's ends (distances d0, d1 > 0) is lethal.
-// A lethal cell p between cells a and b lies in their bounding box, where
-// |p - a| + |p - b| <= their Manhattan extent, and is at least d_a from a and d_b
-// from b (the field is 1-Lipschitz over cell centres); so when d_a + d_b exceeds the
-// extent there is none. The margin covers the field's float rounding.
-bool edgeClear(const float* field, int width, const LineCells& line, float d0, float d1, double res,
-               float& probed) {
-  struct Span {
-    int ka, kb, ma, mb;
-    float da, db;
-  };
-  // Depth-first with the second half pushed first: the stack never holds more than one
-  // pending half per level, and a level halves the span.
-  Span stack[64];
-  int top = 0;
-  stack[top++] = {0, line.den, 0, line.numadd, d0, d1};
-  const double unit = res * (1.0 + 1e-6);
-  while (top > 0) {
-    const Span sp = stack[--top];
-    if (sp.kb - sp.ka <= 1) continue;
-    const int extent = (sp.kb - sp.ka) + (sp.mb - sp.ma);
-    if (static_cast<double>(sp.da) + sp.db > unit * extent) continue;
-    const int km = sp.ka + (sp.kb - sp.ka) / 2;
+// Whether no cell of the line strictly between cells ka and kb (minor offsets ma, mb;
+// distances da, db > 0) is lethal. A lethal cell p between them lies in their bounding
+// box, where |p - a| + |p - b| <= their Manhattan extent, and is at least d_a from a and
+// d_b from b (the field is 1-Lipschitz over cell centres); so when d_a + d_b exceeds the
+// extent there is none, else the halves either side of the middle cell are tested.
+// `unit` is the resolution with a margin for the field's float rounding.
+bool spanClear(const float* field, int width, const LineCells& line, double unit, int ka, int ma,
+               float da, int kb, int mb, float db, float& probed) {
+  while (kb - ka > 1) {
+    if (static_cast<double>(da) + db > unit * ((kb - ka) + (mb - ma))) return true;
+    const int km = ka + (kb - ka) / 2;
     const int mm = line.minor(km);
     const float dm = field[line.index(km, mm, width)];
     probed = std::min(probed, dm);
     if (dm <= 0.0f) return false;
-    stack[top++] = {km, sp.kb, mm, sp.mb, dm, sp.db};
-    stack[top++] = {sp.ka, km, sp.ma, mm, sp.da, dm};
+    if (!spanClear(field, width, line, unit, ka, ma, da, km, mm, dm, probed)) return false;
+    ka = km;
+    ma = mm;
+    da = dm;
   }
   return true;
 }
@@ -164,10 +154,12 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double
     if (vd[i] <= 0.0f) return false;
   }
   const float* field = map.distance().data();
+  const double unit = map.resolution() * (1.0 + 1e-6);
   for (std::size_t e = 0; e < n; ++e) {
-    const std::size_t f = (e + 1) % n;
+    const std::size_t f = e + 1 == n ? 0 : e + 1;
     const LineCells line(v[2 * e], v[2 * e + 1], v[2 * f], v[2 * f + 1]);
-    if (!edgeClear(field, map.width(), line, vd[e], vd[f], map.resolution(), probed)) {
+    if (!spanClear(field, map.width(), line, unit, 0, 0, vd[e], line.den, line.numadd, vd[f],
+                   probed)) {
       return false;
     }
   }

@@ -5,6 +5,7 @@
 // DwaBiasScaling), and against the exhaustive search (DwaFixedConfig::exhaustive_search)
 // in the same run, whose commands and work counts must be the same. Prints microseconds
 // per cycle; the targets are <= 40 us (planning, defaults) and <= 2 ms (whole cycle).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -106,15 +107,20 @@ int main() {
         static_cast<long long>(last.work.steps), last.cmd.v, last.cmd.omega);
     exhaustive.setParams(p.toVector());
     appld::PlanResult ref;
-    const double ref_us = microsPerCall([&] { ref = exhaustive.plan(frame, pose, v); }, 200);
-    // The pruned search again, interleaved in time with the exhaustive one, for the ratio.
-    const double again_us = microsPerCall([&] { last = dwa.plan(frame, pose, v); }, 2000);
+    // The pruned and the exhaustive search in alternating rounds, each at its best
+    // round: on a shared machine the ratio then compares like with like.
+    double ref_us = 1e300, again_us = 1e300;
+    for (int round = 0; round < 15; ++round) {
+      ref_us = std::min(ref_us, microsPerCall([&] { ref = exhaustive.plan(frame, pose, v); }, 20));
+      again_us = std::min(again_us, microsPerCall([&] { last = dwa.plan(frame, pose, v); }, 60));
+    }
     const bool same = ref.cmd.v == last.cmd.v && ref.cmd.omega == last.cmd.omega &&
                       ref.work.rollouts == last.work.rollouts &&
                       ref.work.steps == last.work.steps &&
                       ref.work.footprint_checks == last.work.footprint_checks;
     std::printf(
-        "%-28s planning %8.1f us   exhaustive %8.1f us   ratio %5.1fx   rollouts %lld steps %lld  "
+        "%-28s planning %8.1f us   exhaustive %8.1f us   ratio %5.1fx (best of 15 rounds each)  "
+        "rollouts %lld steps %lld  "
         "cmd (%.2f, %.2f)  %s\n",
         c.name, again_us, ref_us, ref_us / again_us, static_cast<long long>(ref.work.rollouts),
         static_cast<long long>(ref.work.steps), ref.cmd.v, ref.cmd.omega,

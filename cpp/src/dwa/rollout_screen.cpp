@@ -47,12 +47,11 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
   r.steps =
       generator_.rollout(start, current, vx, vtheta, [&](const Pose2D& p, double c, double s) {
         ++step;
-        r.end = p;
-        // The last step is always checked: its cell gives the grid distances.
-        if (unchecked > 0 && step < n) {
+        if (unchecked > 0) {
           --unchecked;
           return true;
         }
+        r.end = p;
         int cx, cy;
         if (!map_.worldToCell(p.x, p.y, cx, cy)) return legal = false;
         const std::size_t cell = map_.index(cx, cy);
@@ -74,8 +73,10 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
         const int zone_cells =
             std::min({cx - zone_.lo, cy - zone_.lo, zone_.hi_x - cx, zone_.hi_y - cy});
         const double free = std::min(d - free_margin_, (zone_cells - 1) * res);
+        // The last step is always checked: its cell gives the grid distances.
         if (free > 0.0) {
-          unchecked = step_length > 0.0 ? static_cast<int>(std::min(free / step_length, 1e9)) : n;
+          const double room = step_length > 0.0 ? free / step_length : n;
+          unchecked = static_cast<int>(std::min(room, static_cast<double>(n - 1 - step)));
         }
         return true;
       });

@@ -51,10 +51,12 @@ int TrajectoryGenerator::rollout(const Pose2D& start, const Velocity& current, d
   // per change of rotational speed instead of one per step.
   double c = std::cos(p.theta), s = std::sin(p.theta);
   double turn_vth = 0.0, turn_c = 1.0, turn_s = 0.0;
+  // Copies, so that what the visitor stores cannot make the loop reload them.
+  const double acc_x = config_.acc_lim_x, acc_theta = config_.acc_lim_theta;
   for (int i = 0; i < n; ++i) {
     if (!visit(p, c, s)) return i + 1;
-    vx = ramp(vx_samp, vx, config_.acc_lim_x, dt);
-    vth = ramp(vtheta_samp, vth, config_.acc_lim_theta, dt);
+    vx = ramp(vx_samp, vx, acc_x, dt);
+    vth = ramp(vtheta_samp, vth, acc_theta, dt);
     p.x += vx * c * dt;
     p.y += vx * s * dt;
     p.theta += vth * dt;

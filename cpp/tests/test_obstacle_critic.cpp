@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "appld/dwa/obstacle_critic.hpp"
@@ -100,4 +101,39 @@ TEST(ObstacleCritic, ShortcutsGiveTheReferenceAnswerAlongRollouts) {
   EXPECT_GT(illegal, 20);
   EXPECT_GT(priced, 20);
   EXPECT_GT(compared - illegal - priced, 5);
+}
+
+TEST(ObstacleCritic, LegalityTestAgreesWithTheReferenceWalk) {
+  // Dense small posts and single cells, poses all over the map and past its edges.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-4.5, 4.5);
+  std::vector<std::pair<double, double>> posts;
+  for (int i = 0; i < 120; ++i) posts.push_back({u(rng), u(rng)});
+  const appld::Costmap map = scenes::costmap([&](double x, double y) {
+    for (auto& p : posts)
+      if (std::hypot(x - p.first, y - p.second) < (&p - posts.data()) % 3 * 0.04 + 0.02)
+        return true;
+    return false;
+  });
+  std::uniform_real_distribution<double> where(-5.3, 5.3), heading(-M_PI, M_PI);
+  int legal = 0, illegal = 0;
+  for (const appld::Footprint& fp : {appld::Footprint::jackal(), appld::Footprint::circle(0.2, 8),
+                                     appld::Footprint({{0.3, 0.1}, {-0.1, 0.2}, {-0.2, -0.15}})}) {
+    const appld::InflationModel infl({fp.inscribedRadius(), 0.3, 10.0}, 0.05);
+    const appld::dwa::ObstacleCritic critic(fp, infl);
+    const appld::dwa::ObstacleCritic::ClearZone zone = critic.clearZone(map);
+    for (int trial = 0; trial < 20000; ++trial) {
+      const appld::Pose2D pose{where(rng), where(rng), heading(rng)};
+      int cx, cy;
+      if (!map.worldToCell(pose.x, pose.y, cx, cy) || map.distanceAt(cx, cy) <= 0.0f) continue;
+      float probed = std::numeric_limits<float>::infinity();
+      const bool ok = critic.legal(map, zone, pose, std::cos(pose.theta), std::sin(pose.theta), cx,
+                                   cy, map.distanceAt(cx, cy), probed);
+      const bool ref = referenceCost(map, fp, infl, pose) >= 0;
+      ASSERT_EQ(ok, ref) << "pose " << pose.x << "," << pose.y << "," << pose.theta;
+      (ok ? legal : illegal) += 1;
+    }
+  }
+  EXPECT_GT(legal, 5000);
+  EXPECT_GT(illegal, 5000);
 }

@@ -158,6 +158,7 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double
   for (std::size_t e = 0; e < n; ++e) {
     const std::size_t f = e + 1 == n ? 0 : e + 1;
     const LineCells line(v[2 * e], v[2 * e + 1], v[2 * f], v[2 * f + 1]);
+    // Both ends lie at positive distances, so this also passes a one-cell line.
     const double sum = static_cast<double>(vd[e]) + vd[f];
     if (sum > unit * (line.den + line.numadd)) continue;
     // A whole line's cells stay within 1/2 + 1/(2 den) cells (along the minor axis) of
@@ -167,7 +168,7 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double
     const double length = std::sqrt(static_cast<double>(line.den) * line.den +
                                     static_cast<double>(line.numadd) * line.numadd) +
                           1.0 + 1.0 / line.den;
-    if (line.den > 0 && sum > unit * length) continue;
+    if (sum > unit * length) continue;
     if (!spanClear(field, map.width(), line, unit, 0, 0, vd[e], line.den, line.numadd, vd[f],
                    probed)) {
       return false;

@@ -127,8 +127,9 @@ TEST(ObstacleCritic, LegalityTestAgreesWithTheReferenceWalk) {
       int cx, cy;
       if (!map.worldToCell(pose.x, pose.y, cx, cy) || map.distanceAt(cx, cy) <= 0.0f) continue;
       float probed = std::numeric_limits<float>::infinity();
+      appld::dwa::ObstacleCritic::ClearOutline fresh;
       const bool ok = critic.legal(map, zone, pose, std::cos(pose.theta), std::sin(pose.theta), cx,
-                                   cy, map.distanceAt(cx, cy), probed);
+                                   cy, map.distanceAt(cx, cy), probed, fresh);
       const bool ref = referenceCost(map, fp, infl, pose) >= 0;
       ASSERT_EQ(ok, ref) << "pose " << pose.x << "," << pose.y << "," << pose.theta;
       (ok ? legal : illegal) += 1;

@@ -137,9 +137,9 @@ ObstacleCritic::ClearZone ObstacleCritic::clearZone(const Costmap& map) const {
 }
 
 bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double c, double s,
-                                  float& probed) const {
+                                  float& probed, ClearOutline& last_clear) const {
   const std::vector<Point2>& poly = footprint_.polygon();
-  constexpr std::size_t kMax = 32;
+  constexpr std::size_t kMax = ClearOutline::kMaxVertices;
   int v[2 * kMax];
   const std::size_t n = std::min(poly.size(), kMax);
   for (std::size_t i = 0; i < n; ++i) {
@@ -155,8 +155,13 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double
   }
   const float* field = map.distance().data();
   const double unit = map.resolution() * (1.0 + 1e-6);
+  const int* known = last_clear.count == n ? last_clear.cells : nullptr;
   for (std::size_t e = 0; e < n; ++e) {
     const std::size_t f = e + 1 == n ? 0 : e + 1;
+    if (known != nullptr && known[2 * e] == v[2 * e] && known[2 * e + 1] == v[2 * e + 1] &&
+        known[2 * f] == v[2 * f] && known[2 * f + 1] == v[2 * f + 1]) {
+      continue;
+    }
     const LineCells line(v[2 * e], v[2 * e + 1], v[2 * f], v[2 * f + 1]);
     // Both ends lie at positive distances, so this also passes a one-cell line.
     const double sum = static_cast<double>(vd[e]) + vd[f];
@@ -174,6 +179,8 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double
       return false;
     }
   }
+  std::copy(v, v + 2 * n, last_clear.cells);
+  last_clear.count = n;
   return true;
 }
 

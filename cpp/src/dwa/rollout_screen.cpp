@@ -44,6 +44,7 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
                              (generator_.config().sim_time / n) * (1.0 + 1e-9);
   int step = 0;
   int unchecked = 0;
+  ObstacleCritic::ClearOutline last_clear;
   r.steps =
       generator_.rollout(start, current, vx, vtheta, [&](const Pose2D& p, double c, double s) {
         ++step;
@@ -60,7 +61,8 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
             goal_.dist[cell] == DistanceGrid::kUnreachable) {
           return legal = false;
         }
-        if (!critic_.legal(map_, zone_, p, c, s, cx, cy, d, probed)) return legal = false;
+        if (!critic_.legal(map_, zone_, p, c, s, cx, cy, d, probed, last_clear))
+          return legal = false;
         // The first step is always checked; a map without obstacles has infinite distances.
         if (d < closest || step == 1) {
           closest = d;

@@ -52,16 +52,26 @@ class APPLD_API ObstacleCritic {
   };
   ClearZone clearZone(const Costmap& costmap) const;
 
+  // The vertex cells of the last outline legal() found clear on one map. An edge
+  // between the same two cells is the same line of cells, so it is clear again; steps a
+  // few centimetres apart mostly keep some of their vertex cells.
+  struct ClearOutline {
+    static constexpr std::size_t kMaxVertices = 32;
+    int cells[2 * kMaxVertices];
+    std::size_t count = 0;
+  };
+
   // Whether the footprint at `pose`, whose centre lies in cell (cx, cy) at distance
   // d_center > 0, is legal (what visit decides). `probed` is lowered to every distance
   // read on the outline, so it stays >= the outline's smallest distance.
   bool legal(const Costmap& costmap, const ClearZone& zone, const Pose2D& pose, double cos_theta,
-             double sin_theta, int cx, int cy, float d_center, float& probed) const {
+             double sin_theta, int cx, int cy, float d_center, float& probed,
+             ClearOutline& last_clear) const {
     if (d_center > zone.reach && cx >= zone.lo && cy >= zone.lo && cx <= zone.hi_x &&
         cy <= zone.hi_y) {
       return true;
     }
-    return outlineClear(costmap, pose, cos_theta, sin_theta, probed);
+    return outlineClear(costmap, pose, cos_theta, sin_theta, probed, last_clear);
   }
 
   // min(bound, smallest distance on the outline), or -1 when a vertex leaves the map;
@@ -81,8 +91,8 @@ class APPLD_API ObstacleCritic {
     return footprint_.circumscribedRadius() + 1.5 * M_SQRT2 * resolution;
   }
   // Whether every vertex lies in the map and no outline cell is lethal.
-  bool outlineClear(const Costmap& costmap, const Pose2D& pose, double c, double s,
-                    float& probed) const;
+  bool outlineClear(const Costmap& costmap, const Pose2D& pose, double c, double s, float& probed,
+                    ClearOutline& last_clear) const;
 
   Footprint footprint_;
   InflationModel inflation_;

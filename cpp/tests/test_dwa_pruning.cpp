@@ -183,6 +183,4 @@ TEST(DwaPruning, SameAnswersAsTheExhaustiveSearch) {
   EXPECT_GT(rotations, 100);
   EXPECT_GT(stuck, 20);
   EXPECT_GT(escapes, 50);
-  std::printf("legal %d backups %d rotations %d stuck %d escapes %d\n", legal, backups, rotations,
-              stuck, escapes);
 }

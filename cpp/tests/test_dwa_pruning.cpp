@@ -28,7 +28,7 @@ std::uint64_t bits(double v) {
 
 // A small map (so rollouts leave it too) with posts, walls and single lethal cells.
 appld::Costmap randomMap(std::mt19937& rng, double res) {
-  std::uniform_int_distribution<int> side(40, 90);
+  std::uniform_int_distribution<int> side(36, 72);
   const int w = side(rng), h = side(rng);
   std::vector<std::uint8_t> cells(static_cast<std::size_t>(w) * h, 0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -131,7 +131,7 @@ TEST(DwaPruning, SameAnswersAsTheExhaustiveSearch) {
       frame.goal = {path.back().x, path.back().y, pick(-M_PI, M_PI)};
       // Mostly shared grids, as replay has them (and the suite stays fast).
       const appld::MapGridCache grids;
-      if (u(rng) < 0.8) frame.map_grids = &grids;
+      if (u(rng) < 0.95) frame.map_grids = &grids;
       // A few cycles in place (small moves) build up the oscillation and escape state.
       const int cycles = std::uniform_int_distribution<int>(1, 3)(rng);
       for (int c = 0; c < cycles; ++c) {

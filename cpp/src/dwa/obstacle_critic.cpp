@@ -57,6 +57,52 @@ float edgeDistance(const Costmap& map, int x0, int y0, float d0, int x1, int y1,
   return std::min(even, odd);
 }
 
+// costmap_2d's LineIterator from (x0, y0) to (x1, y1) as random access: after k major
+// steps the error term, started at den / 2 and raised by numadd per step, has
+// overflowed (den / 2 + k * numadd) / den times (numadd <= den, so at most once a step).
+struct LineCells {
+  LineCells(int from_x, int from_y, int to_x, int to_y)
+      : x0(from_x), y0(from_y), sx(to_x >= from_x ? 1 : -1), sy(to_y >= from_y ? 1 : -1) {
+    const int adx = std::abs(to_x - from_x), ady = std::abs(to_y - from_y);
+    x_major = adx >= ady;
+    den = x_major ? adx : ady;
+    numadd = x_major ? ady : adx;
+  }
+  int minor(int k) const { return (den / 2 + k * numadd) / den; }
+  std::size_t index(int k, int m, int width) const {
+    const int x = x_major ? x0 + sx * k : x0 + sx * m;
+    const int y = x_major ? y0 + sy * m : y0 + sy * k;
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x;
+  }
+
+  int x0, y0, sx, sy;
+  bool x_major;
+  int den, numadd;
+};
+
+// Whether no cell of the line strictly between cells ka and kb (minor offsets ma, mb;
+// distances da, db > 0) is lethal. A lethal cell p between them lies in their bounding
+// box, where |p - a| + |p - b| <= their Manhattan extent, and is at least d_a from a and
+// d_b from b (the field is 1-Lipschitz over cell centres); so when d_a + d_b exceeds the
+// extent there is none, else the halves either side of the middle cell are tested.
+// `unit` is the resolution with a margin for the field's float rounding.
+bool spanClear(const float* field, int width, const LineCells& line, double unit, int ka, int ma,
+               float da, int kb, int mb, float db, float& probed) {
+  while (kb - ka > 1) {
+    if (static_cast<double>(da) + db > unit * ((kb - ka) + (mb - ma))) return true;
+    const int km = ka + (kb - ka) / 2;
+    const int mm = line.minor(km);
+    const float dm = field[line.index(km, mm, width)];
+    probed = std::min(probed, dm);
+    if (dm <= 0.0f) return false;
+    if (!spanClear(field, width, line, unit, ka, ma, da, km, mm, dm, probed)) return false;
+    ka = km;
+    ma = mm;
+    da = dm;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ObstacleCritic::visit(const Costmap& map, const Pose2D& pose, double cos_theta,
@@ -69,7 +115,7 @@ bool ObstacleCritic::visit(const Costmap& map, const Pose2D& pose, double cos_th
   if (d_center <= 0.0f) return false;
   state.min_dist = std::min(state.min_dist, d_center);
   // Every outline cell is within `reach` of the centre cell's centre.
-  const double reach = footprint_.circumscribedRadius() + 1.5 * M_SQRT2 * res;
+  const double reach = this->reach(res);
   const Point2 c = map.cellCenter(cx, cy);
   const bool inside = c.x - map.origin().x > reach && c.y - map.origin().y > reach &&
                       map.origin().x + map.width() * res - c.x > reach &&
@@ -79,6 +125,62 @@ bool ObstacleCritic::visit(const Costmap& map, const Pose2D& pose, double cos_th
   const float d = outlineDistance(map, pose, cos_theta, sin_theta, state.min_dist);
   if (d <= 0.0f) return false;
   state.min_dist = d;
+  return true;
+}
+
+ObstacleCritic::ClearZone ObstacleCritic::clearZone(const Costmap& map) const {
+  const double reach = this->reach(map.resolution());
+  // A vertex lies within reach of its centre cell's centre, so one cell more than reach
+  // from the edges keeps every vertex on the map.
+  const int margin = static_cast<int>(std::ceil(reach / map.resolution())) + 1;
+  return {reach, margin, map.width() - 1 - margin, map.height() - 1 - margin};
+}
+
+bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double c, double s,
+                                  float& probed, ClearOutline& last_clear) const {
+  const std::vector<Point2>& poly = footprint_.polygon();
+  constexpr std::size_t kMax = ClearOutline::kMaxVertices;
+  int v[2 * kMax];
+  const std::size_t n = std::min(poly.size(), kMax);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wx = pose.x + c * poly[i].x - s * poly[i].y;
+    const double wy = pose.y + s * poly[i].x + c * poly[i].y;
+    if (!map.worldToCell(wx, wy, v[2 * i], v[2 * i + 1])) return false;
+  }
+  float vd[kMax];
+  for (std::size_t i = 0; i < n; ++i) {
+    vd[i] = map.distanceAt(v[2 * i], v[2 * i + 1]);
+    probed = std::min(probed, vd[i]);
+    if (vd[i] <= 0.0f) return false;
+  }
+  const float* field = map.distance().data();
+  const double unit = map.resolution() * (1.0 + 1e-6);
+  const int* known = last_clear.count == n ? last_clear.cells : nullptr;
+  for (std::size_t e = 0; e < n; ++e) {
+    const std::size_t f = e + 1 == n ? 0 : e + 1;
+    if (known != nullptr && known[2 * e] == v[2 * e] && known[2 * e + 1] == v[2 * e + 1] &&
+        known[2 * f] == v[2 * f] && known[2 * f + 1] == v[2 * f + 1]) {
+      continue;
+    }
+    const LineCells line(v[2 * e], v[2 * e + 1], v[2 * f], v[2 * f + 1]);
+    // Both ends lie at positive distances, so this also passes a one-cell line.
+    const double sum = static_cast<double>(vd[e]) + vd[f];
+    if (sum > unit * (line.den + line.numadd)) continue;
+    // A whole line's cells stay within 1/2 + 1/(2 den) cells (along the minor axis) of
+    // the straight line between its end cells, so |p - a| + |p - b| is at most the
+    // length plus twice that (the sum is convex: its maximum over that band is at a
+    // corner); tighter than the Manhattan extent for slanted edges.
+    const double length = std::sqrt(static_cast<double>(line.den) * line.den +
+                                    static_cast<double>(line.numadd) * line.numadd) +
+                          1.0 + 1.0 / line.den;
+    if (sum > unit * length) continue;
+    if (!spanClear(field, map.width(), line, unit, 0, 0, vd[e], line.den, line.numadd, vd[f],
+                   probed)) {
+      return false;
+    }
+  }
+  std::copy(v, v + 2 * n, last_clear.cells);
+  last_clear.count = n;
   return true;
 }
 

@@ -11,7 +11,6 @@ endif()
 option(APPLD_BUILD_TESTS "Build the GoogleTest suite and the consumer test" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
-find_package(OpenCVImgproc REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
 
 file(GLOB_RECURSE APPLD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
@@ -20,7 +19,7 @@ add_library(appld_planner::appld_planner ALIAS appld_planner)
 target_include_directories(appld_planner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(appld_planner PRIVATE OpenCVImgproc::OpenCVImgproc nlohmann_json::nlohmann_json)
+target_link_libraries(appld_planner PRIVATE nlohmann_json::nlohmann_json)
 # The one version: project(VERSION) reaches appld_version() here and the Python package
 # metadata through scikit-build-core's regex provider (python/pyproject.toml).
 target_compile_definitions(appld_planner PRIVATE APPLD_BUILDING_LIBRARY
@@ -64,10 +63,14 @@ endif()
 if(APPLD_BUILD_TESTS AND NOT SKBUILD)
   enable_testing()
   find_package(GTest REQUIRED)
+  # OpenCV's exact distance transform is the reference the library's own is tested and
+  # benchmarked against.
+  find_package(OpenCVImgproc REQUIRED)
   file(GLOB APPLD_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests/test_*.cpp)
   add_executable(appld_tests ${APPLD_TESTS})
   target_include_directories(appld_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/tests)
-  target_link_libraries(appld_tests PRIVATE appld_planner GTest::gtest GTest::gtest_main)
+  target_link_libraries(appld_tests PRIVATE appld_planner GTest::gtest GTest::gtest_main
+                        OpenCVImgproc::OpenCVImgproc)
   target_compile_options(appld_tests PRIVATE -Wall -Wextra)
   include(GoogleTest)
   gtest_discover_tests(appld_tests DISCOVERY_TIMEOUT 60)
@@ -83,6 +86,6 @@ if(APPLD_BUILD_TESTS AND NOT SKBUILD)
   foreach(bench ${APPLD_BENCHES})
     get_filename_component(name ${bench} NAME_WE)
     add_executable(${name} ${bench})
-    target_link_libraries(${name} PRIVATE appld_planner)
+    target_link_libraries(${name} PRIVATE appld_planner OpenCVImgproc::OpenCVImgproc)
   endforeach()
 endif()

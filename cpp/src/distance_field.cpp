@@ -1,10 +1,26 @@
 #include "appld/distance_field.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
-#include <opencv2/imgproc.hpp>
 
 namespace appld {
+
+namespace {
+
+struct Scratch {
+  std::vector<int> column;  // per cell: rows to the nearest lethal cell of its column
+  std::vector<int> f;       // one row's squared column distances
+  std::vector<int> v;       // lower envelope: the parabolas' apex columns
+  std::vector<double> z;    // and where each takes over
+};
+
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+}  // namespace
 
 void computeDistanceField(const std::uint8_t* lethal, int width, int height, double resolution,
                           float* out) {
@@ -14,13 +30,67 @@ void computeDistanceField(const std::uint8_t* lethal, int width, int height, dou
     std::fill(out, out + n, std::numeric_limits<float>::infinity());
     return;
   }
-  // distanceTransform measures to the nearest zero pixel: lethal cells become 0.
-  cv::Mat src(height, width, CV_8UC1);
-  for (std::size_t i = 0; i < n; ++i) src.data[i] = lethal[i] ? 0 : 255;
-  cv::Mat dst(height, width, CV_32FC1, out);
-  cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  // Felzenszwalb and Huttenlocher's separable transform in exact integers: the squared
+  // distance to the nearest lethal cell down each column, then its lower envelope along
+  // each row. OpenCV's precise transform (the reference) computes the same integers in
+  // floats, exactly below 2^24, and takes their float square root.
+  Scratch& s = scratch();
+  const int w = width, h = height;
+  // Farther than any cell of the grid, so a column without lethal cells never wins.
+  const int far = w + h;
+  s.column.resize(n);
+  int* col = s.column.data();
+  for (int x = 0; x < w; ++x) col[x] = lethal[x] ? 0 : far;
+  for (int y = 1; y < h; ++y) {
+    const std::uint8_t* l = lethal + static_cast<std::size_t>(y) * w;
+    const int* up = col + static_cast<std::size_t>(y - 1) * w;
+    int* c = col + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) c[x] = l[x] ? 0 : std::min(up[x] + 1, far);
+  }
+  for (int y = h - 2; y >= 0; --y) {
+    const int* down = col + static_cast<std::size_t>(y + 1) * w;
+    int* c = col + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) c[x] = std::min(c[x], down[x] + 1);
+  }
+  s.f.resize(w);
+  s.v.resize(w);
+  s.z.resize(static_cast<std::size_t>(w) + 1);
+  int* f = s.f.data();
+  int* v = s.v.data();
+  double* z = s.z.data();
   const float scale = static_cast<float>(resolution);
-  for (std::size_t i = 0; i < n; ++i) out[i] *= scale;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int y = 0; y < h; ++y) {
+    const int* c = col + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) f[x] = c[x] * c[x];
+    // Where parabola q overtakes parabola p: integers over an even integer, so distinct
+    // values differ by far more than a double's rounding and equal ones round alike.
+    auto meet = [&](int p, int q) {
+      return static_cast<double>((f[q] + q * q) - (f[p] + p * p)) / (2.0 * (q - p));
+    };
+    int k = 0;
+    v[0] = 0;
+    z[0] = -inf;
+    z[1] = inf;
+    for (int q = 1; q < w; ++q) {
+      double m = meet(v[k], q);
+      while (m <= z[k]) {
+        --k;
+        m = meet(v[k], q);
+      }
+      ++k;
+      v[k] = q;
+      z[k] = m;
+      z[k + 1] = inf;
+    }
+    float* o = out + static_cast<std::size_t>(y) * w;
+    k = 0;
+    for (int q = 0; q < w; ++q) {
+      while (z[k + 1] < q) ++k;
+      const int dx = q - v[k];
+      o[q] = std::sqrt(static_cast<float>(dx * dx + f[v[k]])) * scale;
+    }
+  }
 }
 
 std::vector<float> distanceField(const std::vector<std::uint8_t>& lethal, int width, int height,

@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <utility>
 
 namespace appld {
 
-MapGridBlocking::MapGridBlocking(const InflationModel& inflation)
-    : inv_resolution_(1.0 / inflation.resolution()), max_squared_cells_(0.0) {
+MapGridBlocking::MapGridBlocking(const InflationModel& inflation) : max_squared_cells_(0.0) {
   // InflationModel prices a cell by its squared cell distance n; the blocked ones form a
   // prefix of n = 1, 2, ... (cost falls with distance), ending at the first n below 253.
   const double limit = static_cast<double>(inflation.cellRadius()) * inflation.cellRadius();
@@ -15,6 +16,26 @@ MapGridBlocking::MapGridBlocking(const InflationModel& inflation)
     if (inflation.cost(std::sqrt(n) * inflation.resolution()) < kInscribedCost) break;
     max_squared_cells_ = n;
   }
+  const double inv_resolution = 1.0 / inflation.resolution();
+  auto rounded_blocked = [&](float d) {
+    if (d <= 0.0) return true;
+    const double cells = d * inv_resolution;
+    return std::floor(cells * cells + 0.5) <= max_squared_cells_;
+  };
+  // Positive floats order as their bit patterns: bisect between a blocked one (0) and one
+  // past the next squared distance.
+  std::uint32_t lo = 0;
+  std::uint32_t hi;
+  const float beyond =
+      static_cast<float>(std::sqrt(max_squared_cells_ + 2.0) * inflation.resolution());
+  std::memcpy(&hi, &beyond, sizeof hi);
+  while (hi - lo > 1) {
+    const std::uint32_t mid = lo + (hi - lo) / 2;
+    float d;
+    std::memcpy(&d, &mid, sizeof d);
+    (rounded_blocked(d) ? lo : hi) = mid;
+  }
+  std::memcpy(&max_blocked_distance_, &lo, sizeof lo);
 }
 
 std::vector<Point2> adjustPlanResolution(const std::vector<Point2>& path, PlanSpan span,
@@ -40,27 +61,77 @@ std::vector<Point2> adjustPlanResolution(const std::vector<Point2>& path, PlanSp
 
 namespace {
 
-// computeTargetDistance: 4-connected breadth-first distances from the queued cells; a
-// blocked cell is never entered (unless flagged within_robot).
-void bfs(const Costmap& map, const MapGridBlocking& blocking,
-         const std::vector<std::uint8_t>* within_robot, std::vector<int>& queue,
-         std::vector<std::uint16_t>& dist) {
-  const int w = map.width(), h = map.height();
-  std::size_t head = 0;
-  while (head < queue.size()) {
-    const int i = queue[head++];
-    const int x = i % w, y = i / w;
-    const std::uint16_t nd = static_cast<std::uint16_t>(dist[i] + 1);
-    const int nb[4] = {x > 0 ? i - 1 : -1, x + 1 < w ? i + 1 : -1, y > 0 ? i - w : -1,
-                       y + 1 < h ? i + w : -1};
-    for (int j : nb) {
-      if (j < 0 || dist[j] != DistanceGrid::kUnreachable) continue;
-      const auto cell = static_cast<std::size_t>(j);
-      if ((within_robot == nullptr || !(*within_robot)[cell]) && blocking.blocked(map, cell))
-        continue;
-      dist[j] = nd;
-      queue.push_back(j);
+// The searches run on a copy of the grid framed by one blocked cell on every side, so a
+// neighbour needs no bounds test: `open` is 1 for a cell the search may still enter.
+struct Framed {
+  int w = 0, h = 0, stride = 0;
+  std::vector<std::uint8_t> open;
+  std::vector<std::uint16_t> dist;
+  std::vector<int> queue;
+
+  int framedIndex(int i) const { return (i / w + 1) * stride + i % w + 1; }
+};
+
+Framed& scratch() {
+  thread_local Framed f;
+  return f;
+}
+
+// The passable cells of `map` into f.open (the frame closed).
+void markOpen(const Costmap& map, const MapGridBlocking& blocking,
+              const std::vector<std::uint8_t>* within_robot, Framed& f) {
+  f.w = map.width();
+  f.h = map.height();
+  f.stride = f.w + 2;
+  const std::size_t framed = static_cast<std::size_t>(f.stride) * (f.h + 2);
+  f.open.assign(framed, 0);
+  const float limit = blocking.maxBlockedDistance();
+  const float* d = map.distance().data();
+  for (int y = 0; y < f.h; ++y) {
+    const float* row = d + static_cast<std::size_t>(y) * f.w;
+    std::uint8_t* out = f.open.data() + static_cast<std::size_t>(y + 1) * f.stride + 1;
+    for (int x = 0; x < f.w; ++x) out[x] = !(row[x] <= limit);
+    if (within_robot != nullptr) {
+      const std::uint8_t* wr = within_robot->data() + static_cast<std::size_t>(y) * f.w;
+      for (int x = 0; x < f.w; ++x) out[x] |= wr[x] != 0;
     }
+  }
+}
+
+// computeTargetDistance: 4-connected breadth-first distances from the seeds (cell
+// indices of the map; a seed is one whatever its cost), through the open cells;
+// consumes f.open.
+void bfs(Framed& f, const std::vector<int>& seeds, DistanceGrid& out) {
+  const int stride = f.stride;
+  f.dist.assign(f.open.size(), DistanceGrid::kUnreachable);
+  f.queue.resize(f.open.size());
+  std::uint8_t* open = f.open.data();
+  std::uint16_t* dist = f.dist.data();
+  int* queue = f.queue.data();
+  std::size_t tail = 0;
+  for (int s : seeds) {
+    const int j = f.framedIndex(s);
+    if (dist[j] == 0) continue;
+    open[j] = 0;
+    dist[j] = 0;
+    queue[tail++] = j;
+  }
+  for (std::size_t head = 0; head < tail; ++head) {
+    const int i = queue[head];
+    const std::uint16_t nd = static_cast<std::uint16_t>(dist[i] + 1);
+    const int nb[4] = {i - 1, i + 1, i - stride, i + stride};
+    for (int j : nb) {
+      if (!open[j]) continue;
+      open[j] = 0;
+      dist[j] = nd;
+      queue[tail++] = j;
+    }
+  }
+  out.dist.resize(static_cast<std::size_t>(f.w) * f.h);
+  for (int y = 0; y < f.h; ++y) {
+    std::memcpy(out.dist.data() + static_cast<std::size_t>(y) * f.w,
+                dist + static_cast<std::size_t>(y + 1) * stride + 1,
+                static_cast<std::size_t>(f.w) * sizeof(std::uint16_t));
   }
 }
 
@@ -84,21 +155,28 @@ void resetGrid(const Costmap& map, DistanceGrid& out) {
   out.goal_cell = -1;
 }
 
+void pathGrid(const std::vector<int>& cells, Framed& f, DistanceGrid& out) {
+  out.seeded = true;
+  out.goal_cell = -1;
+  bfs(f, cells, out);
+}
+
+void goalGrid(const std::vector<int>& cells, Framed& f, DistanceGrid& out) {
+  out.seeded = true;
+  out.goal_cell = cells.back();
+  bfs(f, {cells.back()}, out);
+}
+
 }  // namespace
 
 void computePathGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
                      const MapGridBlocking& blocking, const std::vector<std::uint8_t>* within_robot,
                      DistanceGrid& out) {
-  resetGrid(map, out);
-  std::vector<int> queue;
-  for (int i : planCells(map, adjusted_plan)) {
-    if (out.dist[i] == 0) continue;
-    out.dist[i] = 0;
-    queue.push_back(i);
-  }
-  if (queue.empty()) return;
-  out.seeded = true;
-  bfs(map, blocking, within_robot, queue, out.dist);
+  const std::vector<int> cells = planCells(map, adjusted_plan);
+  if (cells.empty()) return resetGrid(map, out);
+  Framed& f = scratch();
+  markOpen(map, blocking, within_robot, f);
+  pathGrid(cells, f, out);
 }
 
 void openPathGrid(const Costmap& map, const MapGridBlocking& blocking,
@@ -165,35 +243,64 @@ void openPathGrid(const Costmap& map, const MapGridBlocking& blocking,
 
 void computeGoalGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
                      const MapGridBlocking& blocking, DistanceGrid& out) {
-  resetGrid(map, out);
   const std::vector<int> cells = planCells(map, adjusted_plan);
-  if (cells.empty()) return;
-  out.seeded = true;
-  out.goal_cell = cells.back();
-  out.dist[out.goal_cell] = 0;
-  std::vector<int> queue{out.goal_cell};
-  bfs(map, blocking, nullptr, queue, out.dist);
+  if (cells.empty()) return resetGrid(map, out);
+  Framed& f = scratch();
+  markOpen(map, blocking, nullptr, f);
+  goalGrid(cells, f, out);
+}
+
+void computeMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                     const MapGridBlocking& blocking, MapGrids& out) {
+  const std::vector<int> cells = planCells(map, adjusted_plan);
+  if (cells.empty()) {
+    resetGrid(map, out.path);
+    resetGrid(map, out.goal);
+    return;
+  }
+  Framed& f = scratch();
+  markOpen(map, blocking, nullptr, f);
+  const std::vector<std::uint8_t> open = f.open;
+  pathGrid(cells, f, out.path);
+  f.open = open;
+  goalGrid(cells, f, out.goal);
+}
+
+MapGridCache::~MapGridCache() {
+  const Entry* e = head_.load(std::memory_order_acquire);
+  while (e != nullptr) {
+    const Entry* next = e->next;
+    delete e;
+    e = next;
+  }
+}
+
+const MapGridCache::Entry* MapGridCache::find(int key, PlanSpan span) const {
+  for (const Entry* e = head_.load(std::memory_order_acquire); e != nullptr; e = e->next) {
+    if (e->key == key && e->span == span) return e;
+  }
+  return nullptr;
 }
 
 const MapGrids& MapGridCache::get(const Costmap& map, const std::vector<Point2>& path,
                                   const MapGridBlocking& blocking, PlanSpan span) const {
+  if (const Entry* hit = find(blocking.key(), span)) return hit->grids;
   std::lock_guard<std::mutex> lock(mutex_);
-  for (const Entry& e : entries_) {
-    if (e.key == blocking.key() && e.span == span) return *e.grids;
-  }
-  auto grids = std::make_unique<MapGrids>();
-  const std::vector<Point2> plan = adjustPlanResolution(path, span, map.resolution());
-  computePathGrid(map, plan, blocking, nullptr, grids->path);
-  computeGoalGrid(map, plan, blocking, grids->goal);
-  entries_.push_back({blocking.key(), span, std::move(grids)});
-  return *entries_.back().grids;
+  if (const Entry* hit = find(blocking.key(), span)) return hit->grids;
+  auto entry = std::make_unique<Entry>();
+  entry->key = blocking.key();
+  entry->span = span;
+  computeMapGrids(map, adjustPlanResolution(path, span, map.resolution()), blocking,
+                  entry->grids);
+  entry->next = head_.load(std::memory_order_relaxed);
+  head_.store(entry.get(), std::memory_order_release);
+  return entry.release()->grids;
 }
 
 std::size_t MapGridCache::memoryBytes() const {
-  std::lock_guard<std::mutex> lock(mutex_);
   std::size_t bytes = 0;
-  for (const Entry& e : entries_)
-    bytes += (e.grids->path.dist.size() + e.grids->goal.dist.size()) * sizeof(std::uint16_t);
+  for (const Entry* e = head_.load(std::memory_order_acquire); e != nullptr; e = e->next)
+    bytes += (e->grids.path.dist.size() + e->grids.goal.dist.size()) * sizeof(std::uint16_t);
   return bytes;
 }
 

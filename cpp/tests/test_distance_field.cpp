@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "appld/distance_field.hpp"
@@ -37,4 +39,43 @@ TEST(DistanceField, NoObstacleIsInfinite) {
 TEST(DistanceField, SizeMismatchIsAnError) {
   std::vector<std::uint8_t> lethal(99, 0);
   EXPECT_THROW(appld::distanceField(lethal, 10, 10, 0.05), appld::Error);
+}
+
+namespace {
+
+// The field as the library computed it before it had its own transform: OpenCV's exact
+// (DIST_MASK_PRECISE) transform, scaled to metres.
+std::vector<float> openCvField(const std::vector<std::uint8_t>& lethal, int w, int h, double res) {
+  cv::Mat src(h, w, CV_8UC1);
+  for (std::size_t i = 0; i < lethal.size(); ++i) src.data[i] = lethal[i] ? 0 : 255;
+  std::vector<float> out(lethal.size());
+  cv::Mat dst(h, w, CV_32FC1, out.data());
+  cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  const float scale = static_cast<float>(res);
+  for (float& v : out) v *= scale;
+  return out;
+}
+
+}  // namespace
+
+TEST(DistanceField, BitIdenticalToOpenCvExactTransform) {
+  std::mt19937 rng(11);
+  const double densities[] = {0.0002, 0.002, 0.02, 0.2, 0.7};
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = trial < 20 ? 200 : 1 + static_cast<int>(rng() % 300);
+    const int h = trial < 20 ? 200 : 1 + static_cast<int>(rng() % 300);
+    std::vector<std::uint8_t> lethal(static_cast<std::size_t>(w) * h, 0);
+    std::bernoulli_distribution occ(densities[trial % 5]);
+    for (auto& c : lethal) c = occ(rng) ? 1 : 0;
+    lethal[rng() % lethal.size()] = 1;
+    const double res = trial % 2 ? 0.05 : 0.1;
+    const auto mine = appld::distanceField(lethal, w, h, res);
+    const auto ref = openCvField(lethal, w, h, res);
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      std::uint32_t a, b;
+      std::memcpy(&a, &mine[i], sizeof a);
+      std::memcpy(&b, &ref[i], sizeof b);
+      ASSERT_EQ(a, b) << "trial " << trial << " cell " << i << ": " << mine[i] << " vs " << ref[i];
+    }
+  }
 }

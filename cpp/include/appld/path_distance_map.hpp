@@ -14,8 +14,8 @@
 // plan span for a costmap that many cycles share (replay, the closed loop).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
-#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -33,18 +33,23 @@ class APPLD_API MapGridBlocking {
   explicit MapGridBlocking(const InflationModel& inflation);
 
   bool blocked(const Costmap& map, std::size_t i) const {
-    const double d = map.distance()[i];
-    if (d <= 0.0) return true;
-    const double cells = d * inv_resolution_;
-    return std::floor(cells * cells + 0.5) <= max_squared_cells_;
+    return map.distance()[i] <= max_blocked_distance_;
   }
+  // The same test on a distance field value.
+  bool blocked(float d) const { return d <= max_blocked_distance_; }
   // Two blockings with the same key block the same cells of any costmap at this
   // resolution: the largest squared cell distance that costs 253.
   int key() const { return static_cast<int>(max_squared_cells_); }
+  // Cells at this distance or nearer are blocked.
+  float maxBlockedDistance() const { return max_blocked_distance_; }
 
  private:
-  double inv_resolution_;
   double max_squared_cells_;
+  // InflationModel reads a distance d as the squared cell distance
+  // floor((d / resolution)^2 + 0.5), which never falls as d grows: the blocked floats are
+  // exactly those up to the largest one that rounds to at most max_squared_cells_, and
+  // one float comparison replaces the per-cell rounding.
+  float max_blocked_distance_;
 };
 
 // The points [first, last] of a global path that TrajectoryPlannerROS keeps for a cycle.
@@ -86,10 +91,19 @@ struct MapGrids {
   DistanceGrid goal;
 };
 
+// Both grids at once: the blocked cells are found once for the two searches.
+APPLD_API void computeMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                               const MapGridBlocking& blocking, MapGrids& out);
+
 // One costmap's grids, computed on first request and kept; safe to share between
-// threads (each request takes the cache's lock, the computation runs under it).
+// threads. A hit reads a list that only ever grows at its head, without a lock (every
+// cycle of every evaluation asks); a miss computes under the cache's lock.
 class APPLD_API MapGridCache {
  public:
+  MapGridCache() = default;
+  MapGridCache(const MapGridCache&) = delete;
+  MapGridCache& operator=(const MapGridCache&) = delete;
+  ~MapGridCache();
   // `map` and `path` must be the ones every get() passes.
   const MapGrids& get(const Costmap& map, const std::vector<Point2>& path,
                       const MapGridBlocking& blocking, PlanSpan span) const;
@@ -99,10 +113,13 @@ class APPLD_API MapGridCache {
   struct Entry {
     int key;
     PlanSpan span;
-    std::unique_ptr<MapGrids> grids;
+    MapGrids grids;
+    const Entry* next;
   };
+  const Entry* find(int key, PlanSpan span) const;
+
   mutable std::mutex mutex_;
-  mutable std::vector<Entry> entries_;
+  mutable std::atomic<const Entry*> head_{nullptr};
 };
 
 }  // namespace appld

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace appld {
@@ -12,7 +13,8 @@ struct Scratch {
   std::vector<int> column;  // per cell: rows to the nearest lethal cell of its column
   std::vector<int> f;       // one row's squared column distances
   std::vector<int> v;       // lower envelope: the parabolas' apex columns
-  std::vector<double> z;    // and where each takes over
+  // and where each takes over, num / den: exact, and compared without dividing
+  std::vector<std::int64_t> num, den;
 };
 
 Scratch& scratch() {
@@ -54,39 +56,40 @@ void computeDistanceField(const std::uint8_t* lethal, int width, int height, dou
   }
   s.f.resize(w);
   s.v.resize(w);
-  s.z.resize(static_cast<std::size_t>(w) + 1);
+  s.num.resize(w);
+  s.den.resize(w);
   int* f = s.f.data();
   int* v = s.v.data();
-  double* z = s.z.data();
+  std::int64_t* num = s.num.data();
+  std::int64_t* den = s.den.data();
   const float scale = static_cast<float>(resolution);
-  const double inf = std::numeric_limits<double>::infinity();
   for (int y = 0; y < h; ++y) {
     const int* c = col + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) f[x] = c[x] * c[x];
-    // Where parabola q overtakes parabola p: integers over an even integer, so distinct
-    // values differ by far more than a double's rounding and equal ones round alike.
-    auto meet = [&](int p, int q) {
-      return static_cast<double>((f[q] + q * q) - (f[p] + p * p)) / (2.0 * (q - p));
-    };
+    // Parabola q overtakes parabola p at ((f[q] + q^2) - (f[p] + p^2)) / (2 (q - p)); the
+    // first parabola holds from -infinity (den 0 marks it).
     int k = 0;
     v[0] = 0;
-    z[0] = -inf;
-    z[1] = inf;
+    den[0] = 0;
     for (int q = 1; q < w; ++q) {
-      double m = meet(v[k], q);
-      while (m <= z[k]) {
+      std::int64_t nq, dq;
+      for (;;) {
+        const int p = v[k];
+        nq = (f[q] + static_cast<std::int64_t>(q) * q) - (f[p] + static_cast<std::int64_t>(p) * p);
+        dq = 2 * static_cast<std::int64_t>(q - p);
+        if (den[k] == 0 || nq * den[k] > num[k] * dq) break;
         --k;
-        m = meet(v[k], q);
       }
       ++k;
       v[k] = q;
-      z[k] = m;
-      z[k + 1] = inf;
+      num[k] = nq;
+      den[k] = dq;
     }
+    const int last = k;
     float* o = out + static_cast<std::size_t>(y) * w;
     k = 0;
     for (int q = 0; q < w; ++q) {
-      while (z[k + 1] < q) ++k;
+      while (k < last && num[k + 1] < q * den[k + 1]) ++k;
       const int dx = q - v[k];
       o[q] = std::sqrt(static_cast<float>(dx * dx + f[v[k]])) * scale;
     }

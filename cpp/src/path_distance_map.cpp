@@ -62,10 +62,14 @@ std::vector<Point2> adjustPlanResolution(const std::vector<Point2>& path, PlanSp
 namespace {
 
 // The searches run on a copy of the grid framed by one blocked cell on every side, so a
-// neighbour needs no bounds test: `open` is 1 for a cell the search may still enter.
+// neighbour needs no bounds test. One array holds a cell's state and its distance: a
+// cell the search may still enter is unreached (kUnreachable), one it must not is
+// kClosed until the result is copied out.
+constexpr std::uint16_t kClosed = DistanceGrid::kUnreachable - 1;
+
 struct Framed {
   int w = 0, h = 0, stride = 0;
-  std::vector<std::uint8_t> open;
+  std::vector<std::uint16_t> passable;  // kUnreachable or kClosed
   std::vector<std::uint16_t> dist;
   std::vector<int> queue;
 
@@ -77,42 +81,37 @@ Framed& scratch() {
   return f;
 }
 
-// The passable cells of `map` into f.open (the frame closed).
-void markOpen(const Costmap& map, const MapGridBlocking& blocking,
-              const std::vector<std::uint8_t>* within_robot, Framed& f) {
+void markPassable(const Costmap& map, const MapGridBlocking& blocking,
+                  const std::vector<std::uint8_t>* within_robot, Framed& f) {
   f.w = map.width();
   f.h = map.height();
   f.stride = f.w + 2;
-  const std::size_t framed = static_cast<std::size_t>(f.stride) * (f.h + 2);
-  f.open.assign(framed, 0);
+  f.passable.assign(static_cast<std::size_t>(f.stride) * (f.h + 2), kClosed);
   const float limit = blocking.maxBlockedDistance();
   const float* d = map.distance().data();
   for (int y = 0; y < f.h; ++y) {
     const float* row = d + static_cast<std::size_t>(y) * f.w;
-    std::uint8_t* out = f.open.data() + static_cast<std::size_t>(y + 1) * f.stride + 1;
-    for (int x = 0; x < f.w; ++x) out[x] = !(row[x] <= limit);
+    std::uint16_t* out = f.passable.data() + static_cast<std::size_t>(y + 1) * f.stride + 1;
+    for (int x = 0; x < f.w; ++x) out[x] = row[x] <= limit ? kClosed : DistanceGrid::kUnreachable;
     if (within_robot != nullptr) {
       const std::uint8_t* wr = within_robot->data() + static_cast<std::size_t>(y) * f.w;
-      for (int x = 0; x < f.w; ++x) out[x] |= wr[x] != 0;
+      for (int x = 0; x < f.w; ++x) out[x] = wr[x] ? DistanceGrid::kUnreachable : out[x];
     }
   }
 }
 
 // computeTargetDistance: 4-connected breadth-first distances from the seeds (cell
-// indices of the map; a seed is one whatever its cost), through the open cells;
-// consumes f.open.
+// indices of the map; a seed is one whatever its cost), through the passable cells.
 void bfs(Framed& f, const std::vector<int>& seeds, DistanceGrid& out) {
   const int stride = f.stride;
-  f.dist.assign(f.open.size(), DistanceGrid::kUnreachable);
-  f.queue.resize(f.open.size());
-  std::uint8_t* open = f.open.data();
+  f.dist = f.passable;
+  f.queue.resize(f.dist.size());
   std::uint16_t* dist = f.dist.data();
   int* queue = f.queue.data();
   std::size_t tail = 0;
   for (int s : seeds) {
     const int j = f.framedIndex(s);
     if (dist[j] == 0) continue;
-    open[j] = 0;
     dist[j] = 0;
     queue[tail++] = j;
   }
@@ -120,18 +119,20 @@ void bfs(Framed& f, const std::vector<int>& seeds, DistanceGrid& out) {
     const int i = queue[head];
     const std::uint16_t nd = static_cast<std::uint16_t>(dist[i] + 1);
     const int nb[4] = {i - 1, i + 1, i - stride, i + stride};
+    // Branch-free: whether a neighbour is still to enter is close to a coin toss.
     for (int j : nb) {
-      if (!open[j]) continue;
-      open[j] = 0;
-      dist[j] = nd;
-      queue[tail++] = j;
+      const std::uint16_t v = dist[j];
+      const bool enter = v == DistanceGrid::kUnreachable;
+      dist[j] = enter ? nd : v;
+      queue[tail] = j;
+      tail += enter;
     }
   }
   out.dist.resize(static_cast<std::size_t>(f.w) * f.h);
   for (int y = 0; y < f.h; ++y) {
-    std::memcpy(out.dist.data() + static_cast<std::size_t>(y) * f.w,
-                dist + static_cast<std::size_t>(y + 1) * stride + 1,
-                static_cast<std::size_t>(f.w) * sizeof(std::uint16_t));
+    const std::uint16_t* in = dist + static_cast<std::size_t>(y + 1) * stride + 1;
+    std::uint16_t* o = out.dist.data() + static_cast<std::size_t>(y) * f.w;
+    for (int x = 0; x < f.w; ++x) o[x] = in[x] == kClosed ? DistanceGrid::kUnreachable : in[x];
   }
 }
 
@@ -175,7 +176,7 @@ void computePathGrid(const Costmap& map, const std::vector<Point2>& adjusted_pla
   const std::vector<int> cells = planCells(map, adjusted_plan);
   if (cells.empty()) return resetGrid(map, out);
   Framed& f = scratch();
-  markOpen(map, blocking, within_robot, f);
+  markPassable(map, blocking, within_robot, f);
   pathGrid(cells, f, out);
 }
 
@@ -246,7 +247,7 @@ void computeGoalGrid(const Costmap& map, const std::vector<Point2>& adjusted_pla
   const std::vector<int> cells = planCells(map, adjusted_plan);
   if (cells.empty()) return resetGrid(map, out);
   Framed& f = scratch();
-  markOpen(map, blocking, nullptr, f);
+  markPassable(map, blocking, nullptr, f);
   goalGrid(cells, f, out);
 }
 
@@ -259,10 +260,8 @@ void computeMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_pla
     return;
   }
   Framed& f = scratch();
-  markOpen(map, blocking, nullptr, f);
-  const std::vector<std::uint8_t> open = f.open;
+  markPassable(map, blocking, nullptr, f);
   pathGrid(cells, f, out.path);
-  f.open = open;
   goalGrid(cells, f, out.goal);
 }
 
@@ -290,8 +289,7 @@ const MapGrids& MapGridCache::get(const Costmap& map, const std::vector<Point2>&
   auto entry = std::make_unique<Entry>();
   entry->key = blocking.key();
   entry->span = span;
-  computeMapGrids(map, adjustPlanResolution(path, span, map.resolution()), blocking,
-                  entry->grids);
+  computeMapGrids(map, adjustPlanResolution(path, span, map.resolution()), blocking, entry->grids);
   entry->next = head_.load(std::memory_order_relaxed);
   head_.store(entry.get(), std::memory_order_release);
   return entry.release()->grids;

@@ -1,5 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <random>
+
 #include "appld/dwa/map_grid_critic.hpp"
 #include "appld/path_distance_map.hpp"
 
@@ -225,5 +230,130 @@ TEST(MapGrid, OpeningCellsEqualsSearchingWithThemOpen) {
     appld::computePathGrid(map, plan, blocking, &within, fresh);
     appld::openPathGrid(map, blocking, within, opened, base, opened_grid);
     ASSERT_EQ(fresh.dist, opened_grid.dist) << "trial " << trial;
+  }
+}
+
+namespace {
+
+// MapGrid's search written the plain way (the blocking's rounding of every distance,
+// bounds by coordinates, a std::queue) for the library's to be checked against.
+struct Reference {
+  const appld::Costmap& map;
+  double max_squared_cells;
+
+  bool blocked(std::size_t i) const {
+    const double d = map.distance()[i];
+    if (d <= 0.0) return true;
+    const double cells = d * (1.0 / map.resolution());
+    return std::floor(cells * cells + 0.5) <= max_squared_cells;
+  }
+
+  DistanceGrid search(const std::vector<int>& seeds,
+                      const std::vector<std::uint8_t>* within) const {
+    const int w = map.width(), h = map.height();
+    DistanceGrid g;
+    g.dist.assign(static_cast<std::size_t>(w) * h, DistanceGrid::kUnreachable);
+    std::queue<int> q;
+    for (int s : seeds) {
+      if (g.dist[s] == 0) continue;
+      g.dist[s] = 0;
+      q.push(s);
+    }
+    while (!q.empty()) {
+      const int i = q.front();
+      q.pop();
+      const int x = i % w, y = i / w;
+      const int dx[4] = {-1, 1, 0, 0}, dy[4] = {0, 0, -1, 1};
+      for (int k = 0; k < 4; ++k) {
+        const int nx = x + dx[k], ny = y + dy[k];
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const int j = ny * w + nx;
+        if (g.dist[j] != DistanceGrid::kUnreachable) continue;
+        if (!(within != nullptr && (*within)[j]) && blocked(j)) continue;
+        g.dist[j] = static_cast<std::uint16_t>(g.dist[i] + 1);
+        q.push(j);
+      }
+    }
+    return g;
+  }
+
+  std::vector<int> planCells(const std::vector<appld::Point2>& plan) const {
+    std::vector<int> cells;
+    for (const appld::Point2& p : plan) {
+      int cx, cy;
+      if (map.worldToCell(p.x, p.y, cx, cy))
+        cells.push_back(cy * map.width() + cx);
+      else if (!cells.empty())
+        break;
+    }
+    return cells;
+  }
+};
+
+}  // namespace
+
+TEST(MapGrid, RandomMapsPlansAndBlockingsMatchAPlainSearch) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 150; ++trial) {
+    const int w = 20 + static_cast<int>(rng() % 140), h = 20 + static_cast<int>(rng() % 140);
+    const double res = trial % 3 == 0 ? 0.1 : 0.05;
+    std::vector<std::uint8_t> lethal(static_cast<std::size_t>(w) * h, 0);
+    const double density = 0.002 + 0.05 * unit(rng);
+    for (auto& c : lethal) c = unit(rng) < density;
+    const appld::Costmap map(lethal, w, h, res, {-1.0, 0.5});
+    const InflationModel inflation(
+        {0.02 + 0.4 * unit(rng), 0.5 * unit(rng), 1.0 + 10.0 * unit(rng)}, res);
+    const MapGridBlocking blocking(inflation);
+    const Reference ref{map, static_cast<double>(blocking.key())};
+    for (std::size_t i = 0; i < lethal.size(); ++i)
+      ASSERT_EQ(blocking.blocked(map, i), ref.blocked(i)) << "trial " << trial << " cell " << i;
+
+    // Polylines wandering in and out of the window.
+    std::vector<appld::Point2> path;
+    const int points = 2 + static_cast<int>(rng() % 6);
+    for (int k = 0; k < points; ++k)
+      path.push_back({-1.5 + (w * res + 1.0) * unit(rng), (h * res + 1.0) * unit(rng)});
+    const auto plan = appld::adjustPlanResolution(path, {0, path.size() - 1}, res);
+    const std::vector<int> cells = ref.planCells(plan);
+    std::vector<std::uint8_t> within(lethal.size(), 0);
+    std::vector<std::size_t> opened;
+    const int rx = static_cast<int>(rng() % w), ry = static_cast<int>(rng() % h);
+    for (int y = ry; y < std::min(h, ry + 12); ++y) {
+      for (int x = rx; x < std::min(w, rx + 12); ++x) {
+        within[y * w + x] = 1;
+        if (blocking.blocked(map, y * w + x)) opened.push_back(y * w + x);
+      }
+    }
+
+    DistanceGrid path_grid, path_within, goal_grid, opened_grid;
+    appld::computePathGrid(map, plan, blocking, nullptr, path_grid);
+    appld::computePathGrid(map, plan, blocking, &within, path_within);
+    appld::computeGoalGrid(map, plan, blocking, goal_grid);
+    appld::MapGrids both;
+    appld::computeMapGrids(map, plan, blocking, both);
+    const appld::MapGridCache cache;
+    const appld::MapGrids& cached = cache.get(map, path, blocking, {0, path.size() - 1});
+    ASSERT_EQ(path_grid.seeded, !cells.empty());
+    ASSERT_EQ(goal_grid.seeded, !cells.empty());
+    if (cells.empty()) {
+      ASSERT_EQ(path_grid.dist, std::vector<std::uint16_t>(lethal.size(), 0xFFFF));
+      ASSERT_EQ(goal_grid.goal_cell, -1);
+      continue;
+    }
+    const DistanceGrid want_path = ref.search(cells, nullptr);
+    const DistanceGrid want_within = ref.search(cells, &within);
+    const DistanceGrid want_goal = ref.search({cells.back()}, nullptr);
+    ASSERT_EQ(path_grid.dist, want_path.dist) << "trial " << trial;
+    ASSERT_EQ(path_within.dist, want_within.dist) << "trial " << trial;
+    ASSERT_EQ(goal_grid.dist, want_goal.dist) << "trial " << trial;
+    ASSERT_EQ(goal_grid.goal_cell, cells.back());
+    ASSERT_EQ(both.path.dist, want_path.dist);
+    ASSERT_EQ(both.goal.dist, want_goal.dist);
+    ASSERT_EQ(both.goal.goal_cell, cells.back());
+    ASSERT_EQ(cached.path.dist, want_path.dist);
+    ASSERT_EQ(cached.goal.dist, want_goal.dist);
+    appld::openPathGrid(map, blocking, within, opened, path_grid, opened_grid);
+    ASSERT_EQ(opened_grid.dist, want_within.dist) << "trial " << trial;
   }
 }

@@ -115,13 +115,23 @@ ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius,
   scan.range_min = data_.range_min;
   scan.range_max = data_.range_max;
   frames_.reserve(n);
+  std::vector<std::uint8_t> previous;
   for (std::size_t f = 0; f < n; ++f) {
     scan.ranges.assign(data_.ranges.begin() + static_cast<std::ptrdiff_t>(f * data_.beams),
                        data_.ranges.begin() + static_cast<std::ptrdiff_t>((f + 1) * data_.beams));
     rolling.update(scan, scan_poses[f]);
+    // A robot standing still sees the same window scan after scan: those frames share
+    // one costmap (and one distance field in memory).
+    Costmap window = rolling.snapshot();
+    if (f > 0 && rolling.lethal() == previous) {
+      const Costmap& last = frames_.back().costmap;
+      if (last.origin().x == window.origin().x && last.origin().y == window.origin().y)
+        window = last;
+    }
+    previous = rolling.lethal();
     ReplayFrame frame{data_.scan_times[f],
                       scan_poses[f],
-                      rolling.snapshot(),
+                      std::move(window),
                       {},
                       false,
                       std::make_unique<MapGridCache>()};
@@ -141,9 +151,11 @@ int ReplayCache::odomAt(double t) const { return newestAtOrBefore(data_.odom_tim
 
 std::size_t ReplayCache::memoryBytes() const {
   std::size_t bytes = 0;
-  for (const ReplayFrame& f : frames_) {
-    bytes += f.costmap.lethal().size() + f.costmap.distance().size() * sizeof(float) +
-             f.map_grids->memoryBytes() + f.path.size() * sizeof(Point2);
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    const ReplayFrame& f = frames_[i];
+    if (i == 0 || !f.costmap.sharesField(frames_[i - 1].costmap))
+      bytes += f.costmap.distance().size() * sizeof(float);
+    bytes += f.map_grids->memoryBytes() + f.path.size() * sizeof(Point2);
   }
   return bytes;
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 
 namespace appld {
 
@@ -48,20 +50,34 @@ void RollingCostmap::rollTo(const Pose2D& pose) {
   const long ncy = static_cast<long>(std::floor(pose.y / res)) - cells_y_ / 2;
   if (placed_ && ncx == origin_cx_ && ncy == origin_cy_) return;
   if (placed_) {
-    // Keep what the old and new windows share; new cells start free.
-    std::vector<std::uint8_t> moved(lethal_.size(), 0);
+    // Keep what the old and new windows share, moving whole row segments in place (rows
+    // in the order that never overwrites one still to be read); new cells start free.
     const long sx = ncx - origin_cx_, sy = ncy - origin_cy_;
-    for (int y = 0; y < cells_y_; ++y) {
+    const long keep = cells_x_ - std::labs(sx);
+    const auto row = [&](long y) {
+      return lethal_.data() + static_cast<std::size_t>(y) * cells_x_;
+    };
+    auto moveRow = [&](long y) {
+      std::uint8_t* dst = row(y);
       const long oy = y + sy;
-      if (oy < 0 || oy >= cells_y_) continue;
-      for (int x = 0; x < cells_x_; ++x) {
-        const long ox = x + sx;
-        if (ox < 0 || ox >= cells_x_) continue;
-        moved[static_cast<std::size_t>(y) * cells_x_ + x] =
-            lethal_[static_cast<std::size_t>(oy) * cells_x_ + ox];
+      if (oy < 0 || oy >= cells_y_ || keep <= 0) {
+        std::memset(dst, 0, static_cast<std::size_t>(cells_x_));
+        return;
       }
+      const std::uint8_t* src = row(oy);
+      if (sx >= 0) {
+        std::memmove(dst, src + sx, static_cast<std::size_t>(keep));
+        std::memset(dst + keep, 0, static_cast<std::size_t>(sx));
+      } else {
+        std::memmove(dst - sx, src, static_cast<std::size_t>(keep));
+        std::memset(dst, 0, static_cast<std::size_t>(-sx));
+      }
+    };
+    if (sy >= 0) {
+      for (long y = 0; y < cells_y_; ++y) moveRow(y);
+    } else {
+      for (long y = cells_y_ - 1; y >= 0; --y) moveRow(y);
     }
-    lethal_.swap(moved);
   }
   origin_cx_ = ncx;
   origin_cy_ = ncy;
@@ -77,21 +93,20 @@ void RollingCostmap::clearRay(double x0, double y0, double x1, double y1) {
   int cy = static_cast<int>(std::floor((y0 - oy) / res));
   const int ex = static_cast<int>(std::floor((x1 - ox) / res));
   const int ey = static_cast<int>(std::floor((y1 - oy) / res));
-  int dx = std::abs(ex - cx), dy = -std::abs(ey - cy);
+  const int dx = std::abs(ex - cx), dy = -std::abs(ey - cy);
   const int sx = cx < ex ? 1 : -1, sy = cy < ey ? 1 : -1;
   int err = dx + dy;
+  std::uint8_t* cells = lethal_.data();
+  const auto w = static_cast<unsigned>(cells_x_), h = static_cast<unsigned>(cells_y_);
   while (!(cx == ex && cy == ey)) {
-    if (cx < 0 || cy < 0 || cx >= cells_x_ || cy >= cells_y_) return;
-    lethal_[static_cast<std::size_t>(cy) * cells_x_ + cx] = 0;
+    if (static_cast<unsigned>(cx) >= w || static_cast<unsigned>(cy) >= h) return;
+    cells[static_cast<std::size_t>(cy) * w + cx] = 0;
+    // Branch-free steps: which axis advances follows the line's slope bit by bit.
     const int e2 = 2 * err;
-    if (e2 >= dy) {
-      err += dy;
-      cx += sx;
-    }
-    if (e2 <= dx) {
-      err += dx;
-      cy += sy;
-    }
+    const int step_x = e2 >= dy, step_y = e2 <= dx;
+    err += (step_x ? dy : 0) + (step_y ? dx : 0);
+    cx += step_x ? sx : 0;
+    cy += step_y ? sy : 0;
   }
 }
 
@@ -104,6 +119,13 @@ void RollingCostmap::update(const LaserScan& scan, const Pose2D& pose) {
   const double ox = static_cast<double>(origin_cx_) * res,
                oy = static_cast<double>(origin_cy_) * res;
   const std::size_t n = scan.ranges.size();
+  cos_.resize(n);
+  sin_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = pose.theta + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    cos_[i] = std::cos(a);
+    sin_[i] = std::sin(a);
+  }
   // Clear first, then mark, so a return always survives its own scan's rays.
   for (std::size_t i = 0; i < n; ++i) {
     const double r = scan.ranges[i];
@@ -115,15 +137,13 @@ void RollingCostmap::update(const LaserScan& scan, const Pose2D& pose) {
     } else {
       continue;
     }
-    const double a = pose.theta + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-    clearRay(pose.x, pose.y, pose.x + reach * std::cos(a), pose.y + reach * std::sin(a));
+    clearRay(pose.x, pose.y, pose.x + reach * cos_[i], pose.y + reach * sin_[i]);
   }
   for (std::size_t i = 0; i < n; ++i) {
     const double r = scan.ranges[i];
     if (!scan.isReturn(r) || r > config_.obstacle_range) continue;
-    const double a = pose.theta + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-    const int cx = static_cast<int>(std::floor((pose.x + r * std::cos(a) - ox) / res));
-    const int cy = static_cast<int>(std::floor((pose.y + r * std::sin(a) - oy) / res));
+    const int cx = static_cast<int>(std::floor((pose.x + r * cos_[i] - ox) / res));
+    const int cy = static_cast<int>(std::floor((pose.y + r * sin_[i] - oy) / res));
     if (cx < 0 || cy < 0 || cx >= cells_x_ || cy >= cells_y_) continue;
     lethal_[static_cast<std::size_t>(cy) * cells_x_ + cx] = 1;
   }

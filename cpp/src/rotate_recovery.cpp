@@ -19,7 +19,7 @@ bool footprintBlocked(const Costmap& map, const Footprint& footprint, const Pose
     cells.clear();
     dwa::lineCells(x0, x1, y0, y1, cells);
     for (const dwa::GridCell& c : cells)
-      if (map.lethal()[map.index(c.x, c.y)]) return true;
+      if (map.lethalAt(map.index(c.x, c.y))) return true;
   }
   return false;
 }

@@ -23,7 +23,7 @@ appld::LaserScan uniformScan(int beams, double r, int hit = -1, double hit_range
 bool lethalAt(const appld::Costmap& m, double x, double y) {
   int cx, cy;
   if (!m.worldToCell(x, y, cx, cy)) return false;
-  return m.lethal()[m.index(cx, cy)] != 0;
+  return m.lethalAt(m.index(cx, cy));
 }
 
 }  // namespace
@@ -88,7 +88,7 @@ TEST(RollingCostmap, BeamHittingAWallAtACellBoundaryMarksTheWallsCell) {
     int marked = 0;
     for (int cy = 0; cy < map.height(); ++cy) {
       for (int cx = 0; cx < map.width(); ++cx) {
-        if (!map.lethal()[map.index(cx, cy)]) continue;
+        if (!map.lethalAt(map.index(cx, cy))) continue;
         const appld::Point2 c = map.cellCenter(cx, cy);
         ++marked;
         EXPECT_TRUE(world.occupiedAt(c.x, c.y)) << "marked free cell at " << c.x << ", " << c.y;

@@ -1,6 +1,8 @@
 """Benchmark: one BC-loss evaluation over a simulated demonstration, at the Jackal
 defaults and at the densest sampling; scaling with demonstration length; and the
-throughput of 2 threads against 1 on one shared replay cache.
+throughput of 2 threads against 1 on one shared replay cache; the cache's size when
+built, after those evaluations, and after evaluations at other inflation radii (each
+blocking adds its MapGrid grids).
 
 Run: .venv/bin/python tools/bench/bench_replay.py [demo.npz]   (default: a closed-loop DWA run
 through jackal_maze, simulated here). Prints figures; the targets are <= 100 ms per
@@ -48,6 +50,10 @@ def main():
         planner.set_params(params)
         s = timed(lambda: bc_loss(demo, planner))
         print(f"one BC-loss evaluation, {name}: {s * 1e3:.0f} ms = {duration / s:.0f}x real time")
+    print(f"replay cache after those: {cache.memory_bytes / 1e6:.0f} MB")
+    for radius in (0.1, 0.2, 0.5):
+        bc_loss(demo, appld.DwaPlanner({"inflation_radius": radius}))
+        print(f"  and one evaluation at inflation_radius {radius}: {cache.memory_bytes / 1e6:.0f} MB")
     planner.set_params(None)
     for frac in (0.25, 0.5, 1.0):
         t0 = demo.scan_times[0]

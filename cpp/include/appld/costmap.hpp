@@ -1,11 +1,14 @@
 // A costmap snapshot as the planners see it: a lethal grid and its Euclidean
-// distance field. Costs are not stored: they depend on inflation_radius, a tuned
-// parameter, and follow from the distance through InflationModel. Cell (0, 0) has
-// its lower-left corner at `origin`; row index grows with y.
+// distance field. Only the field is stored: a cell is lethal exactly where its distance
+// is 0. Costs are not stored either: they depend on inflation_radius, a tuned parameter,
+// and follow from the distance through InflationModel. The field never changes after
+// construction, so copies share it. Cell (0, 0) has its lower-left corner at `origin`;
+// row index grows with y.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "appld/types.hpp"
@@ -23,8 +26,13 @@ class APPLD_API Costmap {
   int height() const { return height_; }
   double resolution() const { return resolution_; }
   Point2 origin() const { return origin_; }
-  const std::vector<std::uint8_t>& lethal() const { return lethal_; }
-  const std::vector<float>& distance() const { return distance_; }
+  // 1 for a lethal cell, else 0, row-major (derived from the field on each call).
+  std::vector<std::uint8_t> lethal() const;
+  bool lethalAt(std::size_t i) const { return (*distance_)[i] <= 0.0f; }
+  const std::vector<float>& distance() const { return *distance_; }
+  // Whether `other` holds the very same field (a copy of this costmap, or a costmap built
+  // from it): its memory is counted once.
+  bool sharesField(const Costmap& other) const { return distance_ == other.distance_; }
 
   bool inBounds(int cx, int cy) const { return cx >= 0 && cy >= 0 && cx < width_ && cy < height_; }
   // Like costmap_2d's worldToMap: false when the point lies outside the grid.
@@ -45,11 +53,11 @@ class APPLD_API Costmap {
     return static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) + cx;
   }
   // Metres from this cell's centre to the nearest lethal cell's centre.
-  float distanceAt(int cx, int cy) const { return distance_[index(cx, cy)]; }
+  float distanceAt(int cx, int cy) const { return (*distance_)[index(cx, cy)]; }
 
  private:
-  std::vector<std::uint8_t> lethal_;
-  std::vector<float> distance_;
+  std::shared_ptr<const std::vector<float>> distance_ =
+      std::make_shared<const std::vector<float>>();
   int width_ = 0;
   int height_ = 0;
   double resolution_ = 0.05;

@@ -66,7 +66,8 @@ class APPLD_API ReplayCache {
   // Index of the newest scan frame / odometry sample at or before t, or -1.
   int frameAt(double t) const;
   int odomAt(double t) const;
-  // Bytes held by the frames (the MapGrid grids built so far included).
+  // Bytes held by the frames (the MapGrid grids built so far included; a distance field
+  // that consecutive frames share counted once).
   std::size_t memoryBytes() const;
 
  private:

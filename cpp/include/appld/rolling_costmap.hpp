@@ -56,6 +56,7 @@ class APPLD_API RollingCostmap {
   long origin_cy_ = 0;
   bool placed_ = false;
   std::vector<std::uint8_t> lethal_;
+  std::vector<double> cos_, sin_;  // per beam of the current scan, for clearing and marking
 };
 
 // A fresh costmap from a single scan (no memory of earlier scans).

@@ -26,6 +26,9 @@ target_compile_definitions(appld_planner PRIVATE APPLD_BUILDING_LIBRARY
                            APPLD_VERSION_STRING="${PROJECT_VERSION}")
 target_compile_options(appld_planner PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
+# The distance field's square roots never see a negative argument: without errno to set
+# they vectorise (the results are the same correctly rounded ones).
+set_source_files_properties(cpp/src/distance_field.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 set_target_properties(appld_planner PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON

@@ -10,9 +10,10 @@ namespace appld {
 namespace {
 
 struct Scratch {
-  std::vector<int> column;  // per cell: rows to the nearest lethal cell of its column
-  std::vector<int> f;       // one row's squared column distances
-  std::vector<int> v;       // lower envelope: the parabolas' apex columns
+  std::vector<int> column;      // per cell: rows to the nearest lethal cell of its column
+  std::vector<int> f;           // one row's squared column distances
+  std::vector<std::int64_t> g;  // and those plus the squared column index
+  std::vector<int> v;           // lower envelope: the parabolas' apex columns
   // and where each takes over, num / den: exact, and compared without dividing
   std::vector<std::int64_t> num, den;
 };
@@ -47,7 +48,10 @@ void computeDistanceField(const std::uint8_t* lethal, int width, int height, dou
     const std::uint8_t* l = lethal + static_cast<std::size_t>(y) * w;
     const int* up = col + static_cast<std::size_t>(y - 1) * w;
     int* c = col + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) c[x] = l[x] ? 0 : std::min(up[x] + 1, far);
+    for (int x = 0; x < w; ++x) {
+      const int m = std::min(up[x] + 1, far);
+      c[x] = m & -static_cast<int>(l[x] == 0);  // branch-free, so it vectorises
+    }
   }
   for (int y = h - 2; y >= 0; --y) {
     const int* down = col + static_cast<std::size_t>(y + 1) * w;
@@ -55,17 +59,22 @@ void computeDistanceField(const std::uint8_t* lethal, int width, int height, dou
     for (int x = 0; x < w; ++x) c[x] = std::min(c[x], down[x] + 1);
   }
   s.f.resize(w);
+  s.g.resize(w);
   s.v.resize(w);
   s.num.resize(w);
   s.den.resize(w);
   int* f = s.f.data();
+  std::int64_t* g = s.g.data();
   int* v = s.v.data();
   std::int64_t* num = s.num.data();
   std::int64_t* den = s.den.data();
   const float scale = static_cast<float>(resolution);
   for (int y = 0; y < h; ++y) {
     const int* c = col + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) f[x] = c[x] * c[x];
+    for (int x = 0; x < w; ++x) {
+      f[x] = c[x] * c[x];
+      g[x] = f[x] + static_cast<std::int64_t>(x) * x;
+    }
     // Parabola q overtakes parabola p at ((f[q] + q^2) - (f[p] + p^2)) / (2 (q - p)); the
     // first parabola holds from -infinity (den 0 marks it).
     int k = 0;
@@ -75,7 +84,7 @@ void computeDistanceField(const std::uint8_t* lethal, int width, int height, dou
       std::int64_t nq, dq;
       for (;;) {
         const int p = v[k];
-        nq = (f[q] + static_cast<std::int64_t>(q) * q) - (f[p] + static_cast<std::int64_t>(p) * p);
+        nq = g[q] - g[p];
         dq = 2 * static_cast<std::int64_t>(q - p);
         if (den[k] == 0 || nq * den[k] > num[k] * dq) break;
         --k;
@@ -85,13 +94,20 @@ void computeDistanceField(const std::uint8_t* lethal, int width, int height, dou
       num[k] = nq;
       den[k] = dq;
     }
+    // Parabola k holds for the columns up to floor(num / den) of its successor, as
+    // Felzenszwalb's scan assigns them, so each stretch is filled by a plain loop.
     const int last = k;
     float* o = out + static_cast<std::size_t>(y) * w;
-    k = 0;
-    for (int q = 0; q < w; ++q) {
-      while (k < last && num[k + 1] < q * den[k + 1]) ++k;
-      const int dx = q - v[k];
-      o[q] = std::sqrt(static_cast<float>(dx * dx + f[v[k]])) * scale;
+    int q = 0;
+    for (k = 0; k <= last && q < w; ++k) {
+      int end = w - 1;
+      if (k < last) {
+        const std::int64_t n1 = num[k + 1], d1 = den[k + 1];
+        const std::int64_t fl = n1 >= 0 ? n1 / d1 : -((-n1 + d1 - 1) / d1);
+        end = static_cast<int>(std::min<std::int64_t>(fl, w - 1));
+      }
+      const int p = v[k], fp = f[p];
+      for (; q <= end; ++q) o[q] = std::sqrt(static_cast<float>((q - p) * (q - p) + fp)) * scale;
     }
   }
 }

@@ -265,6 +265,82 @@ void computeMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_pla
   goalGrid(cells, f, out.goal);
 }
 
+namespace {
+
+MapGridCache::PackedGrid pack(const DistanceGrid& grid, int width) {
+  MapGridCache::PackedGrid out;
+  out.width = width;
+  out.seeded = grid.seeded;
+  out.goal_cell = grid.goal_cell;
+  const int rows = width > 0 ? static_cast<int>(grid.dist.size()) / width : 0;
+  out.row_base.resize(rows);
+  out.offset.resize(grid.dist.size());
+  for (int y = 0; y < rows; ++y) {
+    const std::uint16_t* in = grid.dist.data() + static_cast<std::size_t>(y) * width;
+    std::uint16_t lo = DistanceGrid::kUnreachable, hi = 0;
+    for (int x = 0; x < width; ++x) {
+      if (in[x] == DistanceGrid::kUnreachable) continue;
+      lo = std::min(lo, in[x]);
+      hi = std::max(hi, in[x]);
+    }
+    std::uint8_t* o = out.offset.data() + static_cast<std::size_t>(y) * width;
+    if (lo != DistanceGrid::kUnreachable && hi - lo >= MapGridCache::PackedGrid::kFar) {
+      out.row_base[y] = DistanceGrid::kUnreachable;
+      out.wide.insert(out.wide.end(), in, in + width);
+      continue;
+    }
+    out.row_base[y] = lo == DistanceGrid::kUnreachable ? 0 : lo;
+    for (int x = 0; x < width; ++x) {
+      o[x] = in[x] == DistanceGrid::kUnreachable ? MapGridCache::PackedGrid::kFar
+                                                 : static_cast<std::uint8_t>(in[x] - lo);
+    }
+  }
+  out.offset.shrink_to_fit();
+  return out;
+}
+
+void unpack(const MapGridCache::PackedGrid& in, DistanceGrid& out) {
+  out.seeded = in.seeded;
+  out.goal_cell = in.goal_cell;
+  const int width = in.width;
+  out.dist.resize(in.offset.size());
+  const std::uint16_t* wide = in.wide.data();
+  for (std::size_t y = 0; y < in.row_base.size(); ++y) {
+    std::uint16_t* o = out.dist.data() + y * width;
+    const std::uint16_t base = in.row_base[y];
+    if (base == DistanceGrid::kUnreachable) {
+      std::memcpy(o, wide, static_cast<std::size_t>(width) * sizeof(std::uint16_t));
+      wide += width;
+      continue;
+    }
+    const std::uint8_t* off = in.offset.data() + y * width;
+    for (int x = 0; x < width; ++x) {
+      o[x] = off[x] == MapGridCache::PackedGrid::kFar ? DistanceGrid::kUnreachable
+                                                      : static_cast<std::uint16_t>(base + off[x]);
+    }
+  }
+}
+
+std::size_t packedBytes(const MapGridCache::PackedGrid& g) {
+  return g.row_base.size() * sizeof(std::uint16_t) + g.offset.size() +
+         g.wide.size() * sizeof(std::uint16_t);
+}
+
+// The grids this thread was last handed, and from which entry.
+struct Unpacked {
+  std::uint64_t id = 0;
+  MapGrids grids;
+};
+
+Unpacked& unpacked() {
+  thread_local Unpacked u;
+  return u;
+}
+
+std::atomic<std::uint64_t> next_entry_id{1};
+
+}  // namespace
+
 MapGridCache::~MapGridCache() {
   const Entry* e = head_.load(std::memory_order_acquire);
   while (e != nullptr) {
@@ -283,22 +359,37 @@ const MapGridCache::Entry* MapGridCache::find(int key, PlanSpan span) const {
 
 const MapGrids& MapGridCache::get(const Costmap& map, const std::vector<Point2>& path,
                                   const MapGridBlocking& blocking, PlanSpan span) const {
-  if (const Entry* hit = find(blocking.key(), span)) return hit->grids;
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (const Entry* hit = find(blocking.key(), span)) return hit->grids;
-  auto entry = std::make_unique<Entry>();
-  entry->key = blocking.key();
-  entry->span = span;
-  computeMapGrids(map, adjustPlanResolution(path, span, map.resolution()), blocking, entry->grids);
-  entry->next = head_.load(std::memory_order_relaxed);
-  head_.store(entry.get(), std::memory_order_release);
-  return entry.release()->grids;
+  Unpacked& u = unpacked();
+  const Entry* hit = find(blocking.key(), span);
+  if (hit == nullptr) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    hit = find(blocking.key(), span);
+    if (hit == nullptr) {
+      auto entry = std::make_unique<Entry>();
+      entry->key = blocking.key();
+      entry->span = span;
+      entry->id = next_entry_id.fetch_add(1, std::memory_order_relaxed);
+      computeMapGrids(map, adjustPlanResolution(path, span, map.resolution()), blocking, u.grids);
+      entry->path = pack(u.grids.path, map.width());
+      entry->goal = pack(u.grids.goal, map.width());
+      entry->next = head_.load(std::memory_order_relaxed);
+      u.id = entry->id;
+      head_.store(entry.release(), std::memory_order_release);
+      return u.grids;
+    }
+  }
+  if (u.id != hit->id) {
+    unpack(hit->path, u.grids.path);
+    unpack(hit->goal, u.grids.goal);
+    u.id = hit->id;
+  }
+  return u.grids;
 }
 
 std::size_t MapGridCache::memoryBytes() const {
   std::size_t bytes = 0;
   for (const Entry* e = head_.load(std::memory_order_acquire); e != nullptr; e = e->next)
-    bytes += (e->grids.path.dist.size() + e->grids.goal.dist.size()) * sizeof(std::uint16_t);
+    bytes += packedBytes(e->path) + packedBytes(e->goal);
   return bytes;
 }
 

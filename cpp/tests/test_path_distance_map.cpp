@@ -184,18 +184,48 @@ TEST(MapGridCache, OneEntryPerBlockingAndSpanEqualToADirectBuild) {
   EXPECT_EQ(cache.memoryBytes(), 0u);
   const MapGridBlocking loose = lethalOnly(0.1);
   const MapGridBlocking tight(InflationModel({0.1, 0.1, 10.0}, 0.1));
-  const auto& a = cache.get(map, path, loose, {0, 2});
+  // Packed: a distance per row (5) and a byte per cell (35), for each grid.
+  const std::size_t entry = 2 * (5 * sizeof(std::uint16_t) + 35);
   const Grids direct = grids(map, path, loose);
+  const appld::MapGrids a = cache.get(map, path, loose, {0, 2});
   EXPECT_EQ(a.path.dist, direct.path.dist);
   EXPECT_EQ(a.goal.dist, direct.goal.dist);
-  EXPECT_EQ(&cache.get(map, path, loose, {0, 2}), &a);  // kept, not rebuilt
-  EXPECT_EQ(cache.memoryBytes(), 2 * 35 * sizeof(std::uint16_t));
-  const auto& b = cache.get(map, path, tight, {0, 2});
-  EXPECT_NE(&b, &a);
+  EXPECT_EQ(cache.memoryBytes(), entry);
+  const appld::MapGrids b = cache.get(map, path, tight, {0, 2});
   EXPECT_EQ(b.path.dist[1 * 7 + 2], DistanceGrid::kUnreachable);
+  EXPECT_EQ(cache.memoryBytes(), 2 * entry);
+  // Kept, not rebuilt, and unpacked as it was built.
+  const appld::MapGrids again = cache.get(map, path, loose, {0, 2});
+  EXPECT_EQ(cache.memoryBytes(), 2 * entry);
+  EXPECT_EQ(again.path.dist, direct.path.dist);
+  EXPECT_EQ(again.goal.dist, direct.goal.dist);
+  EXPECT_EQ(again.path.seeded, direct.path.seeded);
+  EXPECT_EQ(again.goal.goal_cell, direct.goal.goal_cell);
   const auto& c = cache.get(map, path, loose, {0, 1});  // a shorter span: goal (3, 4)
   EXPECT_EQ(c.goal.goal_cell, 4 * 7 + 3);
-  EXPECT_EQ(cache.memoryBytes(), 3 * 2 * 35 * sizeof(std::uint16_t));
+  EXPECT_EQ(cache.memoryBytes(), 3 * entry);
+}
+
+TEST(MapGridCache, RowsSpanningManyDistancesArePackedWide) {
+  // A serpentine corridor: one row holds distances 255 and more apart.
+  const int w = 300, h = 5;
+  std::vector<std::uint8_t> lethal(w * h, 0);
+  for (int x = 0; x < w - 1; ++x) lethal[1 * w + x] = 1;
+  const appld::Costmap map(lethal, w, h, 0.05, {0.0, 0.0});
+  const std::vector<appld::Point2> path = {{0.025, 0.025}, {0.025, 0.025}};
+  const MapGridBlocking blocking(InflationModel({0.02, 0.03, 10.0}, 0.05));  // lethal only
+  const Grids direct = grids(map, path, blocking);
+  ASSERT_NE(direct.path.dist[2 * w + 0], DistanceGrid::kUnreachable);
+  ASSERT_GE(direct.path.dist[2 * w + 0], 255 + 2);  // around the wall's end and back
+  const appld::MapGridCache cache;
+  const appld::MapGrids& got = cache.get(map, path, blocking, {0, 1});
+  EXPECT_EQ(got.path.dist, direct.path.dist);
+  EXPECT_EQ(got.goal.dist, direct.goal.dist);
+  EXPECT_GT(cache.memoryBytes(), 2 * (h * sizeof(std::uint16_t) + w * h));
+  // Another entry's unpacking, then this one's again.
+  const appld::MapGridCache other;
+  (void)other.get(map, path, blocking, {0, 0});
+  EXPECT_EQ(cache.get(map, path, blocking, {0, 1}).path.dist, direct.path.dist);
 }
 
 TEST(MapGrid, OpeningCellsEqualsSearchingWithThemOpen) {

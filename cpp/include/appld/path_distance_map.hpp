@@ -97,23 +97,37 @@ APPLD_API void computeMapGrids(const Costmap& map, const std::vector<Point2>& ad
 
 // One costmap's grids, computed on first request and kept; safe to share between
 // threads. A hit reads a list that only ever grows at its head, without a lock (every
-// cycle of every evaluation asks); a miss computes under the cache's lock.
+// cycle of every evaluation asks); a miss computes under the cache's lock. The grids are
+// kept compactly (a distance per row and one byte per cell above it, two bytes in the
+// rare row that spans 255 or more) and unpacked into the asking thread's own buffer.
 class APPLD_API MapGridCache {
  public:
   MapGridCache() = default;
   MapGridCache(const MapGridCache&) = delete;
   MapGridCache& operator=(const MapGridCache&) = delete;
   ~MapGridCache();
-  // `map` and `path` must be the ones every get() passes.
+  // `map` and `path` must be the ones every get() passes. The grids stay valid until this
+  // thread's next get() on any cache.
   const MapGrids& get(const Costmap& map, const std::vector<Point2>& path,
                       const MapGridBlocking& blocking, PlanSpan span) const;
   std::size_t memoryBytes() const;
+
+  struct PackedGrid {
+    int width = 0;
+    std::vector<std::uint16_t> row_base;  // kUnreachable: the row is stored wide
+    std::vector<std::uint8_t> offset;     // kFar: unreachable
+    std::vector<std::uint16_t> wide;      // the wide rows, in order
+    bool seeded = false;
+    int goal_cell = -1;
+    static constexpr std::uint8_t kFar = 0xFF;
+  };
 
  private:
   struct Entry {
     int key;
     PlanSpan span;
-    MapGrids grids;
+    std::uint64_t id;  // unique over the process: which entry a thread's buffer holds
+    PackedGrid path, goal;
     const Entry* next;
   };
   const Entry* find(int key, PlanSpan span) const;

@@ -271,6 +271,23 @@ int main() {
   row("path + goal grids (two calls)", bfs_old, bfs_new, same_grids);
   row("path + goal grids (computeMapGrids)", bfs_old, both_new, same_grids);
 
+  // What a replay cycle pays on a cache hit: the entry's packed grids unpacked (two
+  // entries alternate, so every call unpacks).
+  const appld::MapGridCache cache;
+  const double hit_us = microsPerCall(
+      [&] {
+        (void)cache.get(map, path, blocking, {0, 1});
+        (void)cache.get(map, path, blocking, {1, 1});
+      },
+      reps);
+  const appld::MapGrids& cached = cache.get(map, path, blocking, {0, 1});
+  std::printf("%-34s %8.1f us per get, %zu bytes per entry against %zu unpacked   %s\n",
+              "MapGridCache hit (unpacking)", hit_us / 2, cache.memoryBytes() / 2,
+              2 * grids.path.dist.size() * sizeof(std::uint16_t),
+              cached.path.dist == ref_grids.path.dist && cached.goal.dist == ref_grids.goal.dist
+                  ? "identical"
+                  : "DIFFERENT");
+
   const double old_sum = still_old + snap_old + bfs_old;
   const double new_sum = still_new + snap_new + bfs_new;
   std::printf("%-34s old %8.1f us   new %8.1f us   %5.2fx\n",

@@ -1,6 +1,8 @@
 // Euclidean distance from every cell centre to the nearest lethal cell centre, in
-// metres (OpenCV's exact distance transform). Lethal cells get 0; with no lethal cell
-// anywhere every cell gets +inf.
+// metres: an exact transform, bit for bit the float values OpenCV's precise
+// distanceTransform gives (the sqrt of the integer squared cell distance, times the
+// resolution as a float). Lethal cells get 0; with no lethal cell anywhere every cell
+// gets +inf.
 #pragma once
 
 #include <cstdint>

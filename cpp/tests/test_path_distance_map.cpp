@@ -387,3 +387,33 @@ TEST(MapGrid, RandomMapsPlansAndBlockingsMatchAPlainSearch) {
     ASSERT_EQ(opened_grid.dist, want_within.dist) << "trial " << trial;
   }
 }
+
+TEST(MapGridBlocking, OneComparisonBlocksExactlyWhatTheRoundingBlocks) {
+  // Any float, not only a field's: the floats next to every ring's distance, and random ones.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> any(-0.1f, 1.0f);
+  for (double inscribed : {0.02, 0.1, 0.265, 0.3, 0.49}) {
+    for (double radius : {0.0, 0.1, 0.3, 0.55}) {
+      for (double res : {0.05, 0.1}) {
+        const MapGridBlocking blocking(InflationModel({inscribed, radius, 10.0}, res));
+        auto rounded = [&](float d) {
+          if (d <= 0.0) return true;
+          const double cells = d * (1.0 / res);
+          return std::floor(cells * cells + 0.5) <= blocking.key();
+        };
+        std::vector<float> probes;
+        for (int n = 0; n <= 400; ++n) {
+          float d = static_cast<float>(std::sqrt(n + 0.5) * res);
+          for (int k = 0; k < 8; ++k) d = std::nextafter(d, 0.0f);
+          for (int k = 0; k < 16; ++k, d = std::nextafter(d, 2.0f)) probes.push_back(d);
+          probes.push_back(static_cast<float>(std::sqrt(n) * res));
+        }
+        for (int k = 0; k < 2000; ++k) probes.push_back(any(rng));
+        for (float d : probes) {
+          ASSERT_EQ(d <= blocking.maxBlockedDistance(), rounded(d))
+              << "d " << d << " inscribed " << inscribed << " radius " << radius;
+        }
+      }
+    }
+  }
+}

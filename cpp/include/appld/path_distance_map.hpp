@@ -35,8 +35,6 @@ class APPLD_API MapGridBlocking {
   bool blocked(const Costmap& map, std::size_t i) const {
     return map.distance()[i] <= max_blocked_distance_;
   }
-  // The same test on a distance field value.
-  bool blocked(float d) const { return d <= max_blocked_distance_; }
   // Two blockings with the same key block the same cells of any costmap at this
   // resolution: the largest squared cell distance that costs 253.
   int key() const { return static_cast<int>(max_squared_cells_); }

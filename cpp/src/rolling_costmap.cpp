@@ -98,6 +98,22 @@ void RollingCostmap::clearRay(double x0, double y0, double x1, double y1) {
   int err = dx + dy;
   std::uint8_t* cells = lethal_.data();
   const auto w = static_cast<unsigned>(cells_x_), h = static_cast<unsigned>(cells_y_);
+  if (static_cast<unsigned>(cx) < w && static_cast<unsigned>(cy) < h &&
+      static_cast<unsigned>(ex) < w && static_cast<unsigned>(ey) < h) {
+    // Both ends inside: the line's cells lie in their bounding box, so inside too; walk
+    // the cell index, no bounds test per cell.
+    const std::ptrdiff_t row = sy * static_cast<std::ptrdiff_t>(w);
+    std::uint8_t* c = cells + static_cast<std::size_t>(cy) * w + cx;
+    const std::uint8_t* end = cells + static_cast<std::size_t>(ey) * w + ex;
+    while (c != end) {
+      *c = 0;
+      const int e2 = 2 * err;
+      const int step_x = e2 >= dy, step_y = e2 <= dx;
+      err += (step_x ? dy : 0) + (step_y ? dx : 0);
+      c += (step_x ? sx : 0) + (step_y ? row : 0);
+    }
+    return;
+  }
   while (!(cx == ex && cy == ey)) {
     if (static_cast<unsigned>(cx) >= w || static_cast<unsigned>(cy) >= h) return;
     cells[static_cast<std::size_t>(cy) * w + cx] = 0;

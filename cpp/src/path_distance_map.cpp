@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <utility>
 
 namespace appld {
 
-MapGridBlocking::MapGridBlocking(const InflationModel& inflation)
-    : inv_resolution_(1.0 / inflation.resolution()), max_squared_cells_(0.0) {
+MapGridBlocking::MapGridBlocking(const InflationModel& inflation) : max_squared_cells_(0.0) {
   // InflationModel prices a cell by its squared cell distance n; the blocked ones form a
   // prefix of n = 1, 2, ... (cost falls with distance), ending at the first n below 253.
   const double limit = static_cast<double>(inflation.cellRadius()) * inflation.cellRadius();
@@ -15,6 +16,26 @@ MapGridBlocking::MapGridBlocking(const InflationModel& inflation)
     if (inflation.cost(std::sqrt(n) * inflation.resolution()) < kInscribedCost) break;
     max_squared_cells_ = n;
   }
+  const double inv_resolution = 1.0 / inflation.resolution();
+  auto rounded_blocked = [&](float d) {
+    if (d <= 0.0) return true;
+    const double cells = d * inv_resolution;
+    return std::floor(cells * cells + 0.5) <= max_squared_cells_;
+  };
+  // Positive floats order as their bit patterns: bisect between a blocked one (0) and one
+  // past the next squared distance.
+  std::uint32_t lo = 0;
+  std::uint32_t hi;
+  const float beyond =
+      static_cast<float>(std::sqrt(max_squared_cells_ + 2.0) * inflation.resolution());
+  std::memcpy(&hi, &beyond, sizeof hi);
+  while (hi - lo > 1) {
+    const std::uint32_t mid = lo + (hi - lo) / 2;
+    float d;
+    std::memcpy(&d, &mid, sizeof d);
+    (rounded_blocked(d) ? lo : hi) = mid;
+  }
+  std::memcpy(&max_blocked_distance_, &lo, sizeof lo);
 }
 
 std::vector<Point2> adjustPlanResolution(const std::vector<Point2>& path, PlanSpan span,
@@ -40,27 +61,78 @@ std::vector<Point2> adjustPlanResolution(const std::vector<Point2>& path, PlanSp
 
 namespace {
 
-// computeTargetDistance: 4-connected breadth-first distances from the queued cells; a
-// blocked cell is never entered (unless flagged within_robot).
-void bfs(const Costmap& map, const MapGridBlocking& blocking,
-         const std::vector<std::uint8_t>* within_robot, std::vector<int>& queue,
-         std::vector<std::uint16_t>& dist) {
-  const int w = map.width(), h = map.height();
-  std::size_t head = 0;
-  while (head < queue.size()) {
-    const int i = queue[head++];
-    const int x = i % w, y = i / w;
-    const std::uint16_t nd = static_cast<std::uint16_t>(dist[i] + 1);
-    const int nb[4] = {x > 0 ? i - 1 : -1, x + 1 < w ? i + 1 : -1, y > 0 ? i - w : -1,
-                       y + 1 < h ? i + w : -1};
-    for (int j : nb) {
-      if (j < 0 || dist[j] != DistanceGrid::kUnreachable) continue;
-      const auto cell = static_cast<std::size_t>(j);
-      if ((within_robot == nullptr || !(*within_robot)[cell]) && blocking.blocked(map, cell))
-        continue;
-      dist[j] = nd;
-      queue.push_back(j);
+// The searches run on a copy of the grid framed by one blocked cell on every side, so a
+// neighbour needs no bounds test. One array holds a cell's state and its distance: a
+// cell the search may still enter is unreached (kUnreachable), one it must not is
+// kClosed until the result is copied out.
+constexpr std::uint16_t kClosed = DistanceGrid::kUnreachable - 1;
+
+struct Framed {
+  int w = 0, h = 0, stride = 0;
+  std::vector<std::uint16_t> passable;  // kUnreachable or kClosed
+  std::vector<std::uint16_t> dist;
+  std::vector<int> queue;
+
+  int framedIndex(int i) const { return (i / w + 1) * stride + i % w + 1; }
+};
+
+Framed& scratch() {
+  thread_local Framed f;
+  return f;
+}
+
+void markPassable(const Costmap& map, const MapGridBlocking& blocking,
+                  const std::vector<std::uint8_t>* within_robot, Framed& f) {
+  f.w = map.width();
+  f.h = map.height();
+  f.stride = f.w + 2;
+  f.passable.assign(static_cast<std::size_t>(f.stride) * (f.h + 2), kClosed);
+  const float limit = blocking.maxBlockedDistance();
+  const float* d = map.distance().data();
+  for (int y = 0; y < f.h; ++y) {
+    const float* row = d + static_cast<std::size_t>(y) * f.w;
+    std::uint16_t* out = f.passable.data() + static_cast<std::size_t>(y + 1) * f.stride + 1;
+    for (int x = 0; x < f.w; ++x) out[x] = row[x] <= limit ? kClosed : DistanceGrid::kUnreachable;
+    if (within_robot != nullptr) {
+      const std::uint8_t* wr = within_robot->data() + static_cast<std::size_t>(y) * f.w;
+      for (int x = 0; x < f.w; ++x) out[x] = wr[x] ? DistanceGrid::kUnreachable : out[x];
     }
+  }
+}
+
+// computeTargetDistance: 4-connected breadth-first distances from the seeds (cell
+// indices of the map; a seed is one whatever its cost), through the passable cells.
+void bfs(Framed& f, const std::vector<int>& seeds, DistanceGrid& out) {
+  const int stride = f.stride;
+  f.dist = f.passable;
+  f.queue.resize(f.dist.size());
+  std::uint16_t* dist = f.dist.data();
+  int* queue = f.queue.data();
+  std::size_t tail = 0;
+  for (int s : seeds) {
+    const int j = f.framedIndex(s);
+    if (dist[j] == 0) continue;
+    dist[j] = 0;
+    queue[tail++] = j;
+  }
+  for (std::size_t head = 0; head < tail; ++head) {
+    const int i = queue[head];
+    const std::uint16_t nd = static_cast<std::uint16_t>(dist[i] + 1);
+    const int nb[4] = {i - 1, i + 1, i - stride, i + stride};
+    // Branch-free: whether a neighbour is still to enter is close to a coin toss.
+    for (int j : nb) {
+      const std::uint16_t v = dist[j];
+      const bool enter = v == DistanceGrid::kUnreachable;
+      dist[j] = enter ? nd : v;
+      queue[tail] = j;
+      tail += enter;
+    }
+  }
+  out.dist.resize(static_cast<std::size_t>(f.w) * f.h);
+  for (int y = 0; y < f.h; ++y) {
+    const std::uint16_t* in = dist + static_cast<std::size_t>(y + 1) * stride + 1;
+    std::uint16_t* o = out.dist.data() + static_cast<std::size_t>(y) * f.w;
+    for (int x = 0; x < f.w; ++x) o[x] = in[x] == kClosed ? DistanceGrid::kUnreachable : in[x];
   }
 }
 
@@ -84,21 +156,28 @@ void resetGrid(const Costmap& map, DistanceGrid& out) {
   out.goal_cell = -1;
 }
 
+void pathGrid(const std::vector<int>& cells, Framed& f, DistanceGrid& out) {
+  out.seeded = true;
+  out.goal_cell = -1;
+  bfs(f, cells, out);
+}
+
+void goalGrid(const std::vector<int>& cells, Framed& f, DistanceGrid& out) {
+  out.seeded = true;
+  out.goal_cell = cells.back();
+  bfs(f, {cells.back()}, out);
+}
+
 }  // namespace
 
 void computePathGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
                      const MapGridBlocking& blocking, const std::vector<std::uint8_t>* within_robot,
                      DistanceGrid& out) {
-  resetGrid(map, out);
-  std::vector<int> queue;
-  for (int i : planCells(map, adjusted_plan)) {
-    if (out.dist[i] == 0) continue;
-    out.dist[i] = 0;
-    queue.push_back(i);
-  }
-  if (queue.empty()) return;
-  out.seeded = true;
-  bfs(map, blocking, within_robot, queue, out.dist);
+  const std::vector<int> cells = planCells(map, adjusted_plan);
+  if (cells.empty()) return resetGrid(map, out);
+  Framed& f = scratch();
+  markPassable(map, blocking, within_robot, f);
+  pathGrid(cells, f, out);
 }
 
 void openPathGrid(const Costmap& map, const MapGridBlocking& blocking,
@@ -165,35 +244,152 @@ void openPathGrid(const Costmap& map, const MapGridBlocking& blocking,
 
 void computeGoalGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
                      const MapGridBlocking& blocking, DistanceGrid& out) {
-  resetGrid(map, out);
   const std::vector<int> cells = planCells(map, adjusted_plan);
-  if (cells.empty()) return;
-  out.seeded = true;
-  out.goal_cell = cells.back();
-  out.dist[out.goal_cell] = 0;
-  std::vector<int> queue{out.goal_cell};
-  bfs(map, blocking, nullptr, queue, out.dist);
+  if (cells.empty()) return resetGrid(map, out);
+  Framed& f = scratch();
+  markPassable(map, blocking, nullptr, f);
+  goalGrid(cells, f, out);
+}
+
+void computeMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                     const MapGridBlocking& blocking, MapGrids& out) {
+  const std::vector<int> cells = planCells(map, adjusted_plan);
+  if (cells.empty()) {
+    resetGrid(map, out.path);
+    resetGrid(map, out.goal);
+    return;
+  }
+  Framed& f = scratch();
+  markPassable(map, blocking, nullptr, f);
+  pathGrid(cells, f, out.path);
+  goalGrid(cells, f, out.goal);
+}
+
+namespace {
+
+MapGridCache::PackedGrid pack(const DistanceGrid& grid, int width) {
+  MapGridCache::PackedGrid out;
+  out.width = width;
+  out.seeded = grid.seeded;
+  out.goal_cell = grid.goal_cell;
+  const int rows = width > 0 ? static_cast<int>(grid.dist.size()) / width : 0;
+  out.row_base.resize(rows);
+  out.offset.resize(grid.dist.size());
+  for (int y = 0; y < rows; ++y) {
+    const std::uint16_t* in = grid.dist.data() + static_cast<std::size_t>(y) * width;
+    std::uint16_t lo = DistanceGrid::kUnreachable, hi = 0;
+    for (int x = 0; x < width; ++x) {
+      if (in[x] == DistanceGrid::kUnreachable) continue;
+      lo = std::min(lo, in[x]);
+      hi = std::max(hi, in[x]);
+    }
+    std::uint8_t* o = out.offset.data() + static_cast<std::size_t>(y) * width;
+    if (lo != DistanceGrid::kUnreachable && hi - lo >= MapGridCache::PackedGrid::kFar) {
+      out.row_base[y] = DistanceGrid::kUnreachable;
+      out.wide.insert(out.wide.end(), in, in + width);
+      continue;
+    }
+    out.row_base[y] = lo == DistanceGrid::kUnreachable ? 0 : lo;
+    for (int x = 0; x < width; ++x) {
+      o[x] = in[x] == DistanceGrid::kUnreachable ? MapGridCache::PackedGrid::kFar
+                                                 : static_cast<std::uint8_t>(in[x] - lo);
+    }
+  }
+  out.offset.shrink_to_fit();
+  return out;
+}
+
+void unpack(const MapGridCache::PackedGrid& in, DistanceGrid& out) {
+  out.seeded = in.seeded;
+  out.goal_cell = in.goal_cell;
+  const int width = in.width;
+  out.dist.resize(in.offset.size());
+  const std::uint16_t* wide = in.wide.data();
+  for (std::size_t y = 0; y < in.row_base.size(); ++y) {
+    std::uint16_t* o = out.dist.data() + y * width;
+    const std::uint16_t base = in.row_base[y];
+    if (base == DistanceGrid::kUnreachable) {
+      std::memcpy(o, wide, static_cast<std::size_t>(width) * sizeof(std::uint16_t));
+      wide += width;
+      continue;
+    }
+    const std::uint8_t* off = in.offset.data() + y * width;
+    for (int x = 0; x < width; ++x) {
+      o[x] = off[x] == MapGridCache::PackedGrid::kFar ? DistanceGrid::kUnreachable
+                                                      : static_cast<std::uint16_t>(base + off[x]);
+    }
+  }
+}
+
+std::size_t packedBytes(const MapGridCache::PackedGrid& g) {
+  return g.row_base.size() * sizeof(std::uint16_t) + g.offset.size() +
+         g.wide.size() * sizeof(std::uint16_t);
+}
+
+// The grids this thread was last handed, and from which entry.
+struct Unpacked {
+  std::uint64_t id = 0;
+  MapGrids grids;
+};
+
+Unpacked& unpacked() {
+  thread_local Unpacked u;
+  return u;
+}
+
+std::atomic<std::uint64_t> next_entry_id{1};
+
+}  // namespace
+
+MapGridCache::~MapGridCache() {
+  const Entry* e = head_.load(std::memory_order_acquire);
+  while (e != nullptr) {
+    const Entry* next = e->next;
+    delete e;
+    e = next;
+  }
+}
+
+const MapGridCache::Entry* MapGridCache::find(int key, PlanSpan span) const {
+  for (const Entry* e = head_.load(std::memory_order_acquire); e != nullptr; e = e->next) {
+    if (e->key == key && e->span == span) return e;
+  }
+  return nullptr;
 }
 
 const MapGrids& MapGridCache::get(const Costmap& map, const std::vector<Point2>& path,
                                   const MapGridBlocking& blocking, PlanSpan span) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  for (const Entry& e : entries_) {
-    if (e.key == blocking.key() && e.span == span) return *e.grids;
+  Unpacked& u = unpacked();
+  const Entry* hit = find(blocking.key(), span);
+  if (hit == nullptr) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    hit = find(blocking.key(), span);
+    if (hit == nullptr) {
+      auto entry = std::make_unique<Entry>();
+      entry->key = blocking.key();
+      entry->span = span;
+      entry->id = next_entry_id.fetch_add(1, std::memory_order_relaxed);
+      computeMapGrids(map, adjustPlanResolution(path, span, map.resolution()), blocking, u.grids);
+      entry->path = pack(u.grids.path, map.width());
+      entry->goal = pack(u.grids.goal, map.width());
+      entry->next = head_.load(std::memory_order_relaxed);
+      u.id = entry->id;
+      head_.store(entry.release(), std::memory_order_release);
+      return u.grids;
+    }
   }
-  auto grids = std::make_unique<MapGrids>();
-  const std::vector<Point2> plan = adjustPlanResolution(path, span, map.resolution());
-  computePathGrid(map, plan, blocking, nullptr, grids->path);
-  computeGoalGrid(map, plan, blocking, grids->goal);
-  entries_.push_back({blocking.key(), span, std::move(grids)});
-  return *entries_.back().grids;
+  if (u.id != hit->id) {
+    unpack(hit->path, u.grids.path);
+    unpack(hit->goal, u.grids.goal);
+    u.id = hit->id;
+  }
+  return u.grids;
 }
 
 std::size_t MapGridCache::memoryBytes() const {
-  std::lock_guard<std::mutex> lock(mutex_);
   std::size_t bytes = 0;
-  for (const Entry& e : entries_)
-    bytes += (e.grids->path.dist.size() + e.grids->goal.dist.size()) * sizeof(std::uint16_t);
+  for (const Entry* e = head_.load(std::memory_order_acquire); e != nullptr; e = e->next)
+    bytes += packedBytes(e->path) + packedBytes(e->goal);
   return bytes;
 }
 

@@ -14,8 +14,8 @@
 // plan span for a costmap that many cycles share (replay, the closed loop).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
-#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -33,18 +33,21 @@ class APPLD_API MapGridBlocking {
   explicit MapGridBlocking(const InflationModel& inflation);
 
   bool blocked(const Costmap& map, std::size_t i) const {
-    const double d = map.distance()[i];
-    if (d <= 0.0) return true;
-    const double cells = d * inv_resolution_;
-    return std::floor(cells * cells + 0.5) <= max_squared_cells_;
+    return map.distance()[i] <= max_blocked_distance_;
   }
   // Two blockings with the same key block the same cells of any costmap at this
   // resolution: the largest squared cell distance that costs 253.
   int key() const { return static_cast<int>(max_squared_cells_); }
+  // Cells at this distance or nearer are blocked.
+  float maxBlockedDistance() const { return max_blocked_distance_; }
 
  private:
-  double inv_resolution_;
   double max_squared_cells_;
+  // InflationModel reads a distance d as the squared cell distance
+  // floor((d / resolution)^2 + 0.5), which never falls as d grows: the blocked floats are
+  // exactly those up to the largest one that rounds to at most max_squared_cells_, and
+  // one float comparison replaces the per-cell rounding.
+  float max_blocked_distance_;
 };
 
 // The points [first, last] of a global path that TrajectoryPlannerROS keeps for a cycle.
@@ -86,23 +89,49 @@ struct MapGrids {
   DistanceGrid goal;
 };
 
+// Both grids at once: the blocked cells are found once for the two searches.
+APPLD_API void computeMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                               const MapGridBlocking& blocking, MapGrids& out);
+
 // One costmap's grids, computed on first request and kept; safe to share between
-// threads (each request takes the cache's lock, the computation runs under it).
+// threads. A hit reads a list that only ever grows at its head, without a lock (every
+// cycle of every evaluation asks); a miss computes under the cache's lock. The grids are
+// kept compactly (a distance per row and one byte per cell above it, two bytes in the
+// rare row that spans 255 or more) and unpacked into the asking thread's own buffer.
 class APPLD_API MapGridCache {
  public:
-  // `map` and `path` must be the ones every get() passes.
+  MapGridCache() = default;
+  MapGridCache(const MapGridCache&) = delete;
+  MapGridCache& operator=(const MapGridCache&) = delete;
+  ~MapGridCache();
+  // `map` and `path` must be the ones every get() passes. The grids stay valid until this
+  // thread's next get() on any cache.
   const MapGrids& get(const Costmap& map, const std::vector<Point2>& path,
                       const MapGridBlocking& blocking, PlanSpan span) const;
   std::size_t memoryBytes() const;
+
+  struct PackedGrid {
+    int width = 0;
+    std::vector<std::uint16_t> row_base;  // kUnreachable: the row is stored wide
+    std::vector<std::uint8_t> offset;     // kFar: unreachable
+    std::vector<std::uint16_t> wide;      // the wide rows, in order
+    bool seeded = false;
+    int goal_cell = -1;
+    static constexpr std::uint8_t kFar = 0xFF;
+  };
 
  private:
   struct Entry {
     int key;
     PlanSpan span;
-    std::unique_ptr<MapGrids> grids;
+    std::uint64_t id;  // unique over the process: which entry a thread's buffer holds
+    PackedGrid path, goal;
+    const Entry* next;
   };
+  const Entry* find(int key, PlanSpan span) const;
+
   mutable std::mutex mutex_;
-  mutable std::vector<Entry> entries_;
+  mutable std::atomic<const Entry*> head_{nullptr};
 };
 
 }  // namespace appld

@@ -496,7 +496,7 @@ def _add_reproduce(subparsers) -> None:
     )
     p.add_argument("-o", "--output", default="appld-output")
     p.add_argument("--trials", type=int, default=10)
-    p.add_argument("--max-evals", type=int, default=60)
+    p.add_argument("--max-evals", type=int, default=200, help="CMA-ES evaluations per context")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=None)
     p.set_defaults(func=_cmd_reproduce)

@@ -189,7 +189,7 @@ def test_reproduce_and_its_alias_demo_parse_the_same():
     a = parser.parse_args(["reproduce", "-o", "x", "--trials", "2"])
     b = parser.parse_args(["demo", "-o", "x", "--trials", "2"])
     assert a.func is b.func
-    assert (a.output, a.trials, a.max_evals) == (b.output, b.trials, b.max_evals) == ("x", 2, 60)
+    assert (a.output, a.trials, a.max_evals) == (b.output, b.trials, b.max_evals) == ("x", 2, 200)
 
 
 @pytest.mark.slow

@@ -223,14 +223,22 @@ def optimize(
                 else:
                     centre, pop = best_theta, base_pop * 2 ** (runs - len(centres) + 1)
                 x0 = objective.unit(centre)
-                if runs < len(centres) and objective.integer.any():
-                    # A start's own sample counts, only the continuous parameters move.
-                    fixed = np.flatnonzero(objective.integer)
-                    opts["fixed_variables"] = {int(i): float(x0[i]) for i in fixed}
+                # A start's run moves only the continuous parameters (its own sample counts
+                # stay): CMA-ES then works in their subspace.
+                free = np.flatnonzero(~objective.integer) if runs < len(centres) else np.arange(n)
+                if len(free) < 2:  # pycma needs two dimensions
+                    free = np.arange(n)
+                if len(free) < n:
                     del opts["integer_variables"]
+
+                def full(z, x0=x0, free=free):
+                    x = x0.copy()
+                    x[free] = z
+                    return x
+
                 # A budget smaller than one generation shrinks the generation.
                 opts["popsize"] = max(2, min(pop, max_evals - objective.evaluations))
-                es = cma.CMAEvolutionStrategy(x0, sigma0, opts)
+                es = cma.CMAEvolutionStrategy(x0[free], sigma0, opts)
                 runs += 1
                 spent, stale, run_best = objective.evaluations, 0, math.inf
                 # The starts' runs share half the budget, the restarts have the rest.
@@ -239,7 +247,7 @@ def optimize(
                     if objective.evaluations - spent >= cap:
                         break
                     zs = es.ask()
-                    thetas = [objective.theta(z) for z in zs]
+                    thetas = [objective.theta(full(z)) for z in zs]
                     if objective.evaluations + objective.unseen(thetas) > max_evals:
                         break
                     losses = evaluate(pool, thetas)

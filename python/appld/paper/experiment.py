@@ -32,7 +32,7 @@ def run_experiment(
     output_dir: str = "appld-output",
     *,
     trials: int = 10,
-    max_evals: int = 60,
+    max_evals: int = 200,
     seed: int = 0,
     workers: int | None = None,
     figures: bool = True,

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "appld/distance_field.hpp"
+#include "reference_distance_field.hpp"
 
 TEST(DistanceField, MatchesBruteForceOnRandomGrids) {
   std::mt19937 rng(7);
@@ -41,23 +41,6 @@ TEST(DistanceField, SizeMismatchIsAnError) {
   EXPECT_THROW(appld::distanceField(lethal, 10, 10, 0.05), appld::Error);
 }
 
-namespace {
-
-// The field as the library computed it before it had its own transform: OpenCV's exact
-// (DIST_MASK_PRECISE) transform, scaled to metres.
-std::vector<float> openCvField(const std::vector<std::uint8_t>& lethal, int w, int h, double res) {
-  cv::Mat src(h, w, CV_8UC1);
-  for (std::size_t i = 0; i < lethal.size(); ++i) src.data[i] = lethal[i] ? 0 : 255;
-  std::vector<float> out(lethal.size());
-  cv::Mat dst(h, w, CV_32FC1, out.data());
-  cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  const float scale = static_cast<float>(res);
-  for (float& v : out) v *= scale;
-  return out;
-}
-
-}  // namespace
-
 TEST(DistanceField, BitIdenticalToOpenCvExactTransform) {
   std::mt19937 rng(11);
   const double densities[] = {0.0002, 0.002, 0.02, 0.2, 0.7};
@@ -70,7 +53,7 @@ TEST(DistanceField, BitIdenticalToOpenCvExactTransform) {
     lethal[rng() % lethal.size()] = 1;
     const double res = trial % 2 ? 0.05 : 0.1;
     const auto mine = appld::distanceField(lethal, w, h, res);
-    const auto ref = openCvField(lethal, w, h, res);
+    const auto ref = appld_reference::openCvField(lethal, w, h, res);
     for (std::size_t i = 0; i < mine.size(); ++i) {
       std::uint32_t a, b;
       std::memcpy(&a, &mine[i], sizeof a);

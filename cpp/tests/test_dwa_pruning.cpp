@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <random>
+#include <sstream>
 #include <vector>
 
 #include "appld/dwa/dwa_planner.hpp"
@@ -144,20 +145,18 @@ TEST(DwaPruning, SameAnswersAsTheExhaustiveSearch) {
         ASSERT_STREQ(ra.reason, rb.reason);
         ASSERT_EQ(ra.work.rollouts, rb.work.rollouts) << "case " << cases << " cycle " << c;
         ASSERT_EQ(ra.work.steps, rb.work.steps) << "case " << cases << " cycle " << c;
-        ASSERT_EQ(bits(ra.cmd.v), bits(rb.cmd.v))
-            << "case " << cases << " cycle " << c << " v " << rb.cmd.v << "," << rb.cmd.omega
+        const auto where = [&] {
+          std::ostringstream o;
+          o << "case " << cases << " cycle " << c << " v " << rb.cmd.v << "," << rb.cmd.omega
             << " fast " << ra.cmd.v << "," << ra.cmd.omega << " fp " << fp.polygon().size()
             << " res " << res << " occ " << p.occdist_scale << " p " << p.pdist_scale << " g "
             << p.gdist_scale << " infl " << p.inflation_radius << " vel " << vel.v << ","
             << vel.omega << " vx " << p.vx_samples << " vt " << p.vtheta_samples << " esc "
             << b.escaping;
-        ASSERT_EQ(bits(ra.cmd.omega), bits(rb.cmd.omega))
-            << "case " << cases << " cycle " << c << " v " << rb.cmd.v << "," << rb.cmd.omega
-            << " fast " << ra.cmd.v << "," << ra.cmd.omega << " fp " << fp.polygon().size()
-            << " res " << res << " occ " << p.occdist_scale << " p " << p.pdist_scale << " g "
-            << p.gdist_scale << " infl " << p.inflation_radius << " vel " << vel.v << ","
-            << vel.omega << " vx " << p.vx_samples << " vt " << p.vtheta_samples << " esc "
-            << b.escaping;
+          return o.str();
+        };
+        ASSERT_EQ(bits(ra.cmd.v), bits(rb.cmd.v)) << where();
+        ASSERT_EQ(bits(ra.cmd.omega), bits(rb.cmd.omega)) << where();
         ASSERT_EQ(ra.work.footprint_checks, rb.work.footprint_checks);
         ASSERT_EQ(a.stuck_left, b.stuck_left);
         ASSERT_EQ(a.stuck_right, b.stuck_right);

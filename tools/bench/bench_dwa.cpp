@@ -4,44 +4,22 @@
 // The planning part is timed with both bias scalings (meter_scoring's quirk, see
 // DwaBiasScaling), and against the exhaustive search (DwaFixedConfig::exhaustive_search)
 // in the same run, whose commands and work counts must be the same. Prints microseconds
-// per cycle; the targets are <= 40 us (planning, defaults) and <= 2 ms (whole cycle).
+// per cycle; the targets are <= 40 us (planning, defaults) and <= 300 us (whole cycle, issue 14).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <vector>
 
 #include "appld/dwa/dwa_planner.hpp"
 #include "appld/ray_caster.hpp"
 #include "appld/rolling_costmap.hpp"
+#include "clutter.hpp"
 #include "timing.hpp"
-
-namespace {
-
-appld::World clutter() {
-  // 20 m x 20 m with 0.15 m posts every ~1.2 m (jittered), leaving a clear start.
-  const int n = 400;
-  std::vector<std::uint8_t> cells(n * n, 0);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> jitter(-0.35, 0.35);
-  for (double px = 1.0; px < 20.0; px += 1.2) {
-    for (double py = 1.0; py < 20.0; py += 1.2) {
-      const double cx = px + jitter(rng), cy = py + jitter(rng);
-      if (std::hypot(cx - 10.0, cy - 10.0) < 0.9) continue;
-      for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x)
-          if (std::hypot((x + 0.5) * 0.05 - cx, (y + 0.5) * 0.05 - cy) < 0.15) cells[y * n + x] = 1;
-    }
-  }
-  return appld::World(cells, n, n, 0.05, {0.0, 0.0});
-}
 
 using bench::microsPerCall;
 
-}  // namespace
-
 int main() {
-  const appld::World world = clutter();
+  const appld::World world = bench::clutter();
   const appld::Pose2D pose{10.0, 10.0, 0.3};
   const appld::Velocity vel{0.4, 0.1};
   const appld::LaserScan scan = appld::castScan(world, pose, appld::LidarConfig(), 1);
@@ -127,7 +105,7 @@ int main() {
         same ? "same" : "DIFFERENT");
     if (!same) status = 1;
   }
-  std::printf("targets: planning <= 40 us at defaults (%.2fx of target), whole cycle <= 2000 us\n",
+  std::printf("targets: planning <= 40 us at defaults (%.2fx of target), whole cycle <= 300 us\n",
               plan_defaults / 40.0);
   return status;
 }

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
 
@@ -15,27 +14,11 @@
 #include "appld/path_distance_map.hpp"
 #include "appld/ray_caster.hpp"
 #include "appld/rolling_costmap.hpp"
+#include "clutter.hpp"
+#include "reference_distance_field.hpp"
 #include "timing.hpp"
 
 namespace {
-
-appld::World clutter() {
-  // 20 m x 20 m with 0.15 m posts every ~1.2 m (jittered), leaving a clear start.
-  const int n = 400;
-  std::vector<std::uint8_t> cells(n * n, 0);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> jitter(-0.35, 0.35);
-  for (double px = 1.0; px < 20.0; px += 1.2) {
-    for (double py = 1.0; py < 20.0; py += 1.2) {
-      const double cx = px + jitter(rng), cy = py + jitter(rng);
-      if (std::hypot(cx - 10.0, cy - 10.0) < 0.9) continue;
-      for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x)
-          if (std::hypot((x + 0.5) * 0.05 - cx, (y + 0.5) * 0.05 - cy) < 0.15) cells[y * n + x] = 1;
-    }
-  }
-  return appld::World(cells, n, n, 0.05, {0.0, 0.0});
-}
 
 // The rolling window's update as it was: a fresh grid per move, a bounds test per ray cell,
 // each beam's angle evaluated twice.
@@ -124,17 +107,6 @@ class ReferenceRolling {
   bool placed_ = false;
 };
 
-std::vector<float> openCvField(const std::vector<std::uint8_t>& lethal, int w, int h, double res) {
-  cv::Mat src(h, w, CV_8UC1);
-  for (std::size_t i = 0; i < lethal.size(); ++i) src.data[i] = lethal[i] ? 0 : 255;
-  std::vector<float> out(lethal.size());
-  cv::Mat dst(h, w, CV_32FC1, out.data());
-  cv::distanceTransform(src, dst, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  const float scale = static_cast<float>(res);
-  for (float& v : out) v *= scale;
-  return out;
-}
-
 // The MapGrid searches as they were: a queue of cell indices, bounds by division, the
 // blocking's rounding per neighbour.
 void referenceBfs(const appld::Costmap& map, double max_squared_cells, std::vector<int>& queue,
@@ -198,7 +170,7 @@ void row(const char* stage, double old_us, double new_us, bool same) {
 }  // namespace
 
 int main() {
-  const appld::World world = clutter();
+  const appld::World world = bench::clutter();
   const appld::Pose2D pose{10.0, 10.0, 0.3};
   // One cell and a bit over: every other update rolls the window.
   const appld::Pose2D moved{10.07, 10.06, 0.3};
@@ -236,8 +208,8 @@ int main() {
   const double field_new =
       microsPerCall([&] { field = appld::distanceField(lethal, 200, 200, 0.05); }, reps);
   std::vector<float> ref_field;
-  const double field_old =
-      microsPerCall([&] { ref_field = openCvField(lethal, 200, 200, 0.05); }, reps);
+  const double field_old = microsPerCall(
+      [&] { ref_field = appld_reference::openCvField(lethal, 200, 200, 0.05); }, reps);
   row("distance field", field_old, field_new,
       std::memcmp(field.data(), ref_field.data(), field.size() * sizeof(float)) == 0 &&
           map.distance() == field);
@@ -246,7 +218,7 @@ int main() {
   const double snap_old = microsPerCall(
       [&] {
         std::vector<std::uint8_t> copy = rolling.lethal();
-        std::vector<float> d = openCvField(copy, 200, 200, 0.05);
+        std::vector<float> d = appld_reference::openCvField(copy, 200, 200, 0.05);
         (void)d;
       },
       reps);

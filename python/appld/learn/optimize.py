@@ -241,8 +241,9 @@ def optimize(
                 es = cma.CMAEvolutionStrategy(x0[free], sigma0, opts)
                 runs += 1
                 spent, stale, run_best = objective.evaluations, 0, math.inf
-                # The starts' runs share half the budget, the restarts have the rest.
-                cap = max_evals // (2 * len(centres)) if runs <= len(centres) else max_evals
+                # The starts' runs share half the budget (a generation at least), the
+                # restarts have the rest.
+                cap = max(1, max_evals // (2 * len(centres))) if runs <= len(centres) else max_evals
                 while not es.stop() and stale < patience and best_loss > 0:
                     if objective.evaluations - spent >= cap:
                         break

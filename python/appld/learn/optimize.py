@@ -37,7 +37,9 @@ class OptimizeResult:
     """Best parameters found (name → value), their loss, and the search's record:
     `curve` holds (distinct evaluations so far, best loss so far) after the warm starts
     and after every generation, `runs` the number of CMA-ES runs (the first and its
-    restarts)."""
+    restarts), and `archive` the best `archive_size` distinct evaluated θs as (loss,
+    params) pairs, lowest loss first (ties in the order of θ, so any number of workers
+    gives the same archive): closed-loop validation picks its candidates from it."""
 
     params: dict
     loss: float
@@ -46,6 +48,7 @@ class OptimizeResult:
     curve: list = field(default_factory=list)
     runs: int = 0
     wall_time: float = 0.0
+    archive: list = field(default_factory=list)
 
 
 def default_workers() -> int:
@@ -112,6 +115,12 @@ class _Objective:
     def evaluations(self) -> int:
         return len(self._memo)
 
+    def best(self, count: int) -> list:
+        """The `count` lowest-loss distinct θs evaluated so far, as (loss, θ) pairs."""
+        with self._memo_lock:
+            items = sorted((loss, theta) for theta, loss in self._memo.items())
+        return [(float(loss), np.array(theta)) for loss, theta in items[:count]]
+
 
 def _progress(total, desc, enabled):
     if enabled is None:
@@ -145,6 +154,7 @@ def optimize(
     weights=None,
     progress: bool | None = None,
     label: str = "",
+    archive_size: int = 32,
 ) -> OptimizeResult:
     """CMA-ES for the parameters of `planner` minimising the BC loss on `segments`
     (a list of (t0, t1); the whole demonstration when None), weighted by each
@@ -273,4 +283,5 @@ def optimize(
         curve,
         runs,
         time.perf_counter() - started,
+        [(loss, _param_dict(objective.spec, theta)) for loss, theta in objective.best(archive_size)],
     )

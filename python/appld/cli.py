@@ -321,17 +321,35 @@ def _add_tune(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-evals", type=int, default=120, help="CMA-ES evaluations per context")
     p.add_argument("--window", type=int, default=5, help="mode filter window p, in scans")
+    p.add_argument(
+        "--validate",
+        default="",
+        metavar="KEY=VALUE,...",
+        help="closed-loop validation of the tuned θs (on by default), e.g. trials=3,candidates=8 "
+        "(keys: trials, candidates, min_distance, time_factor, time_margin, jitter, course, seed)",
+    )
+    p.add_argument("--no-validate", action="store_true", help="skip the closed-loop validation")
     p.set_defaults(func=_cmd_tune)
 
 
 def _cmd_tune(args) -> int:
     from appld.demonstration import Demonstration
-    from appld.paper.report import loss_table, parameter_table, preset_rows
+    from appld.learn.validate import ValidationConfig
+    from appld.paper.report import loss_table, parameter_table, preset_rows, validation_summary
     from appld.tune import tune
 
+    if args.no_validate and args.validate:
+        raise ValueError("--validate and --no-validate contradict each other")
+    validate = False if args.no_validate else ValidationConfig.parse(f"seed={args.seed},{args.validate}")
     demo = Demonstration.load(args.demo)
     model = tune(
-        demo, args.planner, seed=args.seed, workers=args.workers, max_evals=args.max_evals, window=args.window
+        demo,
+        args.planner,
+        seed=args.seed,
+        workers=args.workers,
+        max_evals=args.max_evals,
+        window=args.window,
+        validate=validate,
     )
     print(
         f"{len(model.contexts)} context(s) from {demo.duration:.1f} s of demonstration; "
@@ -349,6 +367,9 @@ def _cmd_tune(args) -> int:
             f"\ncontext classifier: training accuracy {clf['train_accuracy']:.3f}, "
             f"held-out (time-blocked) {clf['heldout_accuracy']:.3f}"
         )
+    if model.report.get("validation"):
+        print("\nClosed-loop validation")
+        print(validation_summary(model))
     model.save(args.output)
     print(f"\nmodel written to {args.output}")
     return EXIT_OK

@@ -6,6 +6,7 @@ classifier on the scans labelled by segment.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 import time
@@ -17,6 +18,7 @@ from appld.learn.features import FeatureSpec
 from appld.learn.optimize import optimize
 from appld.learn.replay import matching, pieces_bc_loss
 from appld.learn.segment import segment as champ_segment
+from appld.learn.validate import ValidationConfig, validate_contexts, validate_course
 from appld.model import Context, Model
 from appld.native.planning import planner_preset, planner_spec
 
@@ -58,6 +60,7 @@ def tune(
     weights=None,
     restarts: int | None = None,
     sigma0: float = 0.3,
+    validate: ValidationConfig | bool = True,
     progress: bool | None = None,
 ) -> Model:
     """Tunes `planner` ("dwa", "eband") to the demonstration `demo`.
@@ -70,8 +73,15 @@ def tune(
     starts from the better of the defaults and that θ, and restarts (IPOP) until its
     budget is spent or its loss is flat (`restarts` caps the restarts; see
     `appld.learn.optimize.optimize`). The report's "convergence" holds each search's best
-    loss against its evaluations. The same inputs and seed give the same model for any
-    number of `workers`.
+    loss against its evaluations.
+
+    `validate` (a `appld.learn.validate.ValidationConfig`, True for its defaults, False
+    to skip) checks the best distinct θs of each context's search in closed loop on the
+    demonstration's map (its static map, else the occupancy map of its scans), from the
+    segment's first pose to its last, and keeps the lowest-loss θ that succeeds in every
+    trial (when none does, the most successful); then the adaptive model drives the
+    whole demonstrated route. The report's "validation" holds every trial. The same
+    inputs and seed give the same model for any number of `workers`.
     """
     spec = planner_spec(planner)
     if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
@@ -81,6 +91,10 @@ def tune(
     if not isinstance(window, (int, np.integer)) or window < 1:
         raise ValueError(f"window must be a positive integer, got {window!r}")
     feature_spec = FeatureSpec() if feature_spec is None else feature_spec
+    if validate is True:
+        validate = ValidationConfig(seed=seed)
+    elif validate is not False and not isinstance(validate, ValidationConfig):
+        raise ValueError(f"validate must be True, False or a ValidationConfig, got {validate!r}")
     started = time.perf_counter()
     segments = _check_segments((segmenter or champ_segment)(demo), demo)
     k_total = len(segments)
@@ -122,14 +136,23 @@ def tune(
             )
             for k, seg in enumerate(segments)
         ]
+    chosen = [(r.params, r.loss) for r in results]
+    validation = None
+    if validate:
+        params, validation, validator = validate_contexts(
+            demo, planner, results, [[s] for s in segments], validate, workers=workers, progress=progress
+        )
+        chosen = [(p, c["chosen_loss"]) for p, c in zip(params, validation["contexts"])]
+        if k_total == 1:
+            whole = dataclasses.replace(whole, params=chosen[0][0], loss=chosen[0][1])
     contexts = []
-    for k, (seg, r) in enumerate(zip(segments, results)):
+    for k, (seg, (params, loss)) in enumerate(zip(segments, chosen)):
         contexts.append(
             Context(
                 f"context {k}",
-                r.params,
+                params,
                 [seg],
-                r.loss,
+                loss,
                 pieces_bc_loss(demo, planner, [(defaults, seg)], epsilon, weights),
                 pieces_bc_loss(demo, planner, [(whole.params, seg)], epsilon, weights),
             )
@@ -152,6 +175,9 @@ def tune(
             ),
         },
         "classifier": classifier_report,
+        # The search's own best loss per context (before closed-loop validation).
+        "search_loss": [r.loss for r in results],
+        "validation": validation,
         "seed": int(seed),
         "max_evals": int(max_evals),
         "epsilon": matching(epsilon, weights)[0],
@@ -165,7 +191,7 @@ def tune(
         "range_min": float(demo.range_min),
         "range_max": float(demo.range_max),
     }
-    return Model(
+    model = Model(
         planner,
         [p.name for p in spec],
         defaults,
@@ -177,3 +203,7 @@ def tune(
         scan,
         report,
     )
+    if validate and validate.course:
+        validation["course"] = validate_course(validator, model)
+    report["wall_time"] = time.perf_counter() - started
+    return model

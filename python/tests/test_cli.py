@@ -24,7 +24,7 @@ def bwi_npz(tmp_path_factory):
 
 def test_simulate_human_writes_a_demo(bwi_npz, capsys):
     demo = Demonstration.load(bwi_npz)
-    assert 14 < demo.duration < 21
+    assert 24 < demo.duration < 31  # 12 m at the office pace of 0.45 m/s
     assert list(demo.region_names) == ["hallway"]
     from appld.sim import human, make_world
 
@@ -152,7 +152,7 @@ def test_python_dash_m(repo_root):
 def bwi_model(bwi_npz, tmp_path_factory):
     path = tmp_path_factory.mktemp("cli_tune") / "model.json"
     argv = ["tune", str(bwi_npz), "--planner", "eband", "-o", str(path), "--max-evals", "4", "--workers", "2"]
-    assert main(argv) == EXIT_OK
+    assert main([*argv, "--validate", "trials=1,candidates=2"]) == EXIT_OK
     return path
 
 
@@ -162,6 +162,25 @@ def test_tune_writes_a_loadable_model_and_prints_the_tables(bwi_model, capsys):
     model = appld.load_model(bwi_model)
     assert model.planner == "eband"
     assert len(model.contexts) >= 1
+    v = model.report["validation"]
+    assert v["config"]["trials"] == 1 and v["config"]["candidates"] == 2 and v["world"] == "static map"
+    assert len(v["contexts"]) == len(model.contexts) and v["course"]["trials"] == 1
+
+
+def test_tune_validation_flags(bwi_npz, tmp_path, capsys):
+    argv = ["tune", str(bwi_npz), "--planner", "eband", "-o", str(tmp_path / "m.json"), "--max-evals", "2"]
+    assert main([*argv, "--no-validate", "--validate", "trials=2"]) == EXIT_USAGE
+    assert "contradict" in capsys.readouterr().err
+    assert main([*argv, "--validate", "trails=2"]) == EXIT_USAGE
+    assert "key one of trials" in capsys.readouterr().err
+    assert main([*argv, "--no-validate"]) == EXIT_OK
+    assert "Closed-loop validation" not in capsys.readouterr().out
+    import appld
+
+    assert appld.load_model(tmp_path / "m.json").report["validation"] is None
+    assert main([*argv, "--validate", "trials=1,candidates=1,course=off"]) == EXIT_OK
+    out = capsys.readouterr().out
+    assert "Closed-loop validation" in out and "world: the demonstration's static map" in out
 
 
 @pytest.mark.slow

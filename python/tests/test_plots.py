@@ -25,7 +25,12 @@ def setup():
     t0, t1 = demo.scan_times[0], demo.cmd_times[-1] + 0.01
     mid = 0.5 * (t0 + t1)
     model = appld.tune(
-        demo, "dwa", max_evals=4, no_context_evals=2, segmenter=lambda d: [(t0, mid), (mid, t1)]
+        demo,
+        "dwa",
+        max_evals=4,
+        no_context_evals=2,
+        segmenter=lambda d: [(t0, mid), (mid, t1)],
+        validate=False,
     )
     return spec, run, demo, model
 

@@ -100,7 +100,13 @@ def eband_model(tmp_path_factory):
     t0, t1 = short.scan_times[0], short.cmd_times[-1] + 0.01
     mid = 0.5 * (t0 + t1)
     model = appld.tune(
-        short, "eband", max_evals=4, no_context_evals=2, workers=2, segmenter=lambda d: [(t0, mid), (mid, t1)]
+        short,
+        "eband",
+        max_evals=4,
+        no_context_evals=2,
+        workers=2,
+        segmenter=lambda d: [(t0, mid), (mid, t1)],
+        validate=False,
     )
     path = tmp_path_factory.mktemp("eband") / "eband.json"
     model.save(path)

@@ -7,6 +7,7 @@ from conftest import CURVE_THETA, halves
 
 import appld
 from appld.learn.optimize import optimize
+from appld.learn.validate import ValidationConfig
 from appld.sim import make_world
 
 pytestmark = pytest.mark.slow  # whole tunes and closed-loop runs
@@ -51,7 +52,13 @@ def test_the_convergence_curve_is_the_running_best(demo):
 
 
 def test_same_seed_same_model_for_one_and_two_workers(demo):
-    kwargs = dict(max_evals=10, no_context_evals=10, segmenter=halves, seed=3)
+    kwargs = dict(
+        max_evals=10,
+        no_context_evals=10,
+        segmenter=halves,
+        seed=3,
+        validate=ValidationConfig(trials=1, candidates=2),
+    )
     one = appld.tune(demo, "dwa", workers=1, **kwargs)
     two = appld.tune(demo, "dwa", workers=2, **kwargs)
     assert [c.params for c in one.contexts] == [c.params for c in two.contexts]
@@ -60,7 +67,7 @@ def test_same_seed_same_model_for_one_and_two_workers(demo):
 
 
 def test_model_round_trip_and_tampering(demo, tmp_path):
-    model = appld.tune(demo, "dwa", max_evals=6, no_context_evals=6, segmenter=halves, seed=1)
+    model = appld.tune(demo, "dwa", max_evals=6, no_context_evals=6, segmenter=halves, seed=1, validate=False)
     assert len(model.contexts) == 2
     for c in model.contexts:
         # The reported losses are the BC losses of the reported parameters.
@@ -121,7 +128,7 @@ def planted_model():
     from appld.sim import PLANTED_DWA_PARAMS, planted, region_spans
 
     demo = planted(make_world("jackal_maze", 0), PLANTED_DWA_PARAMS)
-    model = appld.tune(demo, "dwa", max_evals=60, no_context_evals=4, seed=0)
+    model = appld.tune(demo, "dwa", max_evals=60, no_context_evals=4, seed=0, validate=False)
     return demo, region_spans(demo), model
 
 
@@ -148,7 +155,7 @@ def test_eband_uses_the_same_learning_code():
     from appld.sim import human
 
     hall = human(make_world("bwi_hallway"), seed=0)
-    model = appld.tune(hall, "eband", max_evals=20, seed=0)
+    model = appld.tune(hall, "eband", max_evals=20, seed=0, validate=False)
     assert model.planner == "eband"
     assert len(model.contexts) == 1  # CHAMP sees one uniform hallway, as in the paper
     c = model.contexts[0]

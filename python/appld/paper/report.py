@@ -103,6 +103,44 @@ def preset_rows(model, demo, epsilon=None, weights=None):
     return rows, columns
 
 
+def validation_summary(model) -> str:
+    """The closed-loop validation per context (which candidate was kept, its BC loss
+    against the search's best, its successes) and the adaptive model on the whole route."""
+    v = model.report.get("validation")
+    if not v:
+        return "(not validated)"
+    header = ["context", "tried", "kept", "BC loss", "search best", "success", "validated"]
+    rows = []
+    for c, ctx in zip(model.contexts, v["contexts"]):
+        rows.append(
+            [
+                c.name,
+                str(ctx["candidates_tried"]),
+                f"#{ctx['chosen'] + 1}",
+                f"{ctx['chosen_loss']:.4f}",
+                f"{ctx['best_loss']:.4f}",
+                f"{ctx['successes']}/{ctx['trials']}",
+                "yes" if ctx["validated"] else "NO",
+            ]
+        )
+    lines = [_render(header, rows)]
+    failed = [c.name for c, ctx in zip(model.contexts, v["contexts"]) if not ctx["validated"]]
+    if failed:
+        lines.append(
+            f"no candidate succeeded in every trial in {', '.join(failed)}: kept the most successful one"
+        )
+    course = v.get("course")
+    if course:
+        times = [r["time"] for r in course["runs"] if r["outcome"] == "success"]
+        mean = f", {sum(times) / len(times):.1f} s on average" if times else ""
+        lines.append(
+            f"whole route with the adaptive model: {course['successes']}/{course['trials']} succeeded{mean}"
+            f" (outcomes: {', '.join(r['outcome'] for r in course['runs'])})"
+        )
+    lines.append(f"(world: the demonstration's {v['world']}; robot: {v['robot']})")
+    return "\n".join(lines)
+
+
 def _render(header, rows) -> str:
     widths = [max(len(str(r[i])) for r in [header, *rows]) for i in range(len(header))]
 

@@ -92,12 +92,15 @@ class HumanStyle:
 HUMAN_STYLES = {
     # The Jackal in the maze: fast in the open, careful in the corridor (the paper's 52 s).
     "jackal": HumanStyle(),
-    # The BWIBot in an office hallway: a steady office pace in smooth straight lines, no
-    # hurry and no hesitation (the paper's 17 s over 12 m).
+    # The BWIBot in an office hallway: the paper's demonstrator "seeks to move the robot in
+    # smooth, straight lines at a speed appropriate for an office environment ... quick
+    # traversal is not the goal", so a steady 0.45 m/s (walking pace in a hallway people
+    # share), centred, no hesitation. The paper's own run took 17 s over its hallway; ours
+    # is slower on purpose: it is the style, not the time, that the paper describes.
     "bwibot": HumanStyle(
-        max_speed=0.75,
-        speed_knots=(0.40, 0.45, 0.60, 0.70, 0.75, 0.75),
-        pinch_speeds=(0.6, 0.75, 0.75),
+        max_speed=0.45,
+        speed_knots=(0.35, 0.40, 0.45, 0.45, 0.45, 0.45),
+        pinch_speeds=(0.40, 0.45, 0.45),
         lateral_accel=0.5,
         brake=0.5,
         accel=0.6,

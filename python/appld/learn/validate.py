@@ -1,0 +1,287 @@
+"""Closed-loop validation of tuned parameters (beyond the paper).
+
+The BC loss is open loop: it scores each command against the demonstrator's in the
+demonstrator's own state, so a θ can imitate well and still, once it drives, drift into
+a bend and stop. After CMA-ES, `appld.tune` therefore drives the best few θs of each
+context's search through that context's stretch of the demonstration in the simulator
+and keeps the lowest-loss θ that gets through every trial; then it drives the whole
+demonstrated route with the adaptive model (classifier, mode filter, switching).
+
+The world of the check is the demonstration's static map when it has one, else the
+occupancy map built from its own scans and odometry, so a real recording is validated
+like a simulated one. A leg runs from the demonstrator's pose at the segment's first
+odometry sample to its pose at the segment's end; each trial has its own seed (LiDAR
+noise and compute jitter, as in the paper's evaluation).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from appld.demonstration import OCCUPIED, UNKNOWN
+from appld.native.planning import LocalPlanner, World, planner_spec
+from appld.native.simulator import RunConfig, Simulator
+
+ROBOT_FOR_PLANNER = {"dwa": "jackal", "eband": "bwibot"}
+"""The simulated robot a planner kind is validated on (until robots get profiles)."""
+
+
+@dataclass(frozen=True)
+class ValidationConfig:
+    """How tuned θs are checked in closed loop. `candidates` distinct θs per context from
+    the search's archive, lowest BC loss first (two θs are distinct when they differ by
+    more than `min_distance` in the unit box of the parameter bounds, Euclidean), each
+    driven `trials` times; a leg's time limit is `time_factor` × the demonstrator's time
+    plus `time_margin` seconds. `course` also drives the whole demonstrated route with
+    the adaptive model. `seed` seeds the trials (trial t of every candidate gets the same
+    noise)."""
+
+    trials: int = 3
+    candidates: int = 8
+    min_distance: float = 0.05
+    time_factor: float = 3.0
+    time_margin: float = 10.0
+    jitter: float = 0.1
+    course: bool = True
+    seed: int = 0
+
+    def __post_init__(self):
+        for name in ("trials", "candidates"):
+            value = getattr(self, name)
+            if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < 1:
+                raise ValueError(f"validation {name} must be a positive integer, got {value!r}")
+        for name in ("min_distance", "time_margin", "jitter"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"validation {name} must be a finite number >= 0, got {value!r}")
+        if not (isinstance(self.time_factor, (int, float)) and math.isfinite(self.time_factor)):
+            raise ValueError(f"validation time_factor must be a finite number, got {self.time_factor!r}")
+        if self.time_factor <= 0:
+            raise ValueError(f"validation time_factor must be > 0, got {self.time_factor!r}")
+
+    @classmethod
+    def parse(cls, text: str) -> ValidationConfig:
+        """From the command line's ``key=value,key=value`` (e.g. ``trials=3,candidates=8``)."""
+        kinds = {"trials": int, "candidates": int, "seed": int, "course": _parse_bool}
+        values = {}
+        for item in filter(None, (s.strip() for s in text.split(","))):
+            key, sep, value = item.partition("=")
+            key = key.strip()
+            if not sep or key not in cls.__dataclass_fields__:
+                known = ", ".join(cls.__dataclass_fields__)
+                raise ValueError(f"--validate: expected key=value with key one of {known}, got {item!r}")
+            try:
+                values[key] = kinds.get(key, float)(value.strip())
+            except ValueError:
+                raise ValueError(f"--validate: {key}={value!r} is not a valid value") from None
+        return cls(**values)
+
+
+def _parse_bool(text: str) -> bool:
+    lowered = text.lower()
+    if lowered in ("1", "true", "yes", "on"):
+        return True
+    if lowered in ("0", "false", "no", "off"):
+        return False
+    raise ValueError(text)
+
+
+def validation_world(demo):
+    """(World, source): the simulator world of the check, from the demonstration's static
+    map ("static map") or from its scans ("scans"). Unknown cells are walls: the robot
+    is not validated through space nobody has seen."""
+    if demo.static_map is not None:
+        grid, source = demo.static_map, "static map"
+    else:
+        from appld.native.occupancy import occupancy_map
+
+        grid, source = occupancy_map(demo), "scans"
+    cells = np.asarray(grid.occupancy)
+    blocked = ((cells >= 65) & (cells <= OCCUPIED)) | (cells == UNKNOWN)
+    return World(blocked.astype(np.uint8), grid.map_resolution, grid.map_origin), source
+
+
+def pose_at(demo, t: float) -> np.ndarray:
+    """The demonstrator's newest odometry pose at or before `t` (the first before it)."""
+    i = int(np.searchsorted(demo.odom_times, t, side="right")) - 1
+    return np.array(demo.poses[max(i, 0)], dtype=float)
+
+
+def distinct_candidates(archive, kind: str, count: int, min_distance: float) -> list:
+    """Up to `count` (loss, θ) pairs from `archive` (lowest loss first), skipping a θ
+    within `min_distance` (unit box) of one already taken."""
+    spec = planner_spec(kind)
+    lower = np.array([p.lower for p in spec])
+    span = np.array([p.upper - p.lower for p in spec])
+    taken, units = [], []
+    for loss, params in archive:
+        u = (np.array([float(params[p.name]) for p in spec]) - lower) / span
+        if any(np.linalg.norm(u - v) <= min_distance for v in units):
+            continue
+        taken.append((float(loss), dict(params)))
+        units.append(u)
+        if len(taken) == count:
+            break
+    return taken
+
+
+def _progress(total, desc, enabled):
+    if enabled is None:
+        enabled = sys.stderr.isatty()
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, unit="run", leave=False, dynamic_ncols=True)
+
+
+class Validator:
+    """Drives θs through legs of one demonstration's world in closed loop."""
+
+    def __init__(self, demo, kind: str, config: ValidationConfig, workers: int | None = None):
+        self.demo, self.kind, self.config = demo, kind, config
+        self.world, self.source = validation_world(demo)
+        self.robot = ROBOT_FOR_PLANNER[kind]
+        self.workers = workers or max(1, os.cpu_count() or 1)
+
+    def leg(self, segment) -> dict:
+        """Start, goal and time limit of the stretch `segment` = (t0, t1)."""
+        t0, t1 = segment
+        end = min(t1, float(self.demo.odom_times[-1]))
+        return {
+            "start": pose_at(self.demo, t0),
+            "goal": pose_at(self.demo, end),
+            "time_limit": self.config.time_factor * (end - t0) + self.config.time_margin,
+        }
+
+    def course(self) -> dict:
+        """The whole demonstrated route: first pose to the demonstration's goal."""
+        t0, t1 = float(self.demo.odom_times[0]), float(self.demo.odom_times[-1])
+        return {
+            "start": pose_at(self.demo, t0),
+            "goal": np.array(self.demo.goal, dtype=float),
+            "time_limit": self.config.time_factor * (t1 - t0) + self.config.time_margin,
+        }
+
+    def _config(self, leg, trial: int) -> RunConfig:
+        return RunConfig(
+            time_limit=leg["time_limit"], jitter=self.config.jitter, seed=self.config.seed * 1000 + trial
+        )
+
+    def _run(self, leg, trial, params=None, model=None):
+        sim = Simulator(self.world, self.robot)
+        if model is not None:
+            from appld.native.deploy import run_model
+
+            r = run_model(sim, model, leg["start"], leg["goal"], self._config(leg, trial))
+        else:
+            r = sim.run(
+                LocalPlanner(params, kind=self.kind), leg["start"], leg["goal"], self._config(leg, trial)
+            )
+        return {"outcome": r.outcome, "time": float(r.time)}
+
+    def choose(self, candidates, leg, pool, bar=None) -> dict:
+        """Drives `candidates` ((loss, θ), lowest loss first) in order and stops at the
+        first that succeeds in every trial. Returns the chosen index (None when none
+        succeeded everywhere) and every tried candidate's trials."""
+        tried = []
+        for loss, params in candidates:
+            runs = list(pool.map(lambda t, p=params: self._run(leg, t, p), range(self.config.trials)))
+            if bar is not None:
+                bar.update(len(runs))
+            successes = sum(r["outcome"] == "success" for r in runs)
+            tried.append({"loss": loss, "params": params, "successes": successes, "runs": runs})
+            if successes == self.config.trials:
+                break
+        full = [i for i, c in enumerate(tried) if c["successes"] == self.config.trials]
+        return {"chosen": full[0] if full else None, "tried": tried}
+
+    def drive_model(self, model, pool) -> dict:
+        leg = self.course()
+        runs = list(pool.map(lambda t: self._run(leg, t, model=model), range(self.config.trials)))
+        return {
+            "trials": len(runs),
+            "successes": sum(r["outcome"] == "success" for r in runs),
+            "runs": runs,
+            "time_limit": leg["time_limit"],
+        }
+
+
+def validate_contexts(
+    demo, kind, searches, segments, config: ValidationConfig, *, workers=None, progress=None
+):
+    """Per context k (its search result `searches[k]` with an archive, its segments
+    `segments[k]`): the validated choice. Returns (chosen θ per context, report)."""
+    validator = Validator(demo, kind, config, workers)
+    total = len(searches) * config.candidates * config.trials
+    bar = _progress(total, "validating in closed loop", progress)
+    chosen, contexts = [], []
+    try:
+        with ThreadPoolExecutor(max_workers=validator.workers) as pool:
+            for search, segs in zip(searches, segments):
+                candidates = distinct_candidates(search.archive, kind, config.candidates, config.min_distance)
+                # The search's best θ is always the first candidate, even if the archive is empty.
+                if not candidates or candidates[0][1] != search.params:
+                    candidates = [(search.loss, dict(search.params))] + candidates[: config.candidates - 1]
+                leg = validator.leg(segs[0])
+                result = validator.choose(candidates, leg, pool, bar)
+                tried = result["tried"]
+                if result["chosen"] is None:
+                    # None got through every trial: keep the most successful, lowest loss first.
+                    pick = max(range(len(tried)), key=lambda i: (tried[i]["successes"], -i))
+                else:
+                    pick = result["chosen"]
+                chosen.append(tried[pick])
+                contexts.append(
+                    {
+                        "segment": list(segs[0]),
+                        "start": leg["start"].tolist(),
+                        "goal": leg["goal"].tolist(),
+                        "time_limit": leg["time_limit"],
+                        "validated": result["chosen"] is not None,
+                        "chosen": pick,
+                        "chosen_loss": tried[pick]["loss"],
+                        "best_loss": tried[0]["loss"],
+                        "successes": tried[pick]["successes"],
+                        "trials": config.trials,
+                        "best_success_rate": tried[pick]["successes"] / config.trials,
+                        "candidates_tried": len(tried),
+                        "tried": [
+                            {
+                                "loss": c["loss"],
+                                "successes": c["successes"],
+                                "outcomes": [r["outcome"] for r in c["runs"]],
+                                "times": [r["time"] for r in c["runs"]],
+                            }
+                            for c in tried
+                        ],
+                    }
+                )
+            if bar is not None:
+                bar.close()
+                bar = None
+        return (
+            [c["params"] for c in chosen],
+            {
+                "world": validator.source,
+                "robot": validator.robot,
+                "config": {k: getattr(config, k) for k in config.__dataclass_fields__},
+                "contexts": contexts,
+            },
+            validator,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def validate_course(validator: Validator, model) -> dict:
+    """The whole demonstrated route with `model`'s adaptive planner."""
+    with ThreadPoolExecutor(max_workers=validator.workers) as pool:
+        return validator.drive_model(model, pool)

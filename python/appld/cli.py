@@ -321,6 +321,11 @@ def _add_tune(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-evals", type=int, default=120, help="CMA-ES evaluations per context")
     p.add_argument("--window", type=int, default=5, help="mode filter window p, in scans")
+    _add_validate_flags(p)
+    p.set_defaults(func=_cmd_tune)
+
+
+def _add_validate_flags(p) -> None:
     p.add_argument(
         "--validate",
         default="",
@@ -329,18 +334,24 @@ def _add_tune(subparsers) -> None:
         "(keys: trials, candidates, min_distance, time_factor, time_margin, jitter, course, seed)",
     )
     p.add_argument("--no-validate", action="store_true", help="skip the closed-loop validation")
-    p.set_defaults(func=_cmd_tune)
+
+
+def _validation(args):
+    """tune()'s `validate` from --validate / --no-validate (seeded with --seed unless the
+    options say otherwise)."""
+    from appld.learn.validate import ValidationConfig
+
+    if args.no_validate and args.validate:
+        raise ValueError("--validate and --no-validate contradict each other")
+    return False if args.no_validate else ValidationConfig.parse(f"seed={args.seed},{args.validate}")
 
 
 def _cmd_tune(args) -> int:
     from appld.demonstration import Demonstration
-    from appld.learn.validate import ValidationConfig
     from appld.paper.report import loss_table, parameter_table, preset_rows, validation_summary
     from appld.tune import tune
 
-    if args.no_validate and args.validate:
-        raise ValueError("--validate and --no-validate contradict each other")
-    validate = False if args.no_validate else ValidationConfig.parse(f"seed={args.seed},{args.validate}")
+    validate = _validation(args)
     demo = Demonstration.load(args.demo)
     model = tune(
         demo,
@@ -520,6 +531,7 @@ def _add_reproduce(subparsers) -> None:
     p.add_argument("--max-evals", type=int, default=200, help="CMA-ES evaluations per context")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=None)
+    _add_validate_flags(p)
     p.set_defaults(func=_cmd_reproduce)
 
 
@@ -527,7 +539,12 @@ def _cmd_reproduce(args) -> int:
     from appld.paper.experiment import run_experiment
 
     run_experiment(
-        args.output, trials=args.trials, max_evals=args.max_evals, seed=args.seed, workers=args.workers
+        args.output,
+        trials=args.trials,
+        max_evals=args.max_evals,
+        seed=args.seed,
+        workers=args.workers,
+        validate=_validation(args),
     )
     return EXIT_OK
 

@@ -215,7 +215,8 @@ def test_reproduce_and_its_alias_demo_parse_the_same():
 def test_reproduce_runs_both_experiments(tmp_path, capsys):
     out = tmp_path / "out"
     argv = ["reproduce", "-o", str(out), "--trials", "1", "--max-evals", "2", "--workers", "2"]
-    assert main(argv) == EXIT_OK
+    assert main([*argv, "--validate", "trials=1,candidates=1"]) == EXIT_OK
     tables = (out / "tables.txt").read_text()
     assert "Table II" in tables and "Table III" in tables and "bwi_hallway" in tables
+    assert tables.count("Closed-loop validation") == 2 and "APPLD (not validated)" in tables
     assert (out / "jackal_maze_model.json").exists() and (out / "bwi_hallway_model.json").exists()

@@ -248,6 +248,7 @@ def validate_contexts(
                         "chosen": pick,
                         "chosen_loss": tried[pick]["loss"],
                         "best_loss": tried[0]["loss"],
+                        "search_params": dict(search.params),
                         "successes": tried[pick]["successes"],
                         "trials": config.trials,
                         "best_success_rate": tried[pick]["successes"] / config.trials,

@@ -13,12 +13,13 @@ as JSON, demonstrations as .npz).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import time
 
 from appld.paper.evaluate import evaluate
-from appld.paper.report import loss_table, parameter_table, preset_rows
+from appld.paper.report import loss_table, parameter_table, preset_rows, validation_summary
 from appld.sim import human, make_world
 from appld.tune import tune
 
@@ -36,15 +37,19 @@ def run_experiment(
     seed: int = 0,
     workers: int | None = None,
     figures: bool = True,
+    validate=True,
 ) -> dict:
-    """Runs both experiments; returns a summary dict (also written as summary.json)."""
+    """Runs both experiments; returns a summary dict (also written as summary.json).
+    `validate` goes to `appld.tune`; with validation the maze's Table III also drives the
+    model as the search left it ("APPLD (not validated)"), so the table shows what the
+    closed-loop check changed."""
     os.makedirs(output_dir, exist_ok=True)
     started = time.perf_counter()
     summary = {}
     with open(os.path.join(output_dir, "tables.txt"), "w") as out:
         # --- Jackal maze, DWA -------------------------------------------------------
         spec, demo, model, model_path = _demonstrate_and_tune(
-            out, output_dir, "jackal_maze", "dwa", seed, workers, max_evals, "== "
+            out, output_dir, "jackal_maze", "dwa", seed, workers, max_evals, "== ", validate
         )
         _say(
             out,
@@ -62,6 +67,9 @@ def run_experiment(
                 f"context classifier: training accuracy {clf['train_accuracy']:.3f}, "
                 f"held-out (time-blocked) {clf['heldout_accuracy']:.3f}",
             )
+        if model.report.get("validation"):
+            _say(out, "\nClosed-loop validation")
+            _say(out, validation_summary(model))
         ev = evaluate(
             spec,
             ["DEFAULT", "NO CONTEXT", "APPLD"],
@@ -72,6 +80,21 @@ def run_experiment(
             seed=seed,
             workers=workers,
         )
+        unvalidated = _search_model(model)
+        if unvalidated is not None:
+            path = os.path.join(output_dir, "jackal_maze_model_not_validated.json")
+            unvalidated.save(path)
+            extra = evaluate(
+                spec,
+                ["APPLD"],
+                model=unvalidated,
+                model_path=path,
+                demo=demo,
+                trials=trials,
+                seed=seed,
+                workers=workers,
+            )
+            ev = _merge(ev, extra, "APPLD (not validated)")
         ev.write(output_dir, "jackal_maze_table3")
         _say(out, f"\nTable III — closed loop, {trials} trials per cell")
         _say(out, ev.table())
@@ -87,7 +110,7 @@ def run_experiment(
 
         # --- BWI hallway, e-band -----------------------------------------------------
         hall, hdemo, hmodel, hpath = _demonstrate_and_tune(
-            out, output_dir, "bwi_hallway", "eband", seed, workers, max_evals, "\n== "
+            out, output_dir, "bwi_hallway", "eband", seed, workers, max_evals, "\n== ", validate
         )
         rows, columns = preset_rows(hmodel, hdemo)
         _say(out, f"{len(hmodel.contexts)} context(s) found by CHAMP")
@@ -95,6 +118,9 @@ def run_experiment(
         _say(out, parameter_table(hmodel, rows))
         _say(out, "\nBC loss")
         _say(out, loss_table(hmodel, columns))
+        if hmodel.report.get("validation"):
+            _say(out, "\nClosed-loop validation")
+            _say(out, validation_summary(hmodel))
         summary["bwi_hallway"] = {
             "model": hpath,
             "contexts": len(hmodel.contexts),
@@ -118,7 +144,34 @@ def run_experiment(
     return summary
 
 
-def _demonstrate_and_tune(out, output_dir, world, planner, seed, workers, max_evals, lead):
+def _search_model(model):
+    """`model` with each context's θ as the search left it, before validation (None when
+    the model was not validated)."""
+    v = model.report.get("validation")
+    if not v:
+        return None
+    contexts = [
+        dataclasses.replace(c, params=ctx["search_params"], loss=ctx["best_loss"])
+        for c, ctx in zip(model.contexts, v["contexts"])
+    ]
+    return dataclasses.replace(model, contexts=contexts, report={**model.report, "validation": None})
+
+
+def _merge(ev, extra, label):
+    """`ev` with `extra`'s cells of the APPLD policy, relabelled `label`, after each
+    region's own cells."""
+    cells = []
+    for region in dict.fromkeys(c.region for c in ev.cells):
+        cells += [c for c in ev.cells if c.region == region]
+        cells += [
+            dataclasses.replace(c, policy=label)
+            for c in extra.cells
+            if c.region == region and c.policy == "APPLD"
+        ]
+    return dataclasses.replace(ev, cells=cells)
+
+
+def _demonstrate_and_tune(out, output_dir, world, planner, seed, workers, max_evals, lead, validate):
     """The human demonstration in `world` (saved as <world>_demo.npz) and the model tuned on
     it (saved as <world>_model.json)."""
     spec = make_world(world, seed)
@@ -126,7 +179,7 @@ def _demonstrate_and_tune(out, output_dir, world, planner, seed, workers, max_ev
     demo.save(os.path.join(output_dir, f"{world}_demo.npz"))
     label = {"dwa": "DWA", "eband": "e-band"}[planner]
     _say(out, f"{lead}{world}: human demonstration of {demo.duration:.1f} s; tuning {label} ==")
-    model = tune(demo, planner, seed=seed, workers=workers, max_evals=max_evals)
+    model = tune(demo, planner, seed=seed, workers=workers, max_evals=max_evals, validate=validate)
     model_path = os.path.join(output_dir, f"{world}_model.json")
     model.save(model_path)
     return spec, demo, model, model_path

@@ -49,6 +49,20 @@ def _segment_labels(times: np.ndarray, segments, labels):
     return segs, np.array(contexts, dtype=np.int64), seg_of
 
 
+def _split_pieces(demos, segments) -> list:
+    """For each demonstration, the indices of the pieces (demonstration index, t0, t1)
+    that fall in it."""
+    out = [[] for _ in demos]
+    for k, piece in enumerate(segments):
+        if not isinstance(piece, (list, tuple)) or len(piece) != 3:
+            raise ValueError(f"segments[{k}] must be (demonstration index, t0, t1), got {piece!r}")
+        i = piece[0]
+        if isinstance(i, bool) or not isinstance(i, numbers.Integral) or not 0 <= i < len(demos):
+            raise ValueError(f"segments[{k}]: demonstration index {i!r} is not in 0..{len(demos) - 1}")
+        out[int(i)].append(k)
+    return out
+
+
 def train_context_classifier(
     demo,
     segments,
@@ -63,7 +77,9 @@ def train_context_classifier(
     ``segments`` are the half-open time slices ``[(t0, t1), ...]`` (in order, not
     overlapping, e.g. from :func:`appld.learn.segment.segment`); a scan at time t gets the index
     of the slice holding it, or ``labels[k]`` when a ``labels`` list maps segments to
-    contexts.  Scans outside every slice are left out (counted in the report).
+    contexts.  Scans outside every slice are left out (counted in the report).  With a
+    list of demonstrations, ``segments`` lists (demonstration index, t0, t1), in order
+    within each demonstration, and the frames of all of them train one classifier.
 
     Evaluation is time-blocked: the last ``holdout`` fraction (rounded) of EACH segment's
     frames is held out, a classifier is trained on the rest, and its training and
@@ -79,12 +95,33 @@ def train_context_classifier(
     if not isinstance(holdout, numbers.Real) or not (0.0 <= holdout < 1.0):
         raise ValueError(f"holdout must be in [0, 1), got {holdout!r}")
     spec = FeatureSpec() if spec is None else spec
-    times = np.asarray(demo.scan_times, dtype=np.float64)
-    segs, contexts, seg_of = _segment_labels(times, segments, labels)
-    feats_all = scan_features(demo.ranges, demo.range_min, demo.range_max, spec)
-    keep = seg_of >= 0
-    feats, seg_idx = feats_all[keep], seg_of[keep]
+    several = isinstance(demo, (list, tuple))
+    demos = list(demo) if several else [demo]
+    segments = list(segments)
+    if not segments:
+        raise ValueError("segments is empty")
+    per_demo = _split_pieces(demos, segments) if several else [list(range(len(segments)))]
+    n_pieces = len(segments)
+    if labels is not None and len(labels) != n_pieces:
+        raise ValueError(f"labels has {len(labels)} entries for {n_pieces} segments")
+    segs, feats_parts, seg_parts, n_frames = [None] * n_pieces, [], [], 0
+    contexts = np.arange(n_pieces, dtype=np.int64)
+    for d, index in zip(demos, per_demo):
+        if not index:
+            continue
+        times = np.asarray(d.scan_times, dtype=np.float64)
+        local = [segments[k][1:] if several else segments[k] for k in index]
+        local_labels = None if labels is None else [labels[k] for k in index]
+        d_segs, d_contexts, seg_of = _segment_labels(times, local, local_labels)
+        for j, k in enumerate(index):
+            segs[k], contexts[k] = d_segs[j], d_contexts[j]
+        keep = seg_of >= 0
+        feats_parts.append(scan_features(d.ranges, d.range_min, d.range_max, spec)[keep])
+        seg_parts.append(np.asarray(index, dtype=np.int64)[seg_of[keep]])
+        n_frames += times.size
+    feats, seg_idx = np.concatenate(feats_parts), np.concatenate(seg_parts)
     y = contexts[seg_idx]
+    n_labelled = int(seg_idx.size)
 
     train_mask = np.ones(y.shape, dtype=bool)
     per_seg_rows = []
@@ -97,8 +134,8 @@ def train_context_classifier(
         per_seg_rows.append(held)
 
     report = {
-        "n_frames": int(times.size),
-        "n_unlabelled": int((~keep).sum()),
+        "n_frames": int(n_frames),
+        "n_unlabelled": int(n_frames - n_labelled),
         "n_train": int(train_mask.sum()),
         "n_heldout": int((~train_mask).sum()),
         "train_accuracy": None,

@@ -56,10 +56,11 @@ def default_workers() -> int:
 
 
 class _Objective:
-    """The BC loss of a unit-box point, evaluated on one or more time segments."""
+    """The BC loss of a unit-box point, evaluated on one or more stretches of one or more
+    demonstrations: `pieces` lists (demonstration, (t0, t1) or None for all of it)."""
 
-    def __init__(self, demo, kind, segments, epsilon, weights):
-        self.demo, self.kind, self.segments = demo, kind, segments
+    def __init__(self, pieces, kind, epsilon, weights):
+        self.pieces, self.kind = pieces, kind
         self.epsilon, self.weights = epsilon, weights
         self.spec = planner_spec(kind)
         self.lower = np.array([p.lower for p in self.spec])
@@ -68,11 +69,12 @@ class _Objective:
         self._local = threading.local()
         self._memo: dict = {}
         self._memo_lock = threading.Lock()
-        counts = [len(demo.cmd_times) if seg is None else demo.command_count(*seg) for seg in segments]
+        counts = [len(d.cmd_times) if seg is None else d.command_count(*seg) for d, seg in pieces]
         self.counts = np.array(counts, dtype=float)
         if self.counts.sum() == 0:
             raise ValueError("the segments hold no demonstrated command")
-        replay_cache(demo, kind)  # build the shared cache once, before the threads start
+        for d, _ in pieces:
+            replay_cache(d, kind)  # build the shared caches once, before the threads start
 
     def theta(self, z) -> np.ndarray:
         z = np.clip(np.asarray(z, dtype=float), 0.0, 1.0)
@@ -97,8 +99,8 @@ class _Objective:
             planner = self._local.planner = LocalPlanner(kind=self.kind)
         planner.set_params(np.array(key))
         losses = [
-            bc_loss(self.demo, planner, None, seg, self.epsilon, self.weights) if n else 0.0
-            for seg, n in zip(self.segments, self.counts)
+            bc_loss(d, planner, None, seg, self.epsilon, self.weights) if n else 0.0
+            for (d, seg), n in zip(self.pieces, self.counts)
         ]
         loss = float(np.dot(losses, self.counts) / self.counts.sum())
         with self._memo_lock:
@@ -120,6 +122,28 @@ class _Objective:
         with self._memo_lock:
             items = sorted((loss, theta) for theta, loss in self._memo.items())
         return [(float(loss), np.array(theta)) for loss, theta in items[:count]]
+
+
+def _pieces(demo, segments) -> list:
+    """(demonstration, (t0, t1) or None) for every stretch the loss is taken over."""
+    if not isinstance(demo, (list, tuple)):
+        if segments is None:
+            return [(demo, None)]
+        return [(demo, (float(a), float(b))) for a, b in segments]
+    if not demo:
+        raise ValueError("no demonstration given")
+    if segments is None:
+        return [(d, None) for d in demo]
+    pieces = []
+    for k, piece in enumerate(segments):
+        try:
+            i, a, b = piece
+        except (TypeError, ValueError):
+            raise ValueError(f"segments[{k}] must be (demonstration index, t0, t1), got {piece!r}") from None
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= i < len(demo):
+            raise ValueError(f"segments[{k}]: demonstration index {i!r} is not in 0..{len(demo) - 1}")
+        pieces.append((demo[int(i)], (float(a), float(b))))
+    return pieces
 
 
 def _progress(total, desc, enabled):
@@ -158,7 +182,8 @@ def optimize(
 ) -> OptimizeResult:
     """CMA-ES for the parameters of `planner` minimising the BC loss on `segments`
     (a list of (t0, t1); the whole demonstration when None), weighted by each
-    segment's number of demonstrated commands.
+    segment's number of demonstrated commands. `demo` may be a list of demonstrations:
+    `segments` then lists (demonstration index, t0, t1), or None for all of every one.
 
     The box's midpoint (the paper's start) and every θ in `starts` (name → value mappings
     or full vectors, e.g. the defaults and a solution found elsewhere) are evaluated
@@ -181,8 +206,7 @@ def optimize(
         raise ValueError(f"sigma0 is relative to the unit box and must lie in (0, 1], got {sigma0}")
     if not isinstance(patience, (int, np.integer)) or patience < 1:
         raise ValueError(f"patience must be a positive integer, got {patience!r}")
-    segments = [None] if segments is None else [(float(a), float(b)) for a, b in segments]
-    objective = _Objective(demo, planner, segments, epsilon, weights)
+    objective = _Objective(_pieces(demo, segments), planner, epsilon, weights)
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")

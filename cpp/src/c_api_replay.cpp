@@ -1,4 +1,5 @@
-// The C ABI of replay, the BC loss and scan features.
+// The C ABI of replay, the BC loss and scan features, and the reading of a demonstration
+// (which the occupancy grid's C ABI shares).
 #include <algorithm>
 #include <cstring>
 #include <string>
@@ -28,8 +29,12 @@ std::vector<T> copyArray(const T* p, std::int64_t n, const char* name) {
   return std::vector<T>(p, p + n);
 }
 
-appld::DemonstrationData readDemo(const appld_demo& d) {
-  appld::DemonstrationData out;
+}  // namespace
+
+namespace appld::capi {
+
+DemonstrationData readDemo(const appld_demo& d) {
+  DemonstrationData out;
   out.scan_times = copyArray(d.scan_times, d.n_scans, "scan_times");
   out.beams = d.beams;
   if (d.beams <= 0) throw appld::Error("demonstration: scans have no beams");
@@ -43,7 +48,7 @@ appld::DemonstrationData readDemo(const appld_demo& d) {
   out.velocities = copyArray(d.velocities, d.n_odom * 2, "velocities");
   out.cmd_times = copyArray(d.cmd_times, d.n_cmds, "cmd_times");
   out.commands = copyArray(d.commands, d.n_cmds * 2, "commands");
-  out.goal = appld::capi::readPose(d.goal3, "goal");
+  out.goal = readPose(d.goal3, "goal");
   if (d.map != nullptr) {
     if (d.map_width <= 0 || d.map_height <= 0)
       throw appld::Error("demonstration: static map is empty");
@@ -55,6 +60,10 @@ appld::DemonstrationData readDemo(const appld_demo& d) {
   }
   return out;
 }
+
+}  // namespace appld::capi
+
+namespace {
 
 template <typename C, typename Cpp, typename Copy>
 void replayOptionFields(C& c, Cpp& cpp, Copy copy) {
@@ -97,7 +106,7 @@ int appld_replay_cache_create(const appld_demo* demo, const char* planner_kind,
     requireNonNull(planner_kind, "planner_kind");
     requireNonNull(out, "out");
     const double r_in = appld::makePlanner(planner_kind)->footprint().inscribedRadius();
-    *out = new appld_replay_cache{appld::ReplayCache(readDemo(*demo), r_in)};
+    *out = new appld_replay_cache{appld::ReplayCache(appld::capi::readDemo(*demo), r_in)};
   });
 }
 

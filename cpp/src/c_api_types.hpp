@@ -8,6 +8,7 @@
 #include "appld/closed_loop.hpp"
 #include "appld/laser_scan.hpp"
 #include "appld/local_planner.hpp"
+#include "appld/replay.hpp"
 #include "appld/simulator.hpp"
 #include "appld/world.hpp"
 
@@ -46,6 +47,10 @@ void lidarFields(C& c, Cpp& cpp, Copy copy) {
 
 // The closed loop's settings from the C struct (NULL: the defaults); in c_api_sim.cpp.
 ClosedLoopConfig readRunConfig(const appld_run_config* c);
+
+// A demonstration's arrays copied from the C struct; in c_api_replay.cpp. Only their
+// lengths are checked here: DemonstrationData::validate checks the rest.
+DemonstrationData readDemo(const appld_demo& d);
 
 inline LocalPlanner& plannerOf(appld_planner* p) { return *p->planner; }
 

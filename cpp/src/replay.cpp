@@ -5,6 +5,8 @@
 #include <limits>
 #include <string>
 
+#include "appld/occupancy_grid.hpp"
+
 namespace appld {
 
 namespace {
@@ -31,41 +33,32 @@ int newestAtOrBefore(const std::vector<double>& times, double t) {
   return static_cast<int>(it - times.begin()) - 1;
 }
 
-// The global map the path is planned on: the static map when there is one, else every
-// return of every scan marked on a grid that covers the whole run.
-Costmap globalMap(const DemonstrationData& d, const std::vector<Pose2D>& scan_poses) {
+// The global map the path is planned on: the static map when there is one, else the
+// occupied cells of the scans' occupancy grid.
+Costmap globalMap(const DemonstrationData& d) {
   if (!d.map.empty()) {
     std::vector<std::uint8_t> lethal(d.map.size());
     for (std::size_t i = 0; i < d.map.size(); ++i)
       lethal[i] = d.map[i] >= kOccupiedCell && d.map[i] != kUnknownCell;
     return Costmap(std::move(lethal), d.map_width, d.map_height, d.map_resolution, d.map_origin);
   }
-  // costmap_2d's default resolution. The grid reaches `margin` past every pose and the
-  // goal and marks no return farther than that from its scan, so all of them land on it.
-  const double res = 0.05, margin = 6.0;
-  double x0 = d.goal.x, x1 = d.goal.x, y0 = d.goal.y, y1 = d.goal.y;
-  for (const Pose2D& p : scan_poses) {
-    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-  }
-  x0 -= margin, y0 -= margin, x1 += margin, y1 += margin;
-  const int w = static_cast<int>(std::ceil((x1 - x0) / res));
-  const int h = static_cast<int>(std::ceil((y1 - y0) / res));
-  std::vector<std::uint8_t> lethal(static_cast<std::size_t>(w) * h, 0);
-  for (std::size_t f = 0; f < scan_poses.size(); ++f) {
-    const Pose2D& p = scan_poses[f];
-    for (int b = 0; b < d.beams; ++b) {
-      const double r = d.ranges[f * d.beams + b];
-      if (!(r >= d.range_min && r <= d.range_max) || r > margin) continue;
-      const double a = p.theta + d.angle_min + b * d.angle_increment;
-      const int cx = static_cast<int>(std::floor((p.x + r * std::cos(a) - x0) / res));
-      const int cy = static_cast<int>(std::floor((p.y + r * std::sin(a) - y0) / res));
-      if (cx >= 0 && cy >= 0 && cx < w && cy < h) lethal[static_cast<std::size_t>(cy) * w + cx] = 1;
-    }
-  }
-  return Costmap(std::move(lethal), w, h, res, {x0, y0});
+  const OccupancyGrid grid = occupancyGridOf(d);
+  std::vector<std::uint8_t> lethal = grid.trinary();
+  for (std::uint8_t& c : lethal) c = c == kOccupancyOccupied;
+  return Costmap(std::move(lethal), grid.width(), grid.height(), grid.resolution(), grid.origin());
 }
 
 }  // namespace
+
+std::vector<Pose2D> scanPoses(const DemonstrationData& data) {
+  std::vector<Pose2D> poses(data.scan_times.size());
+  for (std::size_t f = 0; f < poses.size(); ++f) {
+    // Before the first odometry sample the robot is where that sample says.
+    const int o = std::max(0, newestAtOrBefore(data.odom_times, data.scan_times[f]));
+    poses[f] = {data.poses[3 * o], data.poses[3 * o + 1], data.poses[3 * o + 2]};
+  }
+  return poses;
+}
 
 void DemonstrationData::validate() const {
   requireIncreasing(scan_times, "scan_times");
@@ -98,13 +91,8 @@ ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius,
     : data_(std::move(data)), inscribed_radius_(inscribed_radius) {
   data_.validate();
   const std::size_t n = data_.scan_times.size();
-  std::vector<Pose2D> scan_poses(n);
-  for (std::size_t f = 0; f < n; ++f) {
-    // Before the first odometry sample the robot is where that sample says.
-    const int o = std::max(0, newestAtOrBefore(data_.odom_times, data_.scan_times[f]));
-    scan_poses[f] = {data_.poses[3 * o], data_.poses[3 * o + 1], data_.poses[3 * o + 2]};
-  }
-  const Costmap global = globalMap(data_, scan_poses);
+  const std::vector<Pose2D> scan_poses = scanPoses(data_);
+  const Costmap global = globalMap(data_);
   const NavigationFunction nav(global, {data_.goal.x, data_.goal.y},
                                globalPlannerFor(inscribed_radius));
 

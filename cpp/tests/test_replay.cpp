@@ -162,6 +162,26 @@ TEST(Replay, TwoThreadsOnOneCacheMatchOneThread) {
   EXPECT_EQ(serial, parallel);
 }
 
+TEST(Replay, WithoutAStaticMapThePathIsPlannedOnTheScansOccupancyGrid) {
+  // The demonstration's own scans must give a path from every frame that goes around the
+  // post and stays inside the room's walls.
+  const RoomRun& run = roomRun();
+  auto data = fromRun(run.result, run.world, run.goal);
+  data.map.clear();
+  const appld::ReplayCache cache(std::move(data), appld::Footprint::jackal().inscribedRadius());
+  ASSERT_GT(cache.frames().size(), 100u);
+  for (const appld::ReplayFrame& f : cache.frames()) {
+    ASSERT_TRUE(f.has_path) << "no path at t = " << f.time;
+    ASSERT_GT(f.path.size(), 1u);
+    for (const appld::Point2& p : f.path) {
+      ASSERT_GT(std::hypot(p.x - 6.0, p.y - 3.2), 0.3 + 0.2)
+          << "through the post at t = " << f.time;
+      ASSERT_TRUE(p.x > 0.25 && p.x < 11.75 && p.y > 0.25 && p.y < 5.75)
+          << "through a wall at t = " << f.time;
+    }
+  }
+}
+
 TEST(Replay, BadInput) {
   appld::DemonstrationData d;
   EXPECT_THROW(appld::ReplayCache(d, 0.265), appld::Error);

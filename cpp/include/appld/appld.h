@@ -189,6 +189,36 @@ int appld_replay_result_copy(const appld_replay_result* result, int32_t which, d
                              int64_t rows);
 void appld_replay_result_destroy(appld_replay_result* result);
 
+/* The log-odds occupancy grid of a demonstration's scans at its replay poses, over every
+ * pose and the goal plus `margin` (occupancy_grid.hpp); the demonstration's static map,
+ * if any, is ignored. Cells are width*height, row-major, row index = y; origin is the world
+ * (x, y) of cell (0, 0)'s outer corner. */
+typedef struct {
+  double resolution; /* m */
+  double margin;     /* m */
+  double l_occ;      /* log-odds added where a return ends */
+  double l_free;     /* log-odds added where a beam passes */
+  double l_min;      /* clamp */
+  double l_max;
+  double occupied_thresh; /* probability above this: occupied (100) */
+  double free_thresh;     /* probability below this: free (0) */
+} appld_occupancy_options;
+
+typedef struct appld_occupancy appld_occupancy;
+
+void appld_occupancy_options_default(appld_occupancy_options* out);
+/* options may be NULL (the defaults). */
+int appld_occupancy_create(const appld_demo* demo, const appld_occupancy_options* options,
+                           appld_occupancy** out);
+void appld_occupancy_destroy(appld_occupancy* grid);
+/* Any output pointer may be NULL. */
+int appld_occupancy_geometry(const appld_occupancy* grid, int32_t* width_out, int32_t* height_out,
+                             double* resolution_out, double* origin_x_out, double* origin_y_out);
+/* map_server's trinary values: 0 free, 100 occupied, 255 unknown; n = width*height. */
+int appld_occupancy_trinary(const appld_occupancy* grid, uint8_t* out, int64_t n);
+/* The log-odds of every cell (0: never observed); n = width*height. */
+int appld_occupancy_log_odds(const appld_occupancy* grid, float* out, int64_t n);
+
 /* Scan features for context prediction (see scan_features.hpp). */
 int appld_scan_features(const double* ranges, int32_t beams, double range_min, double range_max,
                         int32_t bins, double clip, double* out);

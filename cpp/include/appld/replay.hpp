@@ -32,7 +32,8 @@ struct APPLD_API DemonstrationData {
   std::vector<double> cmd_times;   // k
   std::vector<double> commands;    // k x 2
   Pose2D goal;
-  // Optional static map: cells >= 65 (and not 255, unknown) are lethal.
+  // Optional static map: cells >= 65 (and not 255, unknown) are lethal. Without one the
+  // global planner plans on the scans' occupancy grid (occupancy_grid.hpp).
   std::vector<std::uint8_t> map;
   int map_width = 0, map_height = 0;
   double map_resolution = 0.05;
@@ -41,6 +42,10 @@ struct APPLD_API DemonstrationData {
   // Throws appld::Error naming the first inconsistency.
   void validate() const;
 };
+
+// The pose each scan is replayed at: the newest odometry pose at or before it (the first
+// one for scans before it). Expects validated data.
+APPLD_API std::vector<Pose2D> scanPoses(const DemonstrationData& data);
 
 struct ReplayFrame {
   double time;

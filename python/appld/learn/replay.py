@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from appld.native.binding import array_ptr, check, ffi, lib, struct_defaults
+from appld.native.demo import c_demo
 from appld.native.planning import LocalPlanner
 
 
@@ -27,29 +28,7 @@ class ReplayCache:
     def __init__(self, demo, planner_kind: str):
         self.demo = demo
         self.planner_kind = planner_kind
-        keep = []
-
-        def ptr(array, name, dtype=np.float64):
-            array = np.ascontiguousarray(array, dtype=dtype)
-            keep.append(array)
-            return array_ptr(array, name, dtype)
-
-        c = ffi.new("appld_demo *")
-        c.scan_times, c.n_scans = ptr(demo.scan_times, "scan_times"), len(demo.scan_times)
-        c.ranges, c.beams = ptr(demo.ranges, "ranges"), demo.ranges.shape[1]
-        c.angle_min, c.angle_increment = demo.angle_min, demo.angle_increment
-        c.range_min, c.range_max = demo.range_min, demo.range_max
-        c.odom_times, c.n_odom = ptr(demo.odom_times, "odom_times"), len(demo.odom_times)
-        c.poses, c.velocities = ptr(demo.poses, "poses"), ptr(demo.velocities, "velocities")
-        c.cmd_times, c.n_cmds = ptr(demo.cmd_times, "cmd_times"), len(demo.cmd_times)
-        c.commands = ptr(demo.commands, "commands")
-        c.goal3 = ptr(demo.goal, "goal")
-        if demo.static_map is not None:
-            m = demo.static_map
-            c.map = ptr(m.occupancy, "static map", np.uint8)
-            c.map_height, c.map_width = m.occupancy.shape
-            c.map_resolution = m.map_resolution
-            c.map_origin_x, c.map_origin_y = float(m.map_origin[0]), float(m.map_origin[1])
+        c, _keep = c_demo(demo)
         out = ffi.new("appld_replay_cache **")
         check(lib().appld_replay_cache_create(c, planner_kind.encode(), out))
         self._handle = ffi.gc(out[0], lib().appld_replay_cache_destroy)

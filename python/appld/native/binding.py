@@ -111,6 +111,7 @@ def array_ptr(array, name: str, dtype=np.float64, shape=None):
         raise ValueError(f"{name} must have shape {want}, got {array.shape}")
     ctype = {
         np.dtype(np.float64): "double *",
+        np.dtype(np.float32): "float *",
         np.dtype(np.uint8): "uint8_t *",
         np.dtype(np.int64): "int64_t *",
         np.dtype(np.int32): "int32_t *",

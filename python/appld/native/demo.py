@@ -1,0 +1,37 @@
+"""A `Demonstration` as the C library's ``appld_demo`` struct, which the replay cache and
+the occupancy grid both read; its pointers view the demonstration's own arrays."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from appld.native.binding import array_ptr, ffi
+
+
+def c_demo(demo):
+    """The ``appld_demo *`` of `demo`, and the arrays its pointers point into: keep that
+    list alive for as long as the struct is used (the C calls copy what they keep)."""
+    keep = []
+
+    def ptr(array, name, dtype=np.float64):
+        array = np.ascontiguousarray(array, dtype=dtype)
+        keep.append(array)
+        return array_ptr(array, name, dtype)
+
+    c = ffi.new("appld_demo *")
+    c.scan_times, c.n_scans = ptr(demo.scan_times, "scan_times"), len(demo.scan_times)
+    c.ranges, c.beams = ptr(demo.ranges, "ranges"), demo.ranges.shape[1]
+    c.angle_min, c.angle_increment = demo.angle_min, demo.angle_increment
+    c.range_min, c.range_max = demo.range_min, demo.range_max
+    c.odom_times, c.n_odom = ptr(demo.odom_times, "odom_times"), len(demo.odom_times)
+    c.poses, c.velocities = ptr(demo.poses, "poses"), ptr(demo.velocities, "velocities")
+    c.cmd_times, c.n_cmds = ptr(demo.cmd_times, "cmd_times"), len(demo.cmd_times)
+    c.commands = ptr(demo.commands, "commands")
+    c.goal3 = ptr(demo.goal, "goal")
+    if demo.static_map is not None:
+        m = demo.static_map
+        c.map = ptr(m.occupancy, "static map", np.uint8)
+        c.map_height, c.map_width = m.occupancy.shape
+        c.map_resolution = m.map_resolution
+        c.map_origin_x, c.map_origin_y = float(m.map_origin[0]), float(m.map_origin[1])
+    return c, keep

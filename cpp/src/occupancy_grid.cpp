@@ -71,7 +71,7 @@ OccupancyGrid OccupancyGrid::covering(const std::vector<Pose2D>& poses, Point2 g
   const double w = std::ceil((x1 - x0) / options.resolution);
   const double h = std::ceil((y1 - y0) / options.resolution);
   require(std::isfinite(w) && std::isfinite(h) && w * h <= kMaxCells,
-          "the poses span too many cells at resolution " + std::to_string(options.resolution));
+          "the poses span a grid too large at resolution " + std::to_string(options.resolution));
   return OccupancyGrid(static_cast<int>(w), static_cast<int>(h), {x0, y0}, options);
 }
 

@@ -1,6 +1,7 @@
 """Figures: the paper's Fig. 3 (laser heat map with the context boundaries over the
 velocity profiles of DEFAULT, APPLD (no context), APPLD and the demonstration), a top view
-of a world with the demonstration and closed-loop runs, and the per-context BC losses.
+of a world with the demonstration and closed-loop runs, an occupancy map with the robot's
+path, and the per-context BC losses.
 
 Every function writes a PNG, creates the parent directory, closes its figure and returns
 the path.  Figures are built on `matplotlib.figure.Figure` directly (no pyplot, no global
@@ -495,6 +496,55 @@ def plot_top_view(world_spec, path, *, demo=None, runs=None, model=None, title=N
     ax.set_ylabel("y (m)")
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, frameon=False)
     ax.set_title(title or f"{world_spec.name}: top view")
+    return _save(fig, path)
+
+
+# --------------------------------------------------------------------------------------------
+# Occupancy maps
+# --------------------------------------------------------------------------------------------
+
+OCCUPANCY_SHADES = {0: 1.0, OCCUPIED: 0.0, UNKNOWN: 0.6}
+"""Grey levels of a trinary map's cells: free white, occupied black, unknown grey."""
+
+
+def plot_occupancy(occupancy, path, *, poses=None, title=None) -> str:
+    """A trinary occupancy map (a `StaticMap`, or an `OccupancyGrid` of
+    :mod:`appld.native.occupancy`) from above: free white, occupied black, unknown (and
+    any undecided value) grey, with the robot's path drawn when `poses` (N × 2 or more:
+    x, y, ...) is given."""
+    from matplotlib.lines import Line2D
+
+    if hasattr(occupancy, "to_static_map"):
+        occupancy = occupancy.to_static_map()
+    cells = np.asarray(occupancy.occupancy)
+    shade = np.full(cells.shape, OCCUPANCY_SHADES[UNKNOWN])
+    for value, grey in OCCUPANCY_SHADES.items():
+        shade[cells == value] = grey
+    res = occupancy.map_resolution
+    x0, y0 = (float(v) for v in occupancy.map_origin)
+    extent = (x0, x0 + cells.shape[1] * res, y0, y0 + cells.shape[0] * res)
+    aspect = cells.shape[0] / cells.shape[1]
+    width = 10.0
+    fig = _figure(figsize=(width, min(max(width * aspect, 3.0), 14.0)))
+    ax = fig.add_subplot(1, 1, 1)
+    ax.imshow(shade, origin="lower", extent=extent, cmap="gray", vmin=0.0, vmax=1.0, interpolation="nearest")
+    handles = [
+        Line2D([], [], linestyle="none", marker="s", color=c, markeredgecolor="black", label=name)
+        for name, c in (("free", "white"), ("occupied", "black"), ("unknown", str(OCCUPANCY_SHADES[UNKNOWN])))
+    ]
+    if poses is not None:
+        xy = np.asarray(poses, float)
+        if xy.ndim != 2 or xy.shape[1] < 2:
+            raise ValueError(f"poses must be N x 2 or more (x, y, ...), got shape {xy.shape}")
+        ax.plot(xy[:, 0], xy[:, 1], color="tab:blue", linewidth=2.0, zorder=3)
+        handles.append(Line2D([], [], color="tab:blue", linewidth=2.0, label="robot path"))
+    ax.set_xlim(extent[0], extent[1])
+    ax.set_ylim(extent[2], extent[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, frameon=False)
+    ax.set_title(title or "occupancy map")
     return _save(fig, path)
 
 

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
+
+#include "appld/appld.h"
 
 namespace {
 
@@ -199,4 +202,68 @@ TEST(OccupancyGrid, BadOptionsNameTheField) {
   o.margin = -1.0;
   EXPECT_NE(message(o).find("margin"), std::string::npos);
   EXPECT_THROW(appld::OccupancyGrid(0, 10, {0.0, 0.0}, {}), appld::Error);
+}
+
+TEST(OccupancyGridCApi, ADemonstrationOfOneScan) {
+  // One 1 m beam along +x from the origin; the grid covers (0, 0) plus 6 m. At 0.25 m cells
+  // the sensor is in cell (24, 24), the hit at x = 1.0 in cell 28.
+  const double scan_time = 0.0, range = 1.0, pose[3] = {0.0, 0.0, 0.0}, velocity[2] = {0.0, 0.0};
+  const double command[2] = {0.0, 0.0}, goal[3] = {0.0, 0.0, 0.0};
+  appld_demo demo{};
+  demo.scan_times = &scan_time;
+  demo.n_scans = 1;
+  demo.ranges = &range;
+  demo.beams = 1;
+  demo.angle_increment = 0.01;
+  demo.range_min = 0.1;
+  demo.range_max = 10.0;
+  demo.odom_times = &scan_time;
+  demo.n_odom = 1;
+  demo.poses = pose;
+  demo.velocities = velocity;
+  demo.cmd_times = &scan_time;
+  demo.n_cmds = 1;
+  demo.commands = command;
+  demo.goal3 = goal;
+
+  appld_occupancy_options options;
+  appld_occupancy_options_default(&options);
+  EXPECT_EQ(options.resolution, 0.05);
+  EXPECT_EQ(options.free_thresh, 0.196);
+  options.resolution = 0.25;
+  appld_occupancy* grid = nullptr;
+  ASSERT_EQ(appld_occupancy_create(&demo, &options, &grid), APPLD_OK) << appld_last_error();
+  int32_t w = 0, h = 0;
+  double res = 0, ox = 0, oy = 0;
+  ASSERT_EQ(appld_occupancy_geometry(grid, &w, &h, &res, &ox, &oy), APPLD_OK);
+  EXPECT_EQ(w, 48);
+  EXPECT_EQ(h, 48);
+  EXPECT_EQ(res, 0.25);
+  EXPECT_EQ(ox, -6.0);
+  EXPECT_EQ(oy, -6.0);
+  std::vector<std::uint8_t> cells(48 * 48);
+  std::vector<float> log_odds(48 * 48);
+  ASSERT_EQ(appld_occupancy_trinary(grid, cells.data(), 48 * 48), APPLD_OK);
+  ASSERT_EQ(appld_occupancy_log_odds(grid, log_odds.data(), 48 * 48), APPLD_OK);
+  for (int x = 24; x <= 27; ++x) EXPECT_EQ(log_odds[24 * 48 + x], kFree) << x;
+  EXPECT_EQ(log_odds[24 * 48 + 28], kOcc);
+  EXPECT_EQ(cells[24 * 48 + 28], 100);
+  EXPECT_EQ(cells[24 * 48 + 25], 255);
+  EXPECT_EQ(appld_occupancy_trinary(grid, cells.data(), 10), APPLD_ERR_INVALID);
+  EXPECT_NE(std::string(appld_last_error()).find("2304"), std::string::npos);
+  EXPECT_EQ(appld_occupancy_log_odds(grid, nullptr, 48 * 48), APPLD_ERR_INVALID);
+  appld_occupancy_destroy(grid);
+
+  ASSERT_EQ(appld_occupancy_create(&demo, nullptr, &grid), APPLD_OK);  // the defaults
+  ASSERT_EQ(appld_occupancy_geometry(grid, &w, nullptr, nullptr, nullptr, nullptr), APPLD_OK);
+  EXPECT_EQ(w, 240);
+  appld_occupancy_destroy(grid);
+
+  options.resolution = 0.0;
+  EXPECT_EQ(appld_occupancy_create(&demo, &options, &grid), APPLD_ERR_INVALID);
+  EXPECT_NE(std::string(appld_last_error()).find("resolution"), std::string::npos);
+  EXPECT_EQ(appld_occupancy_create(nullptr, nullptr, &grid), APPLD_ERR_INVALID);
+  demo.range_min = 20.0;  // above range_max: the demonstration is invalid
+  EXPECT_EQ(appld_occupancy_create(&demo, nullptr, &grid), APPLD_ERR_INVALID);
+  EXPECT_NE(std::string(appld_last_error()).find("range_min"), std::string::npos);
 }

@@ -100,6 +100,7 @@ void OccupancyGrid::integrate(const LaserScan& scan, const Pose2D& pose) {
     const double a = pose.theta + scan.angle_min + static_cast<double>(b) * scan.angle_increment;
     const double fx = std::floor((pose.x + reach * std::cos(a) - origin_.x) / res);
     const double fy = std::floor((pose.y + reach * std::sin(a) - origin_.y) / res);
+    if (!std::isfinite(fx) || !std::isfinite(fy)) continue;  // the scan's angles are not finite
     const Beam beam{static_cast<int>(fx), static_cast<int>(fy)};
     const bool inside = beam.ex >= 0 && beam.ey >= 0 && beam.ex < width_ && beam.ey < height_;
     if (hit && inside) {

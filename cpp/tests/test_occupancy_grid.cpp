@@ -79,6 +79,18 @@ TEST(OccupancyGrid, RepeatedScansAccumulateAndClamp) {
   EXPECT_EQ(at(g, 10, 5), -2.0f);
 }
 
+TEST(OccupancyGrid, AStrayReturnThatLaterScansSeeThroughStopsBeingOccupied) {
+  auto g = strip();
+  g.integrate(scanOf({1.0}), kCentre);  // a return in cell 25 (a person walking by)
+  EXPECT_EQ(g.trinary()[5 * 60 + 25], appld::kOccupancyOccupied);
+  g.integrate(scanOf({1.5}), kCentre);  // gone: the next scan's beam passes through
+  EXPECT_NEAR(at(g, 25, 5), 0.8472979 - 0.4054651, 1e-6);  // p = 0.609: undecided
+  EXPECT_EQ(g.trinary()[5 * 60 + 25], appld::kOccupancyUnknown);
+  for (int k = 0; k < 5; ++k) g.integrate(scanOf({1.5}), kCentre);
+  EXPECT_NEAR(at(g, 25, 5), 0.8472979 - 6 * 0.4054651, 1e-5);  // -1.585 < -1.411: free
+  EXPECT_EQ(g.trinary()[5 * 60 + 25], appld::kOccupancyFree);
+}
+
 TEST(OccupancyGrid, ABeamWithoutReturnOnlyClears) {
   auto g = strip();
   g.integrate(scanOf({2.0}), kCentre);  // range_max: no return; ends in cell 45
@@ -106,6 +118,7 @@ TEST(OccupancyGrid, InvalidBeamsAndPosesAddNothing) {
   g.integrate(scanOf({1.0}), {3.0, 0.275, 0.0});         // sensor right of it (x = width)
   g.integrate(scanOf({1.0}), {nan, 0.275, 0.0});
   g.integrate(scanOf({1.0}), {0.275, 0.275, nan});
+  g.integrate(scanOf({1.0}, nan), kCentre);  // angle_min
   for (float l : g.logOdds()) ASSERT_EQ(l, 0.0f);
 }
 

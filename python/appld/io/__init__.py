@@ -1,4 +1,5 @@
-"""Interoperability with ROS: demonstrations from and to bag files.
+"""Interoperability with ROS: demonstrations from and to bag files, and map_server's map
+files (:mod:`appld.io.map_server`).
 
 Bags need the ``bags`` extra (rosbags); it is imported on first use of ``read_bag`` or
 ``write_bag``, so the rosparam exporter works without it.

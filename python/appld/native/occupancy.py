@@ -80,13 +80,14 @@ def occupancy_grid(demo, options: OccupancyOptions | None = None, **overrides) -
     occupancy = np.empty(shape, np.uint8)
     check(lib().appld_occupancy_log_odds(handle, array_ptr(log_odds, "log_odds", np.float32), log_odds.size))
     check(lib().appld_occupancy_trinary(handle, array_ptr(occupancy, "occupancy", np.uint8), occupancy.size))
-    for a in (log_odds, occupancy):
+    origin = np.array([ox[0], oy[0]])
+    for a in (log_odds, occupancy, origin):
         a.flags.writeable = False
     return OccupancyGrid(
         log_odds=log_odds,
         occupancy=occupancy,
         resolution=float(resolution[0]),
-        origin=np.array([ox[0], oy[0]]),
+        origin=origin,
         options=options,
     )
 

@@ -18,8 +18,8 @@ namespace appld {
 struct DemonstrationData;
 
 // The inverse sensor model and the trinary thresholds; the defaults are the usual ones
-// (gmapping / octomap's hit 0.7 and miss 0.4 probabilities, octomap's clamping range,
-// map_server's default thresholds).
+// (octomap's hit 0.7 and miss 0.4 probabilities and clamping range, map_server's default
+// thresholds).
 struct OccupancyOptions {
   double resolution = 0.05;  // m; costmap_2d's default
   // The grid reaches this far past every pose and the goal; no return farther than this

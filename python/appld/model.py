@@ -9,6 +9,7 @@ File layout (``format`` "appld.model", ``version`` 1)::
     default_params   {name: value}
     no_context       {"params": {name: value}, "loss": float}     one θ for the whole demo
     contexts         [{"name", "params": {name: value}, "segments": [[t0, t1], ...],
+                       "demos": [demonstration index per segment] (optional, default all 0),
                        "loss", "default_loss", "no_context_loss"}]  in order of first appearance
     classifier       appld.learn.classifier's exported classifier (its classes are context indices),
                      or null when there is a single context
@@ -37,7 +38,9 @@ FORMAT_VERSION = 1
 
 @dataclass
 class Context:
-    """One context: its tuned parameters, where it occurred, and its BC losses."""
+    """One context: its tuned parameters, where it occurred (segments, and for a model
+    tuned on several demonstrations the demonstration of each segment), and its BC
+    losses."""
 
     name: str
     params: dict
@@ -45,12 +48,22 @@ class Context:
     loss: float
     default_loss: float
     no_context_loss: float
+    demos: list = field(default_factory=list)
+
+    def __post_init__(self):
+        if not self.demos:
+            self.demos = [0] * len(self.segments)
+        if len(self.demos) != len(self.segments):
+            raise ValueError(
+                f"context {self.name!r} has {len(self.segments)} segments but {len(self.demos)} demos"
+            )
 
     def to_dict(self) -> dict:
         return {
             "name": self.name,
             "params": dict(self.params),
             "segments": [[float(a), float(b)] for a, b in self.segments],
+            "demos": [int(i) for i in self.demos],
             "loss": self.loss,
             "default_loss": self.default_loss,
             "no_context_loss": self.no_context_loss,
@@ -167,6 +180,7 @@ def _from_deployed(deployed: DeployedModel, d: dict) -> Model:
             float(c["loss"]),
             float(c["default_loss"]),
             float(c["no_context_loss"]),
+            _demo_indices(c, k),
         )
         for k, c in enumerate(d["contexts"])
     ]
@@ -193,6 +207,19 @@ def _from_deployed(deployed: DeployedModel, d: dict) -> Model:
         },
         report if isinstance(report, dict) else {},
     )
+
+
+def _demo_indices(context: dict, k: int) -> list:
+    """The demonstration index of each of context k's segments (all 0 when absent)."""
+    demos = context.get("demos")
+    if demos is None:
+        return [0] * len(context["segments"])
+    if not isinstance(demos, list) or len(demos) != len(context["segments"]):
+        raise ValueError(f"contexts[{k}].demos must list one demonstration index per segment")
+    for i in demos:
+        if isinstance(i, bool) or not isinstance(i, int) or i < 0:
+            raise ValueError(f"contexts[{k}].demos must hold integers >= 0, got {i!r}")
+    return list(demos)
 
 
 def _plain(value):

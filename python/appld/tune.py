@@ -1,7 +1,8 @@
 """`appld.tune`: the whole training half of Algorithm 1 — segment the demonstration
-(CHAMP), learn θ*_k per segment with CMA-ES on the BC loss, learn one θ for the whole
-demonstration (the paper's "APPLD (no context)" baseline), and train the context
-classifier on the scans labelled by segment.
+(CHAMP), group segments that recur into contexts, learn θ*_k per context with CMA-ES on
+the BC loss, learn one θ for the whole demonstration (the paper's "APPLD (no context)"
+baseline), train the context classifier on the scans labelled by context, and check the
+result in closed loop. Several demonstrations tune into one model.
 """
 
 from __future__ import annotations
@@ -13,10 +14,11 @@ import time
 
 import numpy as np
 
+from appld.learn.cluster import MERGE_THRESHOLD, cluster_segments
 from appld.learn.context import train_context_classifier
 from appld.learn.features import FeatureSpec
 from appld.learn.optimize import optimize
-from appld.learn.replay import matching, pieces_bc_loss
+from appld.learn.replay import bc_loss, matching
 from appld.learn.segment import segment as champ_segment
 from appld.learn.validate import ValidationConfig, validate_contexts, validate_course
 from appld.model import Context, Model
@@ -45,6 +47,43 @@ def _check_segments(segments, demo):
     return out
 
 
+def _pieces_loss(demos, planner, pieces, epsilon, weights) -> float:
+    """BC loss over stretches of several demonstrations, each with its own θ: `pieces`
+    lists (θ, demonstration index, (t0, t1)); the mean over all their demonstrated
+    commands (stretches without commands count for nothing)."""
+    losses, counts = [], []
+    for params, i, seg in pieces:
+        n = demos[i].command_count(*seg)
+        if n:
+            losses.append(bc_loss(demos[i], planner, params, seg, epsilon, weights))
+            counts.append(n)
+    if not counts:
+        raise ValueError("the segments hold no demonstrated command")
+    return float(np.dot(losses, counts) / sum(counts))
+
+
+def _check_scans(demos) -> dict:
+    """The scan geometry every demonstration shares (the classifier reads one kind of scan)."""
+    scans = [
+        {
+            "beams": int(d.ranges.shape[1]),
+            "angle_min": float(d.angle_min),
+            "angle_increment": float(d.angle_increment),
+            "range_min": float(d.range_min),
+            "range_max": float(d.range_max),
+        }
+        for d in demos
+    ]
+    for i, other in enumerate(scans[1:], 1):
+        for key, value in scans[0].items():
+            if not np.isclose(other[key], value, rtol=1e-9, atol=1e-12):
+                raise ValueError(
+                    f"demonstration {i} has {key} {other[key]} but demonstration 0 has {value}: "
+                    "one model needs one kind of scan"
+                )
+    return scans[0]
+
+
 def tune(
     demo,
     planner: str = "dwa",
@@ -54,6 +93,7 @@ def tune(
     max_evals: int = 120,
     no_context_evals: int | None = None,
     segmenter=None,
+    merge_threshold: float | None = MERGE_THRESHOLD,
     feature_spec: FeatureSpec | None = None,
     window: int = 5,
     epsilon: float | None = None,
@@ -63,27 +103,35 @@ def tune(
     validate: ValidationConfig | bool = True,
     progress: bool | None = None,
 ) -> Model:
-    """Tunes `planner` ("dwa", "eband") to the demonstration `demo`.
+    """Tunes `planner` ("dwa", "eband") to the demonstration `demo`, or to a list of
+    demonstrations of the same robot.
 
-    `segmenter(demo)` returns the segments as (t0, t1) slices (default: CHAMP through
-    `appld.learn.segment.segment`); each becomes one context. `max_evals` is the CMA-ES budget
-    per context (and for the no-context baseline unless `no_context_evals` is given);
-    `window` is the mode filter's p, in scan frames. The whole demonstration's θ (the
-    no-context baseline) is searched first, from the defaults; each context's search
-    starts from the better of the defaults and that θ, and restarts (IPOP) until its
-    budget is spent or its loss is flat (`restarts` caps the restarts; see
-    `appld.learn.optimize.optimize`). The report's "convergence" holds each search's best
-    loss against its evaluations.
+    `segmenter(demo)` returns the segments of one demonstration as (t0, t1) slices
+    (default: CHAMP through `appld.learn.segment.segment`). Segments that look alike, in
+    one demonstration or across several, are one context (`appld.learn.cluster`:
+    `merge_threshold` is the largest standardised distance inside a context; None or 0
+    makes every segment its own context, the paper's Algorithm 1). `max_evals` is the
+    CMA-ES budget per context (and for the no-context baseline unless `no_context_evals`
+    is given); a context's loss is taken over all its segments. `window` is the mode
+    filter's p, in scan frames. The no-context θ (all demonstrations, whole) is searched
+    first, from the defaults; each context's search starts from the better of the
+    defaults and that θ, and restarts (IPOP) until its budget is spent or its loss is
+    flat (`restarts` caps the restarts; see `appld.learn.optimize.optimize`). The
+    report's "convergence" holds each search's best loss against its evaluations.
 
     `validate` (a `appld.learn.validate.ValidationConfig`, True for its defaults, False
     to skip) checks the best distinct θs of each context's search in closed loop on the
     demonstration's map (its static map, else the occupancy map of its scans), from the
-    segment's first pose to its last, and keeps the lowest-loss θ that succeeds in every
-    trial (when none does, the most successful); then the adaptive model drives the
-    whole demonstrated route. The report's "validation" holds every trial. The same
+    first segment's first pose to its last, and keeps the lowest-loss θ that succeeds in
+    every trial (when none does, the most successful); then the adaptive model drives
+    every demonstrated route. The report's "validation" holds every trial. The same
     inputs and seed give the same model for any number of `workers`.
     """
     spec = planner_spec(planner)
+    several = isinstance(demo, (list, tuple))
+    demos = list(demo) if several else [demo]
+    if not demos:
+        raise ValueError("no demonstration given")
     if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
         raise ValueError(f"max_evals must be a positive integer, got {max_evals!r}")
     if no_context_evals is None:
@@ -95,14 +143,22 @@ def tune(
         validate = ValidationConfig(seed=seed)
     elif validate is not False and not isinstance(validate, ValidationConfig):
         raise ValueError(f"validate must be True, False or a ValidationConfig, got {validate!r}")
+    scan = _check_scans(demos)
     started = time.perf_counter()
-    segments = _check_segments((segmenter or champ_segment)(demo), demo)
-    k_total = len(segments)
+    pieces = []  # (demonstration index, t0, t1), demonstration by demonstration
+    for i, d in enumerate(demos):
+        try:
+            pieces += [(i, a, b) for a, b in _check_segments((segmenter or champ_segment)(d), d)]
+        except ValueError as e:
+            raise ValueError(f"demonstration {i}: {e}" if several else str(e)) from None
+    labels = cluster_segments(demos, pieces, merge_threshold)
+    k_total = max(labels) + 1
+    members = [[p for p, label in zip(pieces, labels) if label == k] for k in range(k_total)]
 
     defaults = planner_preset(planner, "default")
     search = functools.partial(
         optimize,
-        demo,
+        demos if several else demo,
         planner,
         workers=workers,
         restarts=restarts,
@@ -111,9 +167,14 @@ def tune(
         weights=weights,
         progress=progress,
     )
+
+    def where(k):
+        """Context k's segments as `optimize` takes them."""
+        return [p if several else p[1:] for p in members[k]]
+
     if k_total == 1:
         # One context is the no-context problem: the paper reports them as one.
-        only = search([segments[0]], seed=seed, max_evals=max_evals, starts=[defaults], label="context 1/1")
+        only = search(where(0), seed=seed, max_evals=max_evals, starts=[defaults], label="context 1/1")
         results = [only]
         whole = only
     else:
@@ -128,51 +189,72 @@ def tune(
         )
         results = [
             search(
-                [seg],
+                where(k),
                 seed=seed + k,
                 max_evals=max_evals,
                 starts=[defaults, whole.params],
                 label=f"context {k + 1}/{k_total}",
             )
-            for k, seg in enumerate(segments)
+            for k in range(k_total)
         ]
     chosen = [(r.params, r.loss) for r in results]
     validation = None
     if validate:
-        params, validation, validator = validate_contexts(
-            demo, planner, results, [[s] for s in segments], validate, workers=workers, progress=progress
+        params, validation, validators = validate_contexts(
+            demos,
+            planner,
+            results,
+            [[(i, (a, b)) for i, a, b in members[k]] for k in range(k_total)],
+            validate,
+            workers=workers,
+            progress=progress,
         )
         chosen = [(p, c["chosen_loss"]) for p, c in zip(params, validation["contexts"])]
         if k_total == 1:
             whole = dataclasses.replace(whole, params=chosen[0][0], loss=chosen[0][1])
-    contexts = []
-    for k, (seg, (params, loss)) in enumerate(zip(segments, chosen)):
-        contexts.append(
-            Context(
-                f"context {k}",
-                params,
-                [seg],
-                loss,
-                pieces_bc_loss(demo, planner, [(defaults, seg)], epsilon, weights),
-                pieces_bc_loss(demo, planner, [(whole.params, seg)], epsilon, weights),
-            )
+
+    def loss_of(params, k):
+        return _pieces_loss(demos, planner, [(params, i, (a, b)) for i, a, b in members[k]], epsilon, weights)
+
+    contexts = [
+        Context(
+            f"context {k}",
+            params,
+            [(a, b) for _, a, b in members[k]],
+            loss,
+            loss_of(defaults, k),
+            loss_of(whole.params, k),
+            [i for i, _, _ in members[k]],
         )
+        for k, (params, loss) in enumerate(chosen)
+    ]
 
     classifier, classifier_report = None, None
     if k_total > 1:
-        classifier, classifier_report = train_context_classifier(demo, segments, feature_spec, seed=seed)
+        if several:
+            classifier, classifier_report = train_context_classifier(
+                demos, pieces, feature_spec, seed=seed, labels=labels
+            )
+        else:
+            classifier, classifier_report = train_context_classifier(
+                demo, [p[1:] for p in pieces], feature_spec, seed=seed, labels=labels
+            )
+    counts = [sum(demos[i].command_count(a, b) for i, a, b in members[k]) for k in range(k_total)]
     report = {
-        "segments": [list(s) for s in segments],
+        "segments": [[a, b] for _, a, b in pieces],
+        "segment_demos": [i for i, _, _ in pieces],
+        "segment_contexts": list(labels),
+        "merge_threshold": merge_threshold,
         "evaluations": [r.evaluations for r in results] + ([whole.evaluations] if k_total > 1 else []),
         # (distinct evaluations, best loss so far) per search: context k, then no context.
         "convergence": [[list(p) for p in r.curve] for r in results]
         + ([[list(p) for p in whole.curve]] if k_total > 1 else []),
         "whole_demo_loss": {
-            "default": pieces_bc_loss(demo, planner, [(defaults, s) for s in segments], epsilon, weights),
-            "no_context": whole.loss,
-            "appld": float(
-                np.average([c.loss for c in contexts], weights=[demo.command_count(*s) for s in segments])
+            "default": _pieces_loss(
+                demos, planner, [(defaults, i, (a, b)) for i, a, b in pieces], epsilon, weights
             ),
+            "no_context": whole.loss,
+            "appld": float(np.average([c.loss for c in contexts], weights=counts)),
         },
         "classifier": classifier_report,
         # The search's own best loss per context (before closed-loop validation).
@@ -183,13 +265,6 @@ def tune(
         "epsilon": matching(epsilon, weights)[0],
         "weights": list(matching(epsilon, weights)[1]),
         "wall_time": time.perf_counter() - started,
-    }
-    scan = {
-        "beams": int(demo.ranges.shape[1]),
-        "angle_min": float(demo.angle_min),
-        "angle_increment": float(demo.angle_increment),
-        "range_min": float(demo.range_min),
-        "range_max": float(demo.range_max),
     }
     model = Model(
         planner,
@@ -204,6 +279,6 @@ def tune(
         report,
     )
     if validate and validate.course:
-        validation["course"] = validate_course(validator, model)
+        validation["course"] = validate_course(validators, model)
     report["wall_time"] = time.perf_counter() - started
     return model

@@ -28,6 +28,7 @@ def test_consumer_loads_a_model_and_produces_commands(repo_root, tmp_path):
         max_evals=3,
         no_context_evals=2,
         segmenter=lambda d: [(t0, (t0 + t1) / 2), ((t0 + t1) / 2, t1)],
+        merge_threshold=None,
         validate=False,
     )
     path = tmp_path / "model.json"

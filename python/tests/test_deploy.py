@@ -26,7 +26,16 @@ def demo(curve_demo):
 
 @pytest.fixture(scope="module")
 def model(demo):
-    m = appld.tune(demo, "dwa", max_evals=4, no_context_evals=2, segmenter=halves, seed=0, validate=False)
+    m = appld.tune(
+        demo,
+        "dwa",
+        max_evals=4,
+        no_context_evals=2,
+        segmenter=halves,
+        merge_threshold=None,
+        seed=0,
+        validate=False,
+    )
     assert len(m.contexts) == 2 and m.classifier is not None
     return m
 
@@ -96,7 +105,16 @@ def test_three_contexts_shuffled_frames_and_ties_equal_python(demo, tmp_path):
         a, b = t0 + (t1 - t0) / 3, t0 + 2 * (t1 - t0) / 3
         return [(t0, a), (a, b), (b, t1)]
 
-    m = appld.tune(demo, "dwa", max_evals=3, no_context_evals=2, segmenter=thirds, seed=0, validate=False)
+    m = appld.tune(
+        demo,
+        "dwa",
+        max_evals=3,
+        no_context_evals=2,
+        segmenter=thirds,
+        merge_threshold=None,
+        seed=0,
+        validate=False,
+    )
     assert len(m.contexts) == 3 and m.classifier.to_dict()["output_activation"] == "softmax"
     m.window = 4
     path = tmp_path / "three.json"

@@ -30,6 +30,7 @@ def setup():
         max_evals=4,
         no_context_evals=2,
         segmenter=lambda d: [(t0, mid), (mid, t1)],
+        merge_threshold=None,
         validate=False,
     )
     return spec, run, demo, model

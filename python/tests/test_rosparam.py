@@ -106,6 +106,7 @@ def eband_model(tmp_path_factory):
         no_context_evals=2,
         workers=2,
         segmenter=lambda d: [(t0, mid), (mid, t1)],
+        merge_threshold=None,
         validate=False,
     )
     path = tmp_path_factory.mktemp("eband") / "eband.json"

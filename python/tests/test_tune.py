@@ -56,6 +56,7 @@ def test_same_seed_same_model_for_one_and_two_workers(demo):
         max_evals=10,
         no_context_evals=10,
         segmenter=halves,
+        merge_threshold=None,
         seed=3,
         validate=ValidationConfig(trials=1, candidates=2),
     )
@@ -67,7 +68,16 @@ def test_same_seed_same_model_for_one_and_two_workers(demo):
 
 
 def test_model_round_trip_and_tampering(demo, tmp_path):
-    model = appld.tune(demo, "dwa", max_evals=6, no_context_evals=6, segmenter=halves, seed=1, validate=False)
+    model = appld.tune(
+        demo,
+        "dwa",
+        max_evals=6,
+        no_context_evals=6,
+        segmenter=halves,
+        merge_threshold=None,
+        seed=1,
+        validate=False,
+    )
     assert len(model.contexts) == 2
     for c in model.contexts:
         # The reported losses are the BC losses of the reported parameters.

@@ -83,7 +83,7 @@ def test_the_lowest_loss_theta_that_drives_is_kept(curve_demo):
     config = ValidationConfig(trials=2, candidates=3, time_factor=1.5, course=False)
     segment = (float(curve_demo.scan_times[0]), float(curve_demo.cmd_times[-1]))
     search = _search([(0.01, SLOW_THETA), (0.02, CURVE_THETA)])
-    chosen, report, _ = validate_contexts(curve_demo, "dwa", [search], [[segment]], config, workers=2)
+    chosen, report, _ = validate_contexts(curve_demo, "dwa", [search], [[(0, segment)]], config, workers=2)
     ctx = report["contexts"][0]
     assert chosen == [CURVE_THETA]
     assert ctx["validated"] and ctx["chosen"] == 1 and ctx["chosen_loss"] == 0.02
@@ -100,7 +100,7 @@ def test_when_nothing_drives_the_report_says_so(curve_demo):
     segment = (float(curve_demo.scan_times[0]), float(curve_demo.cmd_times[-1]))
     slower = {**SLOW_THETA, "max_vel_x": 0.3}
     search = _search([(0.01, SLOW_THETA), (0.02, slower)])
-    chosen, report, _ = validate_contexts(curve_demo, "dwa", [search], [[segment]], config, workers=2)
+    chosen, report, _ = validate_contexts(curve_demo, "dwa", [search], [[(0, segment)]], config, workers=2)
     ctx = report["contexts"][0]
     assert not ctx["validated"] and ctx["best_success_rate"] == 0.0 and ctx["candidates_tried"] == 2
     assert chosen == [SLOW_THETA]  # equally unsuccessful: the lower loss
@@ -110,7 +110,14 @@ def test_when_nothing_drives_the_report_says_so(curve_demo):
 def test_tune_validates_by_default_and_reports_it(curve_demo):
     config = ValidationConfig(trials=1, candidates=2)
     model = appld.tune(
-        curve_demo, "dwa", max_evals=6, no_context_evals=6, segmenter=halves, seed=1, validate=config
+        curve_demo,
+        "dwa",
+        max_evals=6,
+        no_context_evals=6,
+        segmenter=halves,
+        merge_threshold=None,
+        seed=1,
+        validate=config,
     )
     v = model.report["validation"]
     assert len(v["contexts"]) == 2 and v["course"]["trials"] == 1
@@ -121,7 +128,14 @@ def test_tune_validates_by_default_and_reports_it(curve_demo):
         ctx["best_loss"] for ctx in v["contexts"]
     ]  # the search's best is always candidate 1
     plain = appld.tune(
-        curve_demo, "dwa", max_evals=6, no_context_evals=6, segmenter=halves, seed=1, validate=False
+        curve_demo,
+        "dwa",
+        max_evals=6,
+        no_context_evals=6,
+        segmenter=halves,
+        merge_threshold=None,
+        seed=1,
+        validate=False,
     )
     assert plain.report["validation"] is None
     assert [c.loss for c in plain.contexts] == model.report["search_loss"]

@@ -214,33 +214,45 @@ class Validator:
 
 
 def validate_contexts(
-    demo, kind, searches, segments, config: ValidationConfig, *, workers=None, progress=None
+    demos, kind, searches, members, config: ValidationConfig, *, workers=None, progress=None
 ):
-    """Per context k (its search result `searches[k]` with an archive, its segments
-    `segments[k]`): the validated choice. Returns (chosen θ per context, report)."""
-    validator = Validator(demo, kind, config, workers)
+    """Per context k (its search result `searches[k]` with an archive, where it occurred
+    `members[k]` as (demonstration index, (t0, t1))): the validated choice, driven on the
+    leg of its first segment. `demos` is one demonstration or a list. Returns (chosen θ
+    per context, report, the validators by demonstration index)."""
+    demos = list(demos) if isinstance(demos, (list, tuple)) else [demos]
+    validators = {}
+
+    def validator(i):
+        if i not in validators:
+            validators[i] = Validator(demos[i], kind, config, workers)
+        return validators[i]
+
     total = len(searches) * config.candidates * config.trials
     bar = _progress(total, "validating in closed loop", progress)
     chosen, contexts = [], []
+    workers = workers or max(1, os.cpu_count() or 1)
     try:
-        with ThreadPoolExecutor(max_workers=validator.workers) as pool:
-            for search, segs in zip(searches, segments):
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            for search, where in zip(searches, members):
                 candidates = distinct_candidates(search.archive, kind, config.candidates, config.min_distance)
                 # The search's best θ is always the first candidate, even if the archive is empty.
                 if not candidates or candidates[0][1] != search.params:
                     candidates = [(search.loss, dict(search.params))] + candidates[: config.candidates - 1]
-                leg = validator.leg(segs[0])
-                result = validator.choose(candidates, leg, pool, bar)
+                i, segment = where[0]
+                leg = validator(i).leg(segment)
+                result = validator(i).choose(candidates, leg, pool, bar)
                 tried = result["tried"]
                 if result["chosen"] is None:
                     # None got through every trial: keep the most successful, lowest loss first.
-                    pick = max(range(len(tried)), key=lambda i: (tried[i]["successes"], -i))
+                    pick = max(range(len(tried)), key=lambda j: (tried[j]["successes"], -j))
                 else:
                     pick = result["chosen"]
                 chosen.append(tried[pick])
                 contexts.append(
                     {
-                        "segment": list(segs[0]),
+                        "demo": int(i),
+                        "segment": list(segment),
                         "start": leg["start"].tolist(),
                         "goal": leg["goal"].tolist(),
                         "time_limit": leg["time_limit"],
@@ -264,25 +276,35 @@ def validate_contexts(
                         ],
                     }
                 )
-            if bar is not None:
-                bar.close()
-                bar = None
+        first = validator(0)
         return (
             [c["params"] for c in chosen],
             {
-                "world": validator.source,
-                "robot": validator.robot,
+                "world": first.source,
+                "robot": first.robot,
                 "config": {k: getattr(config, k) for k in config.__dataclass_fields__},
                 "contexts": contexts,
             },
-            validator,
+            [validator(i) for i in range(len(demos))],
         )
     finally:
         if bar is not None:
             bar.close()
 
 
-def validate_course(validator: Validator, model) -> dict:
-    """The whole demonstrated route with `model`'s adaptive planner."""
-    with ThreadPoolExecutor(max_workers=validator.workers) as pool:
-        return validator.drive_model(model, pool)
+def validate_course(validators, model) -> dict:
+    """Every demonstrated route (one validator per demonstration) driven by `model`'s
+    adaptive planner, `trials` times each."""
+    runs, limits = [], []
+    workers = max(v.workers for v in validators)
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        for i, v in enumerate(validators):
+            result = v.drive_model(model, pool)
+            runs += [{**r, "demo": i} for r in result["runs"]]
+            limits.append(result["time_limit"])
+    return {
+        "trials": len(runs),
+        "successes": sum(r["outcome"] == "success" for r in runs),
+        "runs": runs,
+        "time_limit": limits[0] if len(limits) == 1 else limits,
+    }

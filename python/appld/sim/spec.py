@@ -33,6 +33,11 @@ BWIBOT_RADIUS = 0.3
 """Radius (m) of the circular BWIBot footprint."""
 
 
+def _turned(pose) -> tuple:
+    x, y, yaw = pose
+    return (x, y, math.atan2(-math.sin(yaw), -math.cos(yaw)))
+
+
 def _pose(p) -> tuple:
     x, y, yaw = (float(v) for v in p)
     return (x, y, yaw)
@@ -104,6 +109,24 @@ class WorldSpec:
         object.__setattr__(self, "route", route)
         if self.robot not in ("jackal", "bwibot"):
             raise ValueError(f"robot must be 'jackal' or 'bwibot', got {self.robot!r}")
+
+    def reversed(self) -> WorldSpec:
+        """The same world driven the other way: the route, the regions' order and every
+        start and goal swapped, each heading turned by π (a second demonstration that
+        meets the same contexts in the opposite order)."""
+        from dataclasses import replace
+
+        regions = tuple(
+            replace(r, start=_turned(r.goal), goal=_turned(r.start)) for r in reversed(self.regions)
+        )
+        return replace(
+            self,
+            name=f"{self.name}_reversed",
+            start=_turned(self.goal),
+            goal=_turned(self.start),
+            regions=regions,
+            route=np.asarray(self.route)[::-1].copy(),
+        )
 
     # geometry ------------------------------------------------------------------------------
 

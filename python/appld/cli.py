@@ -6,7 +6,9 @@ Subcommands::
     appld simulate --run --world W --planner dwa|eband [--params P.yaml] [--seed S] [--time-limit T]
     appld import-bag BAG -o demo.npz [--scan /scan --odom /odom --cmd /cmd_vel --goal T --map T
                                       --joy T --header-stamps]
-    appld tune demo.npz --planner dwa -o model.json [--workers N] [--seed S] [--max-evals N]
+    appld tune demo.npz [more.npz ...] --planner dwa -o model.json [--workers N] [--seed S]
+               [--max-evals N] [--validate trials=3,candidates=8 | --no-validate]
+    appld map demo.npz -o DIR [--resolution R] [--margin M]   (occupancy map of the scans)
     appld export model.json --format rosparam -o DIR
     appld evaluate model.json --world jackal_maze [--demo demo.npz] [--trials N] [-o DIR]
     appld plot demo.npz model.json -o DIR [--world jackal_maze]
@@ -314,7 +316,11 @@ def _add_tune(subparsers) -> None:
         "context with CMA-ES on the BC loss, train the context classifier, "
         "print the paper's Tables II and III (BC column) and write the model.",
     )
-    p.add_argument("demo", help="demonstration .npz (appld simulate / appld import-bag)")
+    p.add_argument(
+        "demo",
+        nargs="+",
+        help="demonstration .npz (appld simulate / appld import-bag); several tune into one model",
+    )
     p.add_argument("--planner", default="dwa", help="dwa or eband (default dwa)")
     p.add_argument("-o", "--output", default="model.json", help="model file to write")
     p.add_argument("--workers", type=int, default=None, help="threads (default: all cores)")
@@ -323,6 +329,49 @@ def _add_tune(subparsers) -> None:
     p.add_argument("--window", type=int, default=5, help="mode filter window p, in scans")
     _add_validate_flags(p)
     p.set_defaults(func=_cmd_tune)
+
+
+def _add_map(subparsers) -> None:
+    p = subparsers.add_parser(
+        "map",
+        help="the occupancy map a demonstration's scans and odometry build",
+        description="Build the log-odds occupancy grid of a demonstration's scans at its "
+        "odometry poses (what tune validates on when the demonstration has no static map); "
+        "write it as ROS map_server files (DIR/<demo>.pgm + .yaml) and a figure with the "
+        "demonstrated path (DIR/<demo>_map.png).",
+    )
+    p.add_argument("demo", help="demonstration .npz")
+    p.add_argument("-o", "--output", default=".", help="output folder")
+    p.add_argument("--resolution", type=float, default=None, help="cell size in metres (default 0.05)")
+    p.add_argument("--margin", type=float, default=None, help="metres mapped around the path (default 6)")
+    p.set_defaults(func=_cmd_map)
+
+
+def _cmd_map(args) -> int:
+    import numpy as np
+
+    from appld.demonstration import Demonstration
+    from appld.io.map_server import save_map_server
+    from appld.native.occupancy import occupancy_map
+    from appld.paper.plots import plot_occupancy
+
+    demo = Demonstration.load(args.demo)
+    options = {k: v for k, v in (("resolution", args.resolution), ("margin", args.margin)) if v is not None}
+    grid = occupancy_map(demo, **options)
+    stem = Path(args.output) / Path(args.demo).stem
+    pgm, yaml_path = save_map_server(grid, stem)
+    png = plot_occupancy(
+        grid, f"{stem}_map.png", poses=demo.poses, title=f"{Path(args.demo).name}: map of its scans"
+    )
+    cells = np.asarray(grid.occupancy)
+    h, w = cells.shape
+    print(f"map        {w} × {h} cells @ {grid.map_resolution:.3f} m")
+    print(
+        f"cells      {int((cells == 100).sum())} occupied, {int((cells == 0).sum())} free, "
+        f"{int((cells == 255).sum())} unknown"
+    )
+    print(f"saved      {pgm}, {yaml_path}, {png}")
+    return EXIT_OK
 
 
 def _add_validate_flags(p) -> None:
@@ -352,9 +401,10 @@ def _cmd_tune(args) -> int:
     from appld.tune import tune
 
     validate = _validation(args)
-    demo = Demonstration.load(args.demo)
+    demos = [Demonstration.load(path) for path in args.demo]
+    demo = demos[0]
     model = tune(
-        demo,
+        demos if len(demos) > 1 else demo,
         args.planner,
         seed=args.seed,
         workers=args.workers,
@@ -363,7 +413,8 @@ def _cmd_tune(args) -> int:
         validate=validate,
     )
     print(
-        f"{len(model.contexts)} context(s) from {demo.duration:.1f} s of demonstration; "
+        f"{len(model.contexts)} context(s) from {sum(d.duration for d in demos):.1f} s of demonstration "
+        f"({len(demos)} file{'s' if len(demos) > 1 else ''}); "
         f"{sum(model.report['evaluations'])} evaluations in {model.report['wall_time']:.1f} s"
     )
     rows, columns = preset_rows(model, demo)
@@ -605,6 +656,7 @@ SUBCOMMANDS = [
     _add_benchmark,
     _add_import_bag,
     _add_tune,
+    _add_map,
     _add_export,
     _add_evaluate,
     _add_plot,

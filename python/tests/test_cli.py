@@ -220,3 +220,32 @@ def test_reproduce_runs_both_experiments(tmp_path, capsys):
     assert "Table II" in tables and "Table III" in tables and "bwi_hallway" in tables
     assert tables.count("Closed-loop validation") == 2 and "APPLD (not validated)" in tables
     assert (out / "jackal_maze_model.json").exists() and (out / "bwi_hallway_model.json").exists()
+
+
+def test_map_writes_map_server_files_and_a_figure(bwi_npz, tmp_path, capsys):
+    from appld.io.map_server import load_map_server
+    from appld.native.occupancy import occupancy_map
+
+    assert main(["map", str(bwi_npz), "-o", str(tmp_path / "maps"), "--resolution", "0.1"]) == EXIT_OK
+    out = capsys.readouterr().out
+    assert "occupied" in out and "unknown" in out
+    loaded = load_map_server(tmp_path / "maps" / "bwi.yaml")
+    built = occupancy_map(Demonstration.load(bwi_npz), resolution=0.1)
+    np.testing.assert_array_equal(loaded.occupancy, built.occupancy)
+    assert loaded.map_resolution == pytest.approx(0.1)
+    assert (tmp_path / "maps" / "bwi.pgm").read_bytes()[:2] == b"P5"
+    assert (tmp_path / "maps" / "bwi_map.png").read_bytes()[:4] == b"\x89PNG"
+    assert main(["map", str(bwi_npz), "-o", str(tmp_path), "--resolution", "-1"]) == EXIT_USAGE
+    assert "resolution" in capsys.readouterr().err
+
+
+def test_tune_takes_several_demonstrations(bwi_npz, tmp_path, capsys):
+    import appld
+
+    path = tmp_path / "two.json"
+    argv = ["tune", str(bwi_npz), str(bwi_npz), "--planner", "eband", "-o", str(path), "--max-evals", "2"]
+    assert main([*argv, "--no-validate"]) == EXIT_OK
+    assert "(2 files)" in capsys.readouterr().out
+    model = appld.load_model(path)
+    # The same hallway twice is one context met in both files.
+    assert len(model.contexts) == 1 and model.contexts[0].demos == [0, 1]

@@ -24,7 +24,7 @@ def bwi_npz(tmp_path_factory):
 
 def test_simulate_human_writes_a_demo(bwi_npz, capsys):
     demo = Demonstration.load(bwi_npz)
-    assert 24 < demo.duration < 31  # 12 m at the office pace of 0.45 m/s
+    assert 27 < demo.duration < 34  # 12 m at the office pace of 0.40 m/s
     assert list(demo.region_names) == ["hallway"]
     from appld.sim import human, make_world
 

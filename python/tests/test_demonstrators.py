@@ -84,9 +84,9 @@ def test_human_is_deterministic(maze, human_demo):
 def test_human_bwi_hallway():
     world = make_world("bwi_hallway")
     d = human(world, seed=0)
-    assert 24.0 <= d.duration <= 31.0
+    assert 27.0 <= d.duration <= 34.0
     cruise = d.velocities[(d.odom_times > 4.0) & (d.odom_times < d.duration - 4.0), 0]
-    assert 0.4 <= cruise.mean() <= 0.5  # an office pace, below EXPERT's 0.5 m/s cap
+    assert 0.35 <= cruise.mean() <= 0.45  # an office pace, below EXPERT's 0.5 m/s cap
     assert np.abs(d.velocities[:, 1]).max() < 0.3  # straight lines
     assert np.hypot(*(d.poses[-1, :2] - np.asarray(world.goal[:2]))) < 0.3
     assert d.ranges.shape[1] == 682

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -228,6 +229,7 @@ def validate_contexts(
             validators[i] = Validator(demos[i], kind, config, workers)
         return validators[i]
 
+    started = time.perf_counter()
     total = len(searches) * config.candidates * config.trials
     bar = _progress(total, "validating in closed loop", progress)
     chosen, contexts = [], []
@@ -284,6 +286,7 @@ def validate_contexts(
                 "robot": first.robot,
                 "config": {k: getattr(config, k) for k in config.__dataclass_fields__},
                 "contexts": contexts,
+                "wall_time": time.perf_counter() - started,
             },
             [validator(i) for i in range(len(demos))],
         )
@@ -295,6 +298,7 @@ def validate_contexts(
 def validate_course(validators, model) -> dict:
     """Every demonstrated route (one validator per demonstration) driven by `model`'s
     adaptive planner, `trials` times each."""
+    started = time.perf_counter()
     runs, limits = [], []
     workers = max(v.workers for v in validators)
     with ThreadPoolExecutor(max_workers=workers) as pool:
@@ -307,4 +311,5 @@ def validate_course(validators, model) -> dict:
         "successes": sum(r["outcome"] == "success" for r in runs),
         "runs": runs,
         "time_limit": limits[0] if len(limits) == 1 else limits,
+        "wall_time": time.perf_counter() - started,
     }

@@ -137,7 +137,10 @@ def validation_summary(model) -> str:
             f"whole route with the adaptive model: {course['successes']}/{course['trials']} succeeded{mean}"
             f" (outcomes: {', '.join(r['outcome'] for r in course['runs'])})"
         )
-    lines.append(f"(world: the demonstration's {v['world']}; robot: {v['robot']})")
+    spent = v.get("wall_time", 0.0) + (course or {}).get("wall_time", 0.0)
+    lines.append(
+        f"(world: the demonstration's {v['world']}; robot: {v['robot']}; {spent:.0f} s of closed loop)"
+    )
     return "\n".join(lines)
 
 

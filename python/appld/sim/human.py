@@ -94,13 +94,13 @@ HUMAN_STYLES = {
     "jackal": HumanStyle(),
     # The BWIBot in an office hallway: the paper's demonstrator "seeks to move the robot in
     # smooth, straight lines at a speed appropriate for an office environment ... quick
-    # traversal is not the goal", so a steady 0.45 m/s (walking pace in a hallway people
+    # traversal is not the goal", so a steady 0.40 m/s (walking pace in a hallway people
     # share), centred, no hesitation. The paper's own run took 17 s over its hallway; ours
     # is slower on purpose: it is the style, not the time, that the paper describes.
     "bwibot": HumanStyle(
-        max_speed=0.45,
-        speed_knots=(0.35, 0.40, 0.45, 0.45, 0.45, 0.45),
-        pinch_speeds=(0.40, 0.45, 0.45),
+        max_speed=0.40,
+        speed_knots=(0.32, 0.36, 0.40, 0.40, 0.40, 0.40),
+        pinch_speeds=(0.36, 0.40, 0.40),
         lateral_accel=0.5,
         brake=0.5,
         accel=0.6,

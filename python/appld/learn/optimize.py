@@ -146,14 +146,15 @@ def _pieces(demo, segments) -> list:
     return pieces
 
 
-def _progress(total, desc, enabled):
+def progress_bar(total, desc, enabled, unit="eval"):
+    """A tqdm bar on stderr (None when `enabled` is False, or None and stderr is no terminal)."""
     if enabled is None:
         enabled = sys.stderr.isatty()
     if not enabled:
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, desc=desc, unit="eval", leave=False, dynamic_ncols=True)
+    return tqdm(total=total, desc=desc, unit=unit, leave=False, dynamic_ncols=True)
 
 
 def _param_dict(spec, theta) -> dict:
@@ -214,7 +215,7 @@ def optimize(
     initial = [objective.theta(np.full(n, 0.5))]
     initial += [objective.snap(param_vector(planner, s)) for s in starts]
     started = time.perf_counter()
-    bar = _progress(max_evals, label or "tuning", progress)
+    bar = progress_bar(max_evals, label or "tuning", progress)
     best_theta, best_loss, curve, generations, runs = None, math.inf, [], 0, 0
 
     def evaluate(pool, thetas):

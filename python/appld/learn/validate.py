@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -26,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from appld.demonstration import OCCUPIED, UNKNOWN
+from appld.learn.optimize import progress_bar
 from appld.native.planning import LocalPlanner, World, planner_spec
 from appld.native.simulator import RunConfig, Simulator
 
@@ -132,16 +132,6 @@ def distinct_candidates(archive, kind: str, count: int, min_distance: float) -> 
     return taken
 
 
-def _progress(total, desc, enabled):
-    if enabled is None:
-        enabled = sys.stderr.isatty()
-    if not enabled:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc=desc, unit="run", leave=False, dynamic_ncols=True)
-
-
 class Validator:
     """Drives θs through legs of one demonstration's world in closed loop."""
 
@@ -231,7 +221,7 @@ def validate_contexts(
 
     started = time.perf_counter()
     total = len(searches) * config.candidates * config.trials
-    bar = _progress(total, "validating in closed loop", progress)
+    bar = progress_bar(total, "validating in closed loop", progress, unit="run")
     chosen, contexts = [], []
     workers = workers or max(1, os.cpu_count() or 1)
     try:
@@ -245,6 +235,8 @@ def validate_contexts(
                 leg = validator(i).leg(segment)
                 result = validator(i).choose(candidates, leg, pool, bar)
                 tried = result["tried"]
+                if bar is not None:  # the candidates not needed count as done
+                    bar.update((config.candidates - len(tried)) * config.trials)
                 if result["chosen"] is None:
                     # None got through every trial: keep the most successful, lowest loss first.
                     pick = max(range(len(tried)), key=lambda j: (tried[j]["successes"], -j))

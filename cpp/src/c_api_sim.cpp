@@ -135,6 +135,14 @@ int appld_sim_lidar(const appld_sim* sim, appld_lidar_config* out) {
   });
 }
 
+int appld_sim_body_radius(const appld_sim* sim, double* radius_out) {
+  return guarded([&] {
+    requireNonNull(sim, "sim");
+    requireNonNull(radius_out, "radius_out");
+    *radius_out = sim->sim.robot().body.circumscribedRadius();
+  });
+}
+
 int appld_sim_scan(const appld_sim* sim, uint64_t seed, double* ranges_out, int64_t n_ranges) {
   return guarded([&] {
     requireNonNull(sim, "sim");

@@ -153,3 +153,38 @@ def test_a_leg_runs_from_the_segments_first_pose_to_its_last(curve_demo):
     np.testing.assert_array_equal(leg["start"], curve_demo.poses[20])
     np.testing.assert_array_equal(leg["goal"], curve_demo.poses[200])
     assert leg["time_limit"] == pytest.approx(2.0 * (t1 - t0) + 5.0)
+
+
+def _without_map(demo):
+    return appld.Demonstration(
+        scan_times=demo.scan_times,
+        ranges=demo.ranges,
+        angle_min=demo.angle_min,
+        angle_increment=demo.angle_increment,
+        range_min=demo.range_min,
+        range_max=demo.range_max,
+        odom_times=demo.odom_times,
+        poses=demo.poses,
+        velocities=demo.velocities,
+        cmd_times=demo.cmd_times,
+        commands=demo.commands,
+        goal=demo.goal,
+    )
+
+
+@pytest.mark.slow
+def test_without_a_static_map_the_check_drives_on_the_map_of_the_scans(curve_demo):
+    demo = _without_map(curve_demo)
+    world, source = validation_world(demo)
+    assert source == "scans"
+    # Every pose the demonstrator drove through is free on the map of its own scans.
+    res, (ox, oy) = world.resolution, world.origin
+    cols = np.floor((demo.poses[:, 0] - ox) / res).astype(int)
+    rows = np.floor((demo.poses[:, 1] - oy) / res).astype(int)
+    assert not world.occupancy[rows, cols].any()
+    config = ValidationConfig(trials=1, candidates=1, course=False)
+    segment = (float(demo.scan_times[0]), float(demo.cmd_times[-1]))
+    chosen, report, _ = validate_contexts(
+        demo, "dwa", [_search([(0.0, CURVE_THETA)])], [[(0, segment)]], config
+    )
+    assert report["world"] == "scans" and report["contexts"][0]["tried"][0]["outcomes"] == ["success"]

@@ -291,6 +291,8 @@ int appld_sim_state(const appld_sim* sim, double* pose3_out, double* velocity2_o
                     int32_t* collided_out);
 int appld_sim_collides(const appld_sim* sim, const double* pose3, int32_t* collides_out);
 int appld_sim_lidar(const appld_sim* sim, appld_lidar_config* out);
+/* The circumscribed radius of the simulated robot's body (its collision footprint). */
+int appld_sim_body_radius(const appld_sim* sim, double* radius_out);
 int appld_sim_scan(const appld_sim* sim, uint64_t seed, double* ranges_out, int64_t n_ranges);
 
 /* What appld_run_outcome reports. */

@@ -39,7 +39,7 @@ class ValidationConfig:
     the search's archive, lowest BC loss first (two θs are distinct when they differ by
     more than `min_distance` in the unit box of the parameter bounds, Euclidean), each
     driven `trials` times; a leg's time limit is `time_factor` × the demonstrator's time
-    plus `time_margin` seconds. `course` also drives the whole demonstrated route with
+    plus `time_margin` seconds. `unknown_reach`: see `validation_world`. `course` also drives the whole demonstrated route with
     the adaptive model. `seed` seeds the trials (trial t of every candidate gets the same
     noise)."""
 
@@ -49,6 +49,7 @@ class ValidationConfig:
     time_factor: float = 3.0
     time_margin: float = 10.0
     jitter: float = 0.1
+    unknown_reach: float = 1.0
     course: bool = True
     seed: int = 0
 
@@ -57,7 +58,7 @@ class ValidationConfig:
             value = getattr(self, name)
             if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < 1:
                 raise ValueError(f"validation {name} must be a positive integer, got {value!r}")
-        for name in ("min_distance", "time_margin", "jitter"):
+        for name in ("min_distance", "time_margin", "jitter", "unknown_reach"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"validation {name} must be a finite number >= 0, got {value!r}")
@@ -93,19 +94,46 @@ def _parse_bool(text: str) -> bool:
     raise ValueError(text)
 
 
-def validation_world(demo):
+def validation_world(demo, robot: str = "jackal", unknown_reach: float = 1.0):
     """(World, source): the simulator world of the check, from the demonstration's static
-    map ("static map") or from its scans ("scans"). Unknown cells are walls: the robot
-    is not validated through space nobody has seen."""
-    if demo.static_map is not None:
-        grid, source = demo.static_map, "static map"
-    else:
+    map ("static map") or from its scans ("scans"). On the map of the scans, an unknown
+    cell within the robot's body radius plus `unknown_reach` metres of a demonstrated
+    pose is free: every scan leaves the laser's blind spot (behind a Jackal, 90°) and
+    the robot's own cell unknown, yet the robot drove there, and walls made of that
+    blind spot would stand in the robot's way on the first cycle. Farther unknown cells
+    are walls, so the check stays in the mapped area."""
+    if demo.static_map is None:
         from appld.native.occupancy import occupancy_map
 
         grid, source = occupancy_map(demo), "scans"
+    else:
+        grid, source = demo.static_map, "static map"
     cells = np.asarray(grid.occupancy)
-    blocked = ((cells >= 65) & (cells <= OCCUPIED)) | (cells == UNKNOWN)
+    unknown = cells == UNKNOWN
+    blocked = ((cells >= 65) & (cells <= OCCUPIED)) | unknown
+    if source == "scans":
+        blocked &= ~(unknown & _near_path(demo, grid, _body_radius(robot) + unknown_reach))
     return World(blocked.astype(np.uint8), grid.map_resolution, grid.map_origin), source
+
+
+def _body_radius(robot: str) -> float:
+    return Simulator(World(np.zeros((1, 1), np.uint8)), robot).body_radius
+
+
+def _near_path(demo, grid, reach: float) -> np.ndarray:
+    """Cells within `reach` of a demonstrated pose (measured from the centre of the
+    pose's cell, plus a cell's diagonal: the pose lies anywhere in its cell, and a cell
+    is near when any of it is)."""
+    from scipy.ndimage import distance_transform_edt
+
+    h, w = grid.occupancy.shape
+    res, (ox, oy) = grid.map_resolution, grid.map_origin
+    cols = np.floor((demo.poses[:, 0] - ox) / res).astype(np.int64)
+    rows = np.floor((demo.poses[:, 1] - oy) / res).astype(np.int64)
+    inside = (rows >= 0) & (rows < h) & (cols >= 0) & (cols < w)
+    visited = np.ones((h, w), dtype=bool)
+    visited[rows[inside], cols[inside]] = False
+    return distance_transform_edt(visited) * res <= reach + res * math.sqrt(2.0)
 
 
 def pose_at(demo, t: float) -> np.ndarray:
@@ -137,8 +165,8 @@ class Validator:
 
     def __init__(self, demo, kind: str, config: ValidationConfig, workers: int | None = None):
         self.demo, self.kind, self.config = demo, kind, config
-        self.world, self.source = validation_world(demo)
         self.robot = ROBOT_FOR_PLANNER[kind]
+        self.world, self.source = validation_world(demo, self.robot, config.unknown_reach)
         self.workers = workers or max(1, os.cpu_count() or 1)
 
     def leg(self, segment) -> dict:

@@ -165,6 +165,13 @@ class Simulator:
         check(lib().appld_sim_lidar(self._handle, c))
         self.lidar = LidarConfig(c.fov, c.beams, c.range_min, c.range_max, c.noise_std)
 
+    @property
+    def body_radius(self) -> float:
+        """The circumscribed radius of the robot's body (what collides), in metres."""
+        out = ffi.new("double *")
+        check(lib().appld_sim_body_radius(self._handle, out))
+        return float(out[0])
+
     def reset(self, pose) -> None:
         pose = _vector(pose, 3, "pose")
         check(lib().appld_sim_reset(self._handle, array_ptr(pose, "pose")))

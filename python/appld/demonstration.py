@@ -13,8 +13,10 @@ source used, e.g. ROS time); nothing is shifted to start at zero.
 
 from __future__ import annotations
 
+import json
 import math
 import os
+import tempfile
 import zipfile
 import zlib
 from dataclasses import dataclass
@@ -103,6 +105,11 @@ class Demonstration:
     Plus ``goal`` (x, y, yaw), an optional :class:`StaticMap` ``static_map``, and optional
     evaluation-only ground truth ``region_labels`` (n int codes ≥ 0, one per scan) with
     optional ``region_names`` (``region_names[c]`` names code ``c``).
+
+    ``meta`` is a JSON-serialisable dict of provenance and data-quality notes (the bag
+    importer records what it did and what it warned about under ``meta["import"]``).  It is
+    saved as a JSON string, so it round-trips through :meth:`save` / :meth:`load` without
+    pickle, and :meth:`slice` carries it over.
     """
 
     def __init__(
@@ -123,6 +130,7 @@ class Demonstration:
         static_map=None,
         region_labels=None,
         region_names=None,
+        meta=None,
     ):
         self.scan_times = _time_stamps(scan_times, "scan_times")
         self.ranges = _ranges(ranges, len(self.scan_times))
@@ -151,6 +159,7 @@ class Demonstration:
 
         self.region_labels = _region_labels(region_labels, len(self.scan_times))
         self.region_names = _region_names(region_names, self.region_labels)
+        self.meta = _meta(meta)
 
     @property
     def duration(self) -> float:
@@ -207,13 +216,24 @@ class Demonstration:
             static_map=self.static_map,
             region_labels=None if self.region_labels is None else self.region_labels[scans],
             region_names=self.region_names,
+            meta=self.meta,
         )
 
     def save(self, path) -> None:
         """Write to ``path`` exactly (no ``.npz`` suffix is appended) as a compressed npz.
 
-        Only plain arrays are stored, so :meth:`load` can refuse pickles.
+        Only plain arrays are stored (``meta`` as one JSON string), so :meth:`load` can refuse
+        pickles.  The file is written next to ``path`` under a temporary name and renamed over
+        it, so a failed save leaves neither a partial file nor a changed old one.
         """
+        path = os.fspath(path)
+        if os.path.isdir(path):
+            raise ValueError(f"cannot save the demonstration to {path!r}: it is a directory")
+        directory = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(directory):
+            raise ValueError(
+                f"cannot save the demonstration to {path!r}: directory {directory!r} does not exist"
+            )
         fields = {"format_version": np.int64(FORMAT_VERSION)}
         fields.update({name: getattr(self, name) for name in ARRAYS + SCAN_GEOMETRY})
         if self.static_map is not None:
@@ -224,16 +244,26 @@ class Demonstration:
             fields["region_labels"] = self.region_labels
         if self.region_names is not None:
             fields["region_names"] = np.array(self.region_names, dtype=str)
-        with open(path, "wb") as f:
-            np.savez_compressed(f, **fields)
+        if self.meta:
+            fields["meta_json"] = np.array(json.dumps(self.meta, sort_keys=True))
+        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".npz", dir=directory)
+        try:
+            with os.fdopen(fd, "wb") as f:
+                np.savez_compressed(f, **fields)
+            os.replace(tmp, path)
+        except BaseException:
+            os.unlink(tmp)
+            raise
 
     @classmethod
     def load(cls, path) -> Demonstration:
         """Read a file written by :meth:`save`; never unpickles.
 
         Any unreadable, truncated or incomplete file is a ``ValueError`` that names the path
-        (and the field, when one is missing), and the content is re-validated.
+        (and the field, when one is missing), and the content is re-validated.  A ROS bag or
+        a model ``.json`` given here is named as such.
         """
+        _refuse_other_kinds(path)
         try:
             with np.load(path, allow_pickle=False) as npz:
                 fields = {name: npz[name] for name in npz.files}
@@ -264,12 +294,21 @@ class Demonstration:
                 map_origin=take("map_origin"),
             )
         names = fields.pop("region_names", None)
+        meta = fields.pop("meta_json", None)
+        if meta is not None:
+            try:
+                meta = json.loads(str(meta))
+            except ValueError as e:
+                raise ValueError(
+                    f"demonstration file {os.fspath(path)!r} has an unreadable meta_json: {e}"
+                ) from e
         kwargs = {name: take(name) for name in ARRAYS + SCAN_GEOMETRY}
         return cls(
             **kwargs,
             static_map=static_map,
             region_labels=fields.pop("region_labels", None),
             region_names=None if names is None else [str(n) for n in names],
+            meta=meta,
         )
 
     def __repr__(self):
@@ -286,6 +325,40 @@ class Demonstration:
         if self.region_labels is not None:
             parts.append(f"{len(np.unique(self.region_labels))} labelled regions")
         return f"Demonstration({', '.join(parts)})"
+
+
+DEMONSTRATION_KINDS = "a demonstration .npz written by appld simulate or appld import-bag"
+
+
+def _refuse_other_kinds(path):
+    """Name the expected kind when ``path`` is evidently a bag or a model, not a demonstration."""
+    p = os.fspath(path)
+    if os.path.isdir(p):
+        bag = os.path.exists(os.path.join(p, "metadata.yaml"))
+        raise ValueError(
+            f"{p!r} is a directory{' (a ROS 2 bag)' if bag else ''}, not {DEMONSTRATION_KINDS}"
+            + ("; convert it with appld import-bag" if bag else "")
+        )
+    if not os.path.isfile(p):
+        return
+    with open(p, "rb") as f:
+        head = f.read(13)
+    if head.startswith(b"#ROSBAG"):
+        raise ValueError(f"{p!r} is a ROS 1 bag, not {DEMONSTRATION_KINDS}; convert it with appld import-bag")
+    if head.lstrip()[:1] == b"{":
+        raise ValueError(f"{p!r} looks like JSON (a model from appld tune?), not {DEMONSTRATION_KINDS}")
+
+
+def _meta(value):
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise ValueError(f"meta must be a dict, got {type(value).__name__}")
+    try:
+        # A copy through JSON: what save writes is exactly what the object holds.
+        return json.loads(json.dumps(value, allow_nan=False))
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"meta must be JSON-serialisable (no NaN): {e}") from None
 
 
 def first_non_increasing(times: np.ndarray) -> int | None:

@@ -224,7 +224,7 @@ class BagBuilder:
 
     def scan(self, topic, receive_ns, stamp_ns=None, ranges=(1.0, 2.0, 3.0)):
         msg = self.types["sensor_msgs/msg/LaserScan"](
-            header=self.header(receive_ns if stamp_ns is None else stamp_ns, "laser"),
+            header=self.header(receive_ns if stamp_ns is None else stamp_ns, "base_link"),
             angle_min=-0.5,
             angle_max=0.5,
             angle_increment=0.5,

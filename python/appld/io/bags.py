@@ -13,9 +13,12 @@ Conventions (the same for reading and writing):
   ``range_max`` or NaN is no return (many drivers report 0 or NaN for it) and becomes
   ``+inf``.  Consequently finite readings outside that interval do not survive a write/read
   round trip; they come back as ``+inf``.
-- Frames are not transformed (there is no tf here): poses, goal and map are taken in the
-  frames they were recorded in, and a goal or map whose ``frame_id`` differs from the
-  odometry's is reported with a warning.
+- Scans are moved into the base frame (the odometry's ``child_frame_id``) with the laser's
+  mount from ``/tf_static`` or ``/tf`` (:mod:`appld.io.mount` says how).  Poses, goal and
+  map are taken in the frames they were recorded in, and a goal or map whose ``frame_id``
+  differs from the odometry's is reported with a warning.
+- What the import did and warned about is kept in the demonstration's
+  ``meta["import"]`` (saved with it).
 - ``region_labels`` are evaluation-only ground truth with no ROS message; ``write_bag`` does
   not store them.
 """
@@ -37,12 +40,13 @@ try:
     from rosbags.rosbag1 import Writer as Writer1
     from rosbags.rosbag2 import StoragePlugin
     from rosbags.rosbag2 import Writer as Writer2
-    from rosbags.typesys import Stores, get_typestore
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 except ImportError as e:
     raise missing_extra("rosbags", "bags", "reading and writing ROS bags") from e
 from tqdm import tqdm
 
 from appld.demonstration import Demonstration, StaticMap, first_non_increasing
+from appld.io.mount import chain, mount_summary, planar_pose, scans_in_base_frame, transform_matrix
 
 LASER_SCAN = "sensor_msgs/msg/LaserScan"
 ODOMETRY = "nav_msgs/msg/Odometry"
@@ -51,6 +55,8 @@ TWIST_STAMPED = "geometry_msgs/msg/TwistStamped"
 JOY = "sensor_msgs/msg/Joy"
 POSE_STAMPED = "geometry_msgs/msg/PoseStamped"
 OCCUPANCY_GRID = "nav_msgs/msg/OccupancyGrid"
+TF_MESSAGE = "tf2_msgs/msg/TFMessage"
+TF_TOPICS = ("/tf_static", "/tf")
 
 JACKAL_JOY_SCALE = (0.4, 1.4)
 """(m/s, rad/s) per unit axis deflection: Jackal's teleop_twist_joy configuration."""
@@ -72,6 +78,8 @@ def read_bag(
     joy_scale=JACKAL_JOY_SCALE,
     use_header_stamps=False,
     progress=None,
+    *,
+    laser_pose=None,
 ) -> Demonstration:
     """Build a demonstration from a ROS 1 ``.bag`` file or a ROS 2 bag directory.
 
@@ -86,6 +94,12 @@ def read_bag(
     re-send it); without it the goal is the final odometry pose, which is where a complete
     demonstration ended.  ``map`` names an OccupancyGrid topic whose last message becomes the
     static map.  ``progress`` shows a tqdm bar; ``None`` means "when stderr is a terminal".
+
+    The scans are moved into the base frame (the odometry's ``child_frame_id``) using the
+    chain of transforms from the scan's ``frame_id`` found in ``/tf_static`` (and, for
+    links only published there, the first ``/tf`` message carrying them).  ``laser_pose``
+    (x, y, yaw of an upright laser in the base frame) overrides the bag's transforms.  A scan
+    in another frame with no transform to the base frame is used as it is, with a warning.
 
     Every problem with the bag — unreadable, missing or empty topic, wrong message type,
     time stamps that do not strictly increase, inconsistent scans — is a ``ValueError``
@@ -117,7 +131,9 @@ def read_bag(
         )
 
     try:
-        messages = _read_topics(path, wanted, use_header_stamps, progress)
+        messages = _read_topics(
+            path, wanted, dict.fromkeys(TF_TOPICS, (TF_MESSAGE,)), use_header_stamps, progress
+        )
     except _TopicError:
         raise
     except Exception as e:
@@ -128,7 +144,24 @@ def read_bag(
             f"bag {str(path)!r} is unreadable (corrupt or truncated?): {type(e).__name__}: {e}"
         ) from e
 
+    info = {"warnings": []}
     fields = _topic(scan, lambda: _scans(messages[scan]))
+    base_frame = _frame(messages[odom][0][1].child_frame_id)
+    mount = _mount(messages, _frame(messages[scan][0][1].header.frame_id), base_frame, laser_pose, info)
+    if mount is not None:
+        fields.update(
+            _topic(
+                scan,
+                lambda: scans_in_base_frame(
+                    fields["ranges"],
+                    fields["angle_min"],
+                    fields["angle_increment"],
+                    fields["range_min"],
+                    fields["range_max"],
+                    mount,
+                ),
+            )
+        )
     fields.update(_topic(odom, lambda: _odometry(messages[odom])))
     if joy is not None:
         fields.update(_topic(joy, lambda: _joy_commands(messages[joy], joy_axes, joy_scale)))
@@ -142,20 +175,27 @@ def read_bag(
     if map is not None:
         fields["static_map"] = _topic(map, lambda: _static_map(messages[map], odom_frame))
     try:
-        return Demonstration(**fields)
+        return Demonstration(**fields, meta={"import": info})
     except ValueError as e:
         raise ValueError(f"bag {str(path)!r}: {e}") from e
 
 
-def write_bag(demo: Demonstration, path, version=1, storage="sqlite3") -> None:
+def write_bag(
+    demo: Demonstration, path, version=1, storage="sqlite3", *, laser_pose=(0.0, 0.0, 0.0), stamp_offset=0.0
+) -> None:
     """Write ``demo`` as a bag that :func:`read_bag` (and ROS tools) read back.
 
     ``version=1`` writes a ROS 1 ``.bag`` file (``storage`` is then ignored); ``version=2`` a
     ROS 2 bag directory with ``storage`` ``"sqlite3"`` or ``"mcap"``.  Topics: ``/scan``
     (LaserScan, ranges as float32), ``/odom`` (Odometry), ``/cmd_vel`` (Twist),
     ``/move_base_simple/goal`` (PoseStamped, at the first time stamp) and ``/map``
-    (OccupancyGrid, if the demonstration has one).  Header stamps equal the receive times,
-    so either reading mode gives the same clock.  Existing paths are not overwritten.
+    (OccupancyGrid, if the demonstration has one) and ``/tf_static`` (TFMessage: the laser
+    frame ``base_laser`` at ``laser_pose`` = (x, y, yaw) in ``base_link``).  The scans are
+    written as they are, i.e. as a laser at ``laser_pose`` saw them; with the default
+    (at the base origin, facing forward) reading gives the demonstration back.  Header stamps
+    are the receive times plus ``stamp_offset`` seconds, so by default either reading mode
+    gives the same clock (a non-zero offset imitates a sensor on another clock).  Existing
+    paths are not overwritten.
     """
     path = Path(path)
     if path.exists():
@@ -164,6 +204,8 @@ def write_bag(demo: Demonstration, path, version=1, storage="sqlite3") -> None:
         if path.suffix != ".bag":
             raise ValueError(f"a ROS 1 bag path must end in .bag (readers rely on it), got {str(path)!r}")
         typestore = get_typestore(Stores.ROS1_NOETIC)
+        # Noetic's store lacks tf2_msgs; its ROS 1 definition is this one line.
+        typestore.register(get_types_from_msg("geometry_msgs/TransformStamped[] transforms", TF_MESSAGE))
         writer = Writer1(path)
         serialize = typestore.serialize_ros1
     elif version == 2:
@@ -176,13 +218,15 @@ def write_bag(demo: Demonstration, path, version=1, storage="sqlite3") -> None:
     else:
         raise ValueError(f"version must be 1 (ROS 1 .bag) or 2 (ROS 2 bag directory), got {version!r}")
 
-    make = _MessageFactory(typestore)
+    make = _MessageFactory(typestore, float(stamp_offset))
     start = min(demo.scan_times[0], demo.odom_times[0], demo.cmd_times[0])
+    mount = _pose_triple(laser_pose, "laser_pose")
     streams = [
         ("/scan", LASER_SCAN, demo.scan_times, make.scans(demo)),
         ("/odom", ODOMETRY, demo.odom_times, make.odometry(demo)),
         ("/cmd_vel", TWIST, demo.cmd_times, make.twists(demo)),
         ("/move_base_simple/goal", POSE_STAMPED, [start], [make.goal(demo, start)]),
+        ("/tf_static", TF_MESSAGE, [start], [make.tf_static("base_link", "base_laser", mount, start)]),
     ]
     if demo.static_map is not None:
         streams.append(("/map", OCCUPANCY_GRID, [start], [make.static_map(demo.static_map, start)]))
@@ -199,8 +243,9 @@ def write_bag(demo: Demonstration, path, version=1, storage="sqlite3") -> None:
             writer.write(connections[i], ns, serialize(msg, connections[i].msgtype))
 
 
-def _read_topics(path, wanted, use_header_stamps, progress):
-    """``{topic: [(time, message), ...]}`` for the wanted topics, after checking their types."""
+def _read_topics(path, wanted, optional, use_header_stamps, progress):
+    """``{topic: [(time, message), ...]}`` for the wanted topics, after checking their types,
+    and for those ``optional`` topics the bag has with the expected type."""
     with AnyReader([path], default_typestore=get_typestore(Stores.LATEST)) as reader:
         topics = reader.topics
         for topic, types in wanted.items():
@@ -212,9 +257,10 @@ def _read_topics(path, wanted, use_header_stamps, progress):
                     f"topic {topic!r} in bag {str(path)!r} carries "
                     f"{found or 'several message types'}, expected {' or '.join(types)}"
                 )
-        connections = [c for c in reader.connections if c.topic in wanted]
-        messages = {topic: [] for topic in wanted}
-        total = sum(topics[topic].msgcount for topic in wanted)
+        present = {t for t, types in optional.items() if t in topics and topics[t].msgtype in types}
+        connections = [c for c in reader.connections if c.topic in wanted or c.topic in present]
+        messages = {topic: [] for topic in [*wanted, *present]}
+        total = sum(topics[topic].msgcount for topic in messages)
         show = sys.stderr.isatty() if progress is None else bool(progress)
         for connection, receive_ns, raw in tqdm(
             reader.messages(connections=connections),
@@ -230,8 +276,8 @@ def _read_topics(path, wanted, use_header_stamps, progress):
             else:
                 t = receive_ns // 1_000_000_000 + (receive_ns % 1_000_000_000) * 1e-9
             messages[connection.topic].append((t, msg))
-    for topic, received in messages.items():
-        if not received:
+    for topic in wanted:
+        if not messages[topic]:
             raise _TopicError(f"topic {topic!r} in bag {str(path)!r} has no messages")
     return messages
 
@@ -316,6 +362,57 @@ def _joy_commands(received, axes, scale):
     return dict(cmd_times=_times(received), commands=commands)
 
 
+def _frame(name):
+    # tf2 frame ids carry no leading slash; ROS 1 recordings often do.
+    return name.lstrip("/")
+
+
+def _pose_triple(value, name):
+    try:
+        pose = [float(v) for v in value]
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be numbers (x, y, yaw), got {value!r}") from None
+    if len(pose) != 3 or not all(math.isfinite(v) for v in pose):
+        raise ValueError(f"{name} must be three finite numbers (x, y, yaw), got {value!r}")
+    return pose
+
+
+def _mount(messages, scan_frame, base_frame, laser_pose, info):
+    """The laser's 4 × 4 pose in the base frame, or None when the scans are already there."""
+    if laser_pose is not None:
+        matrix = planar_pose(*_pose_triple(laser_pose, "laser_pose"))
+        info["laser_mount"] = dict(source="laser_pose", **mount_summary(matrix))
+        return matrix
+    if not scan_frame or scan_frame == base_frame:
+        info["laser_mount"] = dict(source="scan already in the base frame")
+        return None
+    edges = {}
+    for topic in TF_TOPICS:  # /tf_static first: its links win over /tf's
+        for _, msg in messages.get(topic, ()):
+            for tf in msg.transforms:
+                key = (_frame(tf.header.frame_id), _frame(tf.child_frame_id))
+                if key not in edges:
+                    t, q = tf.transform.translation, tf.transform.rotation
+                    edges[key] = transform_matrix((t.x, t.y, t.z), (q.x, q.y, q.z, q.w))
+    matrix, path = chain(edges, base_frame, scan_frame)
+    if matrix is None:
+        _warn(
+            info,
+            f"scans are in frame {scan_frame!r} but the robot's base frame (the odometry's child_frame_id) "
+            f"is {base_frame!r}, and no /tf_static or /tf transform connects them; the scans are used as if "
+            f"the laser sat at the base origin facing forward (give its mount with laser_pose / --laser-pose x,y,yaw)",
+        )
+        info["laser_mount"] = dict(source="none (no transform found)")
+        return None
+    info["laser_mount"] = dict(source="tf", frames=path, **mount_summary(matrix))
+    return matrix
+
+
+def _warn(info, message):
+    info["warnings"].append(message)
+    warnings.warn(message, stacklevel=4)
+
+
 def _check_frame(msg, odom_frame, what):
     if msg.header.frame_id != odom_frame:
         warnings.warn(
@@ -358,12 +455,13 @@ def _nanoseconds(t):
 class _MessageFactory:
     """Builds typestore message objects, hiding the ROS 1 / ROS 2 header difference."""
 
-    def __init__(self, typestore):
+    def __init__(self, typestore, stamp_offset=0.0):
         self.types = typestore.types
         self.ros1 = "seq" in self.types["std_msgs/msg/Header"].__dataclass_fields__
+        self.stamp_offset = stamp_offset
 
     def _header(self, t, frame, seq=0):
-        ns = _nanoseconds(t)
+        ns = _nanoseconds(t + self.stamp_offset)
         stamp = self.types["builtin_interfaces/msg/Time"](sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
         extra = {"seq": seq} if self.ros1 else {}
         return self.types["std_msgs/msg/Header"](stamp=stamp, frame_id=frame, **extra)
@@ -409,6 +507,15 @@ class _MessageFactory:
                     twist=t[TWIST](linear=self._vector(x=v), angular=self._vector(z=w)), covariance=zeros
                 ),
             )
+
+    def tf_static(self, parent, child, pose, t):
+        x, y, yaw = pose
+        q = self._pose(x, y, yaw).orientation
+        transform = self.types["geometry_msgs/msg/Transform"](translation=self._vector(x=x, y=y), rotation=q)
+        stamped = self.types["geometry_msgs/msg/TransformStamped"](
+            header=self._header(t, parent), child_frame_id=child, transform=transform
+        )
+        return self.types[TF_MESSAGE](transforms=[stamped])
 
     def twists(self, demo):
         for v, w in demo.commands:

@@ -1,0 +1,169 @@
+"""Bags as real robots record them: an offset laser, keyboard teleop, idle time, other clocks.
+
+Every bag is made here from a simulated drive (appld.sim.human in jackal_maze): the laser
+scans of a mounted laser are ray cast by the simulator from the laser's own pose.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from appld.demonstration import Demonstration
+from appld.io import read_bag, write_bag
+from appld.io.mount import planar_pose, scans_in_base_frame, transform_matrix
+from appld.native.simulator import Simulator
+from appld.sim import human, make_world
+
+BACKWARD = (-0.1, 0.0, math.pi)  # 0.1 m behind the base, facing backwards
+ROBOT_RADIUS = 0.15  # metres kept clear around the base: inside the Jackal's 0.21 × 0.165 half-body
+
+
+@pytest.fixture(scope="module")
+def world():
+    return make_world("jackal_maze", 0)
+
+
+@pytest.fixture(scope="module")
+def drive(world):
+    return human(world, seed=0)
+
+
+def pose_at(demo, t):
+    i = np.clip(np.searchsorted(demo.odom_times, t), 0, len(demo.odom_times) - 1)
+    return demo.poses[i]
+
+
+def with_fields(demo, **changes):
+    fields = dict(
+        scan_times=demo.scan_times,
+        ranges=demo.ranges,
+        angle_min=demo.angle_min,
+        angle_increment=demo.angle_increment,
+        range_min=demo.range_min,
+        range_max=demo.range_max,
+        odom_times=demo.odom_times,
+        poses=demo.poses,
+        velocities=demo.velocities,
+        cmd_times=demo.cmd_times,
+        commands=demo.commands,
+        goal=demo.goal,
+    )
+    fields.update(changes)
+    return Demonstration(**fields)
+
+
+def mounted_scans(world, demo, mount):
+    """The scans a laser at ``mount`` (x, y, yaw in the base frame) sees along the drive."""
+    sim = Simulator(world)
+    x, y, yaw = mount
+    ranges = np.empty_like(demo.ranges)
+    for i, t in enumerate(demo.scan_times):
+        px, py, pyaw = pose_at(demo, t)
+        c, s = math.cos(pyaw), math.sin(pyaw)
+        sim.reset((px + c * x - s * y, py + s * x + c * y, pyaw + yaw))
+        ranges[i] = sim.scan(seed=i)
+    return ranges
+
+
+def end_points(demo):
+    """World (x, y) of every return, placed by the odometry pose at the scan's time."""
+    poses = np.array([pose_at(demo, t) for t in demo.scan_times])
+    bearing = poses[:, 2:3] + demo.angles[None, :]
+    finite = np.isfinite(demo.ranges)
+    r = np.where(finite, demo.ranges, 0.0)
+    return poses, (poses[:, 0:1] + r * np.cos(bearing))[finite], (poses[:, 1:2] + r * np.sin(bearing))[finite]
+
+
+def own_cell_free(demo, cell=0.05):
+    """Fraction of scan frames whose robot disc (ROBOT_RADIUS) holds no return of any scan:
+    mis-mounted scans map walls where the robot drives."""
+    poses, x, y = end_points(demo)
+    hits = set(zip(np.floor(x / cell).astype(int), np.floor(y / cell).astype(int)))
+    reach = int(math.ceil(ROBOT_RADIUS / cell))
+    free = 0
+    for px, py, _ in poses:
+        cx, cy = int(math.floor(px / cell)), int(math.floor(py / cell))
+        free += not any(
+            (cx + dx, cy + dy) in hits
+            for dx in range(-reach, reach + 1)
+            for dy in range(-reach, reach + 1)
+            if math.hypot(dx * cell, dy * cell) <= ROBOT_RADIUS
+        )
+    return free / len(poses)
+
+
+def on_walls(world, demo):
+    """Fraction of returns that end on a wall of the known world: just inside is free, just
+    beyond (along the beam) occupied."""
+    poses, x, y = end_points(demo)
+    bearing = np.arctan2(
+        y - np.repeat(poses[:, 1], np.isfinite(demo.ranges).sum(1)),
+        x - np.repeat(poses[:, 0], np.isfinite(demo.ranges).sum(1)),
+    )
+    out = world.occupied_at(x + 0.05 * np.cos(bearing), y + 0.05 * np.sin(bearing))
+    inside = ~world.occupied_at(x - 0.05 * np.cos(bearing), y - 0.05 * np.sin(bearing))
+    return float((out & inside).mean())
+
+
+@pytest.fixture(scope="module")
+def backward_bag(world, drive, tmp_path_factory):
+    demo = drive.slice(drive.scan_times[0], drive.scan_times[0] + 20.0)
+    laser = with_fields(demo, ranges=mounted_scans(world, demo, BACKWARD))
+    path = tmp_path_factory.mktemp("mount") / "backward.bag"
+    write_bag(laser, path, laser_pose=BACKWARD)
+    return demo, laser, path
+
+
+def test_backward_laser_is_moved_into_the_base_frame(world, backward_bag):
+    _, laser, path = backward_bag
+    imported = read_bag(path, progress=False)
+    mount = imported.meta["import"]["laser_mount"]
+    assert mount["source"] == "tf" and mount["frames"] == ["base_link", "base_laser"]
+    assert (mount["x"], mount["y"], abs(mount["yaw"])) == pytest.approx((-0.1, 0.0, math.pi))
+    # The grid turns with the laser: its first beam, -135° on the laser, looks 45° left of the base.
+    assert imported.angle_min == pytest.approx(laser.angle_min + math.pi)
+    before, after = own_cell_free(laser), own_cell_free(imported)
+    print(f"own cell free: {before:.3f} as recorded, {after:.3f} in the base frame")
+    assert before < 0.5 and after >= 0.95
+    assert on_walls(world, laser) < 0.5 and on_walls(world, imported) > 0.95
+    # A return of the laser is within the mount's 0.1 m of its base-frame range.
+    assert imported.range_max == pytest.approx(laser.range_max + 0.1)
+
+
+def test_laser_pose_overrides_the_bag(backward_bag):
+    _, _, path = backward_bag
+    given = read_bag(path, laser_pose=BACKWARD, progress=False)
+    assert given.meta["import"]["laser_mount"]["source"] == "laser_pose"
+    np.testing.assert_array_equal(given.ranges, read_bag(path, progress=False).ranges)
+    level = read_bag(path, laser_pose=(0, 0, 0), progress=False)
+    assert level.angle_min == pytest.approx(-3 * math.pi / 4)
+
+
+def test_pure_rotations_are_exact():
+    ranges = np.array([[1.0, 2.0, np.inf, 4.0]])
+    flip = transform_matrix((0, 0, 0.3), (1.0, 0.0, 0.0, 0.0))  # 180° about x: upside down
+    out = scans_in_base_frame(ranges, -0.6, 0.4, 0.1, 10.0, flip)
+    np.testing.assert_array_equal(out["ranges"], [[4.0, np.inf, 2.0, 1.0]])
+    assert out["angle_min"] == pytest.approx(-0.6)  # symmetric grid: yaw 0 - angle_max
+    turned = scans_in_base_frame(ranges, -0.6, 0.4, 0.1, 10.0, planar_pose(0, 0, math.pi / 2))
+    np.testing.assert_array_equal(turned["ranges"], ranges)
+    assert turned["angle_min"] == pytest.approx(math.pi / 2 - 0.6)
+
+
+def test_translated_wall_is_re_projected():
+    # A laser 1 m ahead of the base sees a wall x = 3 (base frame) straight ahead at 2 m.
+    angles = np.linspace(-0.3, 0.3, 61)
+    ranges = (2.0 / np.cos(angles))[None, :]
+    out = scans_in_base_frame(ranges, -0.3, 0.01, 0.1, 10.0, planar_pose(1.0, 0.0, 0.0))
+    bearing = -0.3 + 0.01 * np.arange(61)
+    seen = np.abs(bearing) <= math.atan(2.0 * math.tan(0.3) / 3.0)  # the wall's part the laser saw
+    np.testing.assert_allclose(out["ranges"][0, seen], 3.0 / np.cos(bearing[seen]), rtol=1e-9)
+    assert np.isinf(out["ranges"][0, ~seen]).all()
+    assert (out["range_min"], out["range_max"]) == (0.0, 11.0)
+
+
+def test_tilted_laser_is_refused():
+    tilted = transform_matrix((0, 0, 0), (math.sin(0.1), 0.0, 0.0, math.cos(0.1)))
+    with pytest.raises(ValueError, match=r"tilted 11\.5°"):
+        scans_in_base_frame(np.ones((1, 3)), -0.5, 0.5, 0.1, 10.0, tilted)

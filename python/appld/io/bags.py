@@ -400,7 +400,8 @@ def _mount(messages, scan_frame, base_frame, laser_pose, info):
             info,
             f"scans are in frame {scan_frame!r} but the robot's base frame (the odometry's child_frame_id) "
             f"is {base_frame!r}, and no /tf_static or /tf transform connects them; the scans are used as if "
-            f"the laser sat at the base origin facing forward (give its mount with laser_pose / --laser-pose x,y,yaw)",
+            f"the laser sat at the base origin facing forward "
+            f"(give its mount with laser_pose / --laser-pose x,y,yaw)",
         )
         info["laser_mount"] = dict(source="none (no transform found)")
         return None

@@ -12,6 +12,7 @@ import pytest
 from appld.demonstration import Demonstration
 from appld.io import read_bag, write_bag
 from appld.io.mount import planar_pose, scans_in_base_frame, transform_matrix
+from appld.io.teleop import hold_commands
 from appld.native.simulator import Simulator
 from appld.sim import human, make_world
 
@@ -167,3 +168,61 @@ def test_tilted_laser_is_refused():
     tilted = transform_matrix((0, 0, 0), (math.sin(0.1), 0.0, 0.0, math.cos(0.1)))
     with pytest.raises(ValueError, match=r"tilted 11\.5°"):
         scans_in_base_frame(np.ones((1, 3)), -0.5, 0.5, 0.1, 10.0, tilted)
+
+
+# --- keyboard teleop ----------------------------------------------------------------------
+
+
+def keyboard(demo, period=0.5):
+    """The drive's commands as a keyboard teleop publishes them: one message per ``period``."""
+    keep = np.r_[True, np.diff(np.floor((demo.cmd_times - demo.cmd_times[0]) / period)) > 0]
+    return with_fields(demo, cmd_times=demo.cmd_times[keep], commands=demo.commands[keep])
+
+
+def test_hold_rule_by_hand():
+    cmd_times, commands = np.array([0.0, 3.0]), np.array([[0.5, 0.0], [0.2, 0.1]])
+    odom_times = np.round(0.1 * np.arange(51), 9)
+    rest = (odom_times < 0.2) | (odom_times >= 1.5) & (odom_times < 3.2)
+    velocities = np.where(rest[:, None], 0.0, 0.4) * np.array([1.0, 0.0])
+    times, held, info = hold_commands(cmd_times, commands, odom_times, velocities)
+    np.testing.assert_array_equal(times, odom_times)  # the messages fall on odometry stamps
+    # Command 0 holds until the robot's 1.7 s rest from 1.5 s; command 1 (a 0.2 s rest) to the end.
+    expected = np.where(times[:, None] < 1.5, commands[0], np.where(times[:, None] >= 3.0, commands[1], 0.0))
+    np.testing.assert_array_equal(held, expected)
+    assert info["scored_before"] == pytest.approx(6 / 51) and info["scored_after"] == 1.0
+    times, held, _ = hold_commands(cmd_times, commands, odom_times, velocities, hold=1.0)
+    inside = (times < 1.0) | (times >= 3.0) & (times < 4.0)
+    np.testing.assert_array_equal(np.any(held != 0, axis=1), inside)
+    np.testing.assert_array_equal(
+        hold_commands(cmd_times, commands, odom_times, velocities, hold=0)[0], cmd_times
+    )
+
+
+def test_keyboard_commands_hold_between_messages(tmp_path, drive):
+    demo = drive.slice(drive.scan_times[0], drive.scan_times[0] + 20.0)
+    keys = keyboard(demo)
+    write_bag(keys, tmp_path / "keys.bag")
+    imported = read_bag(tmp_path / "keys.bag", progress=False)
+    info = imported.meta["import"]["commands"]
+    print(f"scored: {info['scored_before']:.3f} as recorded, {info['scored_after']:.3f} held")
+    assert info["messages"] == len(keys.cmd_times) == 40
+    assert info["scored_before"] < 0.55 and info["scored_after"] == 1.0
+    # The odometry follows the drive's commands, so the robot never rests: every sample holds
+    # the newest message.
+    source = np.searchsorted(keys.cmd_times, imported.cmd_times + 1e-7, side="right") - 1
+    np.testing.assert_allclose(imported.commands, keys.commands[source])
+    np.testing.assert_allclose(
+        imported.cmd_times, demo.odom_times[demo.odom_times >= keys.cmd_times[0] - 1e-7]
+    )
+
+
+def test_joystick_rate_commands_are_unchanged(tmp_path, drive):
+    demo = drive.slice(drive.scan_times[0], drive.scan_times[0] + 10.0)
+    joystick = keyboard(demo, period=0.1)  # 10 Hz, evenly spaced
+    write_bag(joystick, tmp_path / "joy.bag")
+    imported = read_bag(tmp_path / "joy.bag", progress=False)
+    as_recorded = read_bag(tmp_path / "joy.bag", cmd_hold=0, progress=False)
+    assert imported.meta["import"]["commands"]["rule"] == "regular stream, as recorded"
+    np.testing.assert_array_equal(imported.cmd_times, as_recorded.cmd_times)
+    np.testing.assert_array_equal(imported.commands, as_recorded.commands)
+    np.testing.assert_allclose(imported.commands, joystick.commands)

@@ -47,6 +47,7 @@ from tqdm import tqdm
 
 from appld.demonstration import Demonstration, StaticMap, first_non_increasing
 from appld.io.mount import chain, mount_summary, planar_pose, scans_in_base_frame, transform_matrix
+from appld.io.teleop import hold_commands
 
 LASER_SCAN = "sensor_msgs/msg/LaserScan"
 ODOMETRY = "nav_msgs/msg/Odometry"
@@ -80,6 +81,7 @@ def read_bag(
     progress=None,
     *,
     laser_pose=None,
+    cmd_hold=None,
 ) -> Demonstration:
     """Build a demonstration from a ROS 1 ``.bag`` file or a ROS 2 bag directory.
 
@@ -100,6 +102,11 @@ def read_bag(
     links only published there, the first ``/tf`` message carrying them).  ``laser_pose``
     (x, y, yaw of an upright laser in the base frame) overrides the bag's transforms.  A scan
     in another frame with no transform to the base frame is used as it is, with a warning.
+
+    Sparse (keyboard) commands are held between messages and resampled at the odometry's
+    stamps; ``cmd_hold`` (seconds) caps each hold, 0 keeps the messages as recorded, and a
+    regular stream (no gap over 0.25 s, e.g. a joystick at ≥ 10 Hz) is always kept as
+    recorded by default.  :mod:`appld.io.teleop` states the rule.
 
     Every problem with the bag — unreadable, missing or empty topic, wrong message type,
     time stamps that do not strictly increase, inconsistent scans — is a ``ValueError``
@@ -167,6 +174,10 @@ def read_bag(
         fields.update(_topic(joy, lambda: _joy_commands(messages[joy], joy_axes, joy_scale)))
     else:
         fields.update(_topic(cmd, lambda: _twist_commands(messages[cmd])))
+    times, held, info["commands"] = hold_commands(
+        fields["cmd_times"], fields["commands"], fields["odom_times"], fields["velocities"], cmd_hold
+    )
+    fields["cmd_times"], fields["commands"] = times, held
     odom_frame = messages[odom][0][1].header.frame_id
     if goal is not None:
         fields["goal"] = _topic(goal, lambda: _goal(messages[goal], odom_frame))
@@ -399,7 +410,7 @@ def _mount(messages, scan_frame, base_frame, laser_pose, info):
         _warn(
             info,
             f"scans are in frame {scan_frame!r} but the robot's base frame (the odometry's child_frame_id) "
-            f"is {base_frame!r}, and no /tf_static or /tf transform connects them; the scans are used as if "
+            f"is {base_frame or '(not named)'!r}, and no /tf_static or /tf transform connects them; the scans are used as if "
             f"the laser sat at the base origin facing forward "
             f"(give its mount with laser_pose / --laser-pose x,y,yaw)",
         )

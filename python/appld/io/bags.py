@@ -410,8 +410,8 @@ def _mount(messages, scan_frame, base_frame, laser_pose, info):
         _warn(
             info,
             f"scans are in frame {scan_frame!r} but the robot's base frame (the odometry's child_frame_id) "
-            f"is {base_frame or '(not named)'!r}, and no /tf_static or /tf transform connects them; the scans are used as if "
-            f"the laser sat at the base origin facing forward "
+            f"is {base_frame or '(not named)'!r}, and no /tf_static or /tf transform connects them; "
+            f"the scans are used as if the laser sat at the base origin facing forward "
             f"(give its mount with laser_pose / --laser-pose x,y,yaw)",
         )
         info["laser_mount"] = dict(source="none (no transform found)")

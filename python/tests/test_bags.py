@@ -435,8 +435,11 @@ def test_distinct_topics_required(tmp_path):
 def test_map_round_trip_keeps_unknown(tmp_path):
     demo = make_demo()
     write_bag(demo, tmp_path / "m", version=2)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")  # same frame for goal, map and odometry: no warning
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         read = read_bag(tmp_path / "m", map="/map", goal="/move_base_simple/goal", progress=False)
+    # Same frame for goal, map and odometry: no frame warning (the random goal is off the map).
+    assert not [w for w in caught if "frame" in str(w.message)]
+    assert read.meta["import"]["warnings"] == [str(w.message) for w in caught]
     assert read.static_map.occupancy[2, 3] == 255 and read.static_map.occupancy[1, 1] == 37
     assert math.isclose(read.static_map.map_resolution, 0.05, rel_tol=1e-7)

@@ -45,9 +45,10 @@ except ImportError as e:
     raise missing_extra("rosbags", "bags", "reading and writing ROS bags") from e
 from tqdm import tqdm
 
-from appld.demonstration import Demonstration, StaticMap, first_non_increasing
+from appld.demonstration import ARRAYS, SCAN_GEOMETRY, Demonstration, StaticMap, first_non_increasing
 from appld.io.mount import chain, mount_summary, planar_pose, scans_in_base_frame, transform_matrix
-from appld.io.teleop import hold_commands
+from appld.io.quality import check_streams
+from appld.io.teleop import IDLE_MIN, IDLE_PAD, active_span, hold_commands, is_regular
 
 LASER_SCAN = "sensor_msgs/msg/LaserScan"
 ODOMETRY = "nav_msgs/msg/Odometry"
@@ -82,6 +83,10 @@ def read_bag(
     *,
     laser_pose=None,
     cmd_hold=None,
+    trim_idle=True,
+    start=None,
+    end=None,
+    goal_pose=None,
 ) -> Demonstration:
     """Build a demonstration from a ROS 1 ``.bag`` file or a ROS 2 bag directory.
 
@@ -107,6 +112,20 @@ def read_bag(
     stamps; ``cmd_hold`` (seconds) caps each hold, 0 keeps the messages as recorded, and a
     regular stream (no gap over 0.25 s, e.g. a joystick at ≥ 10 Hz) is always kept as
     recorded by default.  :mod:`appld.io.teleop` states the rule.
+
+    ``start`` / ``end`` cut the recording by hand, in seconds from its start (the earliest
+    scan, odometry or command sample on the clock in use).  Then, with ``trim_idle``, idle
+    time longer than 1 s at either end (no command asking for motion and the robot at rest)
+    is trimmed to 0.5 s before the first and after the last activity.
+
+    ``goal_pose`` (x, y[, yaw]) gives the goal in the odometry frame; without a yaw it takes
+    the final pose's heading.  It and ``goal`` exclude each other.  A goal more than 1 m from
+    where the drive ended is reported with a warning.
+
+    Data-quality problems (:mod:`appld.io.quality`) are warnings, except streams that do not
+    overlap in time or span more than 24 h, which are errors.  Every warning, the mount,
+    the command rule, the trimmed seconds and the goal's source are recorded in the
+    result's ``meta["import"]``.
 
     Every problem with the bag — unreadable, missing or empty topic, wrong message type,
     time stamps that do not strictly increase, inconsistent scans — is a ``ValueError``
@@ -137,8 +156,11 @@ def read_bag(
             f"{'joy' if joy is not None else 'cmd'}={command_topic!r} goal={goal!r} map={map!r}"
         )
 
+    if goal is not None and goal_pose is not None:
+        raise ValueError(f"give a goal topic ({goal!r}) or goal coordinates ({goal_pose!r}), not both")
+    given_goal = None if goal_pose is None else _goal_coordinates(goal_pose)
     try:
-        messages = _read_topics(
+        messages, skew = _read_topics(
             path, wanted, dict.fromkeys(TF_TOPICS, (TF_MESSAGE,)), use_header_stamps, progress
         )
     except _TopicError:
@@ -174,21 +196,53 @@ def read_bag(
         fields.update(_topic(joy, lambda: _joy_commands(messages[joy], joy_axes, joy_scale)))
     else:
         fields.update(_topic(cmd, lambda: _twist_commands(messages[cmd])))
+    cmd_times = fields["cmd_times"]
+    held_until = cmd_times[-1] + (math.inf if cmd_hold is None else cmd_hold)
+    spans = {
+        f"scans {scan}": (fields["scan_times"][0], fields["scan_times"][-1]),
+        f"odometry {odom}": (fields["odom_times"][0], fields["odom_times"][-1]),
+        f"commands {command_topic}"
+        + (" (held)" if held_until > cmd_times[-1] and not is_regular(cmd_times) else ""): (
+            cmd_times[0],
+            cmd_times[-1] if is_regular(cmd_times) else held_until,
+        ),
+    }
+    try:
+        found, info["quality"] = check_streams(spans, cmd_times, fields["ranges"], skew)
+    except ValueError as e:
+        raise ValueError(f"bag {str(path)!r}: {e}") from e
+    for message in found:
+        _warn(info, message)
+
+    t0, t1 = _window(fields, start, end, trim_idle, info)
     times, held, info["commands"] = hold_commands(
         fields["cmd_times"], fields["commands"], fields["odom_times"], fields["velocities"], cmd_hold
     )
     fields["cmd_times"], fields["commands"] = times, held
     odom_frame = messages[odom][0][1].header.frame_id
-    if goal is not None:
-        fields["goal"] = _topic(goal, lambda: _goal(messages[goal], odom_frame))
-    else:
-        fields["goal"] = fields["poses"][-1]
     if map is not None:
-        fields["static_map"] = _topic(map, lambda: _static_map(messages[map], odom_frame))
+        fields["static_map"] = _topic(map, lambda: _static_map(messages[map], odom_frame, info))
     try:
-        return Demonstration(**fields, meta={"import": info})
+        demo = Demonstration(**fields, goal=fields["poses"][-1], meta={"import": info})
+        if t0 is not None:
+            demo = demo.slice(t0, t1)
     except ValueError as e:
         raise ValueError(f"bag {str(path)!r}: {e}") from e
+
+    if given_goal is not None:
+        x, y, yaw = given_goal
+        source = "given"
+        if yaw is None:
+            yaw, source = float(demo.poses[-1, 2]), "given (heading of the final pose)"
+    elif goal is not None:
+        x, y, yaw = _topic(goal, lambda: _goal(messages[goal], odom_frame, info))
+        source = f"last message on {goal}"
+    else:
+        x, y, yaw = (float(v) for v in demo.poses[-1])
+        source = "the final odometry pose (no goal topic or coordinates given)"
+    _check_goal(x, y, demo, info)
+    info["goal"] = dict(source=source, x=float(x), y=float(y), yaw=float(yaw))
+    return _replace(demo, goal=(x, y, yaw), meta={"import": info})
 
 
 def write_bag(
@@ -256,7 +310,8 @@ def write_bag(
 
 def _read_topics(path, wanted, optional, use_header_stamps, progress):
     """``{topic: [(time, message), ...]}`` for the wanted topics, after checking their types,
-    and for those ``optional`` topics the bag has with the expected type."""
+    and for those ``optional`` topics the bag has with the expected type; and for each wanted
+    topic with headers the largest |header.stamp - receive time|."""
     with AnyReader([path], default_typestore=get_typestore(Stores.LATEST)) as reader:
         topics = reader.topics
         for topic, types in wanted.items():
@@ -271,6 +326,7 @@ def _read_topics(path, wanted, optional, use_header_stamps, progress):
         present = {t for t, types in optional.items() if t in topics and topics[t].msgtype in types}
         connections = [c for c in reader.connections if c.topic in wanted or c.topic in present]
         messages = {topic: [] for topic in [*wanted, *present]}
+        skew = {}
         total = sum(topics[topic].msgcount for topic in messages)
         show = sys.stderr.isatty() if progress is None else bool(progress)
         for connection, receive_ns, raw in tqdm(
@@ -281,16 +337,17 @@ def _read_topics(path, wanted, optional, use_header_stamps, progress):
             desc=f"reading {path.name}",
         ):
             msg = reader.deserialize(raw, connection.msgtype)
-            if use_header_stamps and hasattr(msg, "header"):
-                stamp = msg.header.stamp
-                t = stamp.sec + stamp.nanosec * 1e-9
-            else:
-                t = receive_ns // 1_000_000_000 + (receive_ns % 1_000_000_000) * 1e-9
+            t = receive_ns // 1_000_000_000 + (receive_ns % 1_000_000_000) * 1e-9
+            if hasattr(msg, "header"):
+                stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+                skew[connection.topic] = max(skew.get(connection.topic, 0.0), abs(stamp - t))
+                if use_header_stamps:
+                    t = stamp
             messages[connection.topic].append((t, msg))
     for topic in wanted:
         if not messages[topic]:
             raise _TopicError(f"topic {topic!r} in bag {str(path)!r} has no messages")
-    return messages
+    return messages, skew
 
 
 def _topic(topic, convert):
@@ -422,27 +479,118 @@ def _mount(messages, scan_frame, base_frame, laser_pose, info):
 
 def _warn(info, message):
     info["warnings"].append(message)
-    warnings.warn(message, stacklevel=4)
+    warnings.warn(message, stacklevel=3)
 
 
-def _check_frame(msg, odom_frame, what):
+def _check_frame(msg, odom_frame, what, info):
     if msg.header.frame_id != odom_frame:
-        warnings.warn(
+        _warn(
+            info,
             f"{what} is in frame {msg.header.frame_id!r} but odometry in {odom_frame!r}; "
             f"no transform is applied",
-            stacklevel=4,
         )
 
 
-def _goal(received, odom_frame):
+def _goal(received, odom_frame, info):
     msg = received[-1][1]
-    _check_frame(msg, odom_frame, "goal")
-    return np.array([msg.pose.position.x, msg.pose.position.y, _yaw(msg.pose.orientation)])
+    _check_frame(msg, odom_frame, "goal", info)
+    return msg.pose.position.x, msg.pose.position.y, _yaw(msg.pose.orientation)
 
 
-def _static_map(received, odom_frame):
+def _goal_coordinates(value):
+    """(x, y, yaw or None) from a sequence or an "x,y[,yaw]" string."""
+    parts = value.split(",") if isinstance(value, str) else value
+    try:
+        numbers = [float(v) for v in parts]
+    except (TypeError, ValueError):
+        raise ValueError(f"goal must be x,y or x,y,yaw (numbers, odometry frame), got {value!r}") from None
+    if len(numbers) not in (2, 3):
+        raise ValueError(f"goal must be x,y or x,y,yaw, got {len(numbers)} numbers: {value!r}")
+    if not all(math.isfinite(v) for v in numbers):
+        raise ValueError(f"goal ({', '.join(f'{v:g}' for v in numbers)}) must be finite")
+    return numbers[0], numbers[1], numbers[2] if len(numbers) == 3 else None
+
+
+GOAL_DISTANCE = 1.0
+"""Metres between goal and the drive's end beyond which the goal is reported."""
+
+
+def _check_goal(x, y, demo, info):
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise ValueError(f"goal ({x:g}, {y:g}) must be finite")
+    grid = demo.static_map
+    if grid is not None:
+        height, width = grid.occupancy.shape
+        x0, y0 = grid.map_origin
+        x1, y1 = x0 + width * grid.map_resolution, y0 + height * grid.map_resolution
+        if not (x0 <= x < x1 and y0 <= y < y1):
+            _warn(
+                info,
+                f"goal ({x:.3f}, {y:.3f}) lies outside the static map "
+                f"[{x0:.3f}, {x1:.3f}) × [{y0:.3f}, {y1:.3f})",
+            )
+    ex, ey = demo.poses[-1, :2]
+    distance = math.hypot(x - ex, y - ey)
+    if distance > GOAL_DISTANCE:
+        _warn(
+            info,
+            f"goal ({x:.3f}, {y:.3f}) is {distance:.2f} m from where the drive ended ({ex:.3f}, {ey:.3f})",
+        )
+
+
+def _window(fields, start, end, trim_idle, info):
+    """[t0, t1) to keep: the hand cut, then idle ends trimmed; (None, None) keeps everything."""
+    names = ("scan_times", "odom_times", "cmd_times")
+    first = min(float(fields[n][0]) for n in names)
+    last = max(float(fields[n][-1]) for n in names)
+    for value, name in ((start, "start"), (end, "end")):
+        if value is not None and not math.isfinite(value):
+            raise ValueError(f"{name} must be a finite number of seconds, got {value}")
+    t0 = first if start is None else first + float(start)
+    t1 = last if end is None else first + float(end)
+    if not t0 < t1:
+        raise ValueError(
+            f"the cut [start {start} s, end {end} s] keeps nothing of the recording's {last - first:.2f} s "
+            f"(seconds from its first sample)"
+        )
+    lead = tail = 0.0
+    if trim_idle:
+        cmd = (fields["cmd_times"] >= t0) & (fields["cmd_times"] <= t1)
+        odo = (fields["odom_times"] >= t0) & (fields["odom_times"] <= t1)
+        span = active_span(
+            fields["cmd_times"][cmd], fields["commands"][cmd], fields["odom_times"][odo], fields["velocities"][odo]
+        )
+        if span is None:
+            _warn(info, "the robot never moves and no command asks it to: nothing was demonstrated")
+        else:
+            if span[0] - t0 > IDLE_MIN:
+                lead = span[0] - IDLE_PAD - t0
+                t0 = span[0] - IDLE_PAD
+            if t1 - span[1] > IDLE_MIN:
+                tail = t1 - span[1] - IDLE_PAD
+                t1 = span[1] + IDLE_PAD
+    info["window"] = dict(
+        start_s=t0 - first,
+        end_s=t1 - first,
+        recording_s=last - first,
+        idle_leading_s=lead,
+        idle_trailing_s=tail,
+    )
+    if (t0, t1) == (first, last):
+        return None, None
+    return t0, float(np.nextafter(t1, np.inf))
+
+
+def _replace(demo, **changes):
+    fields = {name: getattr(demo, name) for name in ARRAYS + SCAN_GEOMETRY}
+    fields.update(static_map=demo.static_map, region_labels=demo.region_labels, region_names=demo.region_names)
+    fields.update(changes)
+    return Demonstration(**fields)
+
+
+def _static_map(received, odom_frame, info):
     msg = received[-1][1]
-    _check_frame(msg, odom_frame, "map")
+    _check_frame(msg, odom_frame, "map", info)
     info = msg.info
     if abs(_yaw(info.origin.orientation)) > 1e-9:
         raise ValueError(

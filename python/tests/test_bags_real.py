@@ -226,3 +226,130 @@ def test_joystick_rate_commands_are_unchanged(tmp_path, drive):
     np.testing.assert_array_equal(imported.cmd_times, as_recorded.cmd_times)
     np.testing.assert_array_equal(imported.commands, as_recorded.commands)
     np.testing.assert_allclose(imported.commands, joystick.commands)
+
+
+# --- idle time, goal, data quality --------------------------------------------------------
+
+
+def on_ros_clock(demo, offset=1.7e9):
+    return with_fields(
+        demo,
+        scan_times=demo.scan_times + offset,
+        odom_times=demo.odom_times + offset,
+        cmd_times=demo.cmd_times + offset,
+    )
+
+
+def parked(demo, before, after):
+    """``demo`` with the robot parked ``before`` s ahead of it and ``after`` s behind it: scans
+    and odometry keep coming, the operator sends one zero command when parking."""
+    scan_dt, odom_dt = 0.1, 0.02
+    t0, t1 = demo.scan_times[0], demo.odom_times[-1]
+
+    def pad(times, values, dt, first, last):
+        ahead = t0 - dt * np.arange(round(before / dt), 0, -1)
+        behind = t1 + dt * np.arange(1, round(after / dt) + 1)
+        return np.r_[ahead, times, behind], np.r_[[first] * len(ahead), values, [last] * len(behind)]
+
+    scan_times, ranges = pad(demo.scan_times, demo.ranges, scan_dt, demo.ranges[0], demo.ranges[-1])
+    odom_times, poses = pad(demo.odom_times, demo.poses, odom_dt, demo.poses[0], demo.poses[-1])
+    _, velocities = pad(demo.odom_times, demo.velocities, odom_dt, np.zeros(2), np.zeros(2))
+    return with_fields(
+        demo,
+        scan_times=scan_times,
+        ranges=ranges,
+        odom_times=odom_times,
+        poses=poses,
+        velocities=velocities,
+        cmd_times=np.r_[demo.cmd_times, t1 + odom_dt],
+        commands=np.r_[demo.commands, [[0.0, 0.0]]],
+    )
+
+
+def test_parked_ends_are_trimmed(tmp_path, drive):
+    demo = keyboard(drive.slice(5.0, 20.0))
+    bag = tmp_path / "parked.bag"
+    write_bag(parked(demo, before=3.0, after=6.0), bag)
+    imported = read_bag(bag, progress=False)
+    window = imported.meta["import"]["window"]
+    print(f"trimmed {window['idle_leading_s']:.2f} s ahead, {window['idle_trailing_s']:.2f} s behind")
+    # Activity runs from the drive's first command (5.0 s) to its last moving odometry sample.
+    last_moving = demo.odom_times[np.abs(demo.velocities).max(axis=1) > 0.02][-1]
+    assert window["idle_leading_s"] == pytest.approx(3.0 - 0.5, abs=1e-6)
+    assert window["idle_trailing_s"] == pytest.approx(demo.odom_times[-1] + 6.0 - last_moving - 0.5, abs=1e-6)
+    assert imported.scan_times[0] >= 4.5 - 1e-6 and imported.odom_times[-1] <= last_moving + 0.5 + 1e-6
+    kept = read_bag(bag, trim_idle=False, progress=False)
+    assert kept.duration == pytest.approx(demo.duration + 9.0, abs=1e-6)
+    cut = read_bag(bag, trim_idle=False, start=1.0, end=10.0, progress=False)
+    assert cut.odom_times[0] == pytest.approx(2.0 + 1.0, abs=1e-6) and cut.odom_times[-1] == pytest.approx(
+        12.0
+    )
+    with pytest.raises(ValueError, match="keeps nothing"):
+        read_bag(bag, start=8.0, end=3.0, progress=False)
+
+
+def test_goal_coordinates(tmp_path, drive):
+    demo = drive.slice(0.0, 5.0)
+    write_bag(demo, tmp_path / "g.bag")
+    given = read_bag(tmp_path / "g.bag", goal_pose="1.5,-2", progress=False)
+    np.testing.assert_allclose(given.goal, [1.5, -2.0, given.poses[-1, 2]])
+    assert given.meta["import"]["goal"]["source"] == "given (heading of the final pose)"
+    assert any("goal (1.500, -2.000) is" in w for w in given.meta["import"]["warnings"])
+    final = read_bag(tmp_path / "g.bag", progress=False)
+    assert final.meta["import"]["goal"]["source"].startswith("the final odometry pose")
+    topic = read_bag(tmp_path / "g.bag", goal="/move_base_simple/goal", progress=False)
+    assert topic.meta["import"]["goal"]["source"] == "last message on /move_base_simple/goal"
+    with pytest.raises(ValueError, match=r"goal \(1, nan\) must be finite"):
+        read_bag(tmp_path / "g.bag", goal_pose=(1.0, float("nan")), progress=False)
+    with pytest.raises(ValueError, match=r"x,y or x,y,yaw.*'1,2,3,4'"):
+        read_bag(tmp_path / "g.bag", goal_pose="1,2,3,4", progress=False)
+    with pytest.raises(ValueError, match="not both"):
+        read_bag(tmp_path / "g.bag", goal="/move_base_simple/goal", goal_pose=(0, 0), progress=False)
+
+
+def test_header_stamps_from_another_clock(tmp_path, drive):
+    demo = on_ros_clock(drive.slice(0.0, 5.0))
+    bag = tmp_path / "clock"
+    write_bag(demo, bag, version=2, stamp_offset=100.0 - 1.7e9)  # sensors stamp with sim time
+    with pytest.warns(
+        UserWarning, match=r"'/scan': header stamps and receive times differ by up to 1699999900"
+    ):
+        read = read_bag(bag, progress=False)
+    assert read.meta["import"]["quality"]["stamp_skew_s"]["/scan"] == pytest.approx(1.7e9 - 100.0, abs=1e-3)
+    # Header stamps for scans and odometry, receive times for the headerless Twist commands.
+    with pytest.raises(ValueError, match=r"span 472222\.2 h .*different clocks"):
+        read_bag(bag, use_header_stamps=True, progress=False)
+
+
+def test_streams_that_do_not_overlap(tmp_path, drive):
+    demo = drive.slice(0.0, 5.0)
+    late = with_fields(demo, cmd_times=demo.cmd_times + 10.0)
+    write_bag(late, tmp_path / "late.bag")
+    with pytest.raises(ValueError, match=r"do not overlap in time: scans /scan \[0\.000, 4\.900\]"):
+        read_bag(tmp_path / "late.bag", progress=False)
+
+
+@pytest.mark.parametrize("blind, message", [(1.0, "no returns at all"), (0.75, "75 % of the scans' beams")])
+def test_blind_lidar_warns(tmp_path, drive, blind, message):
+    demo = drive.slice(0.0, 5.0)
+    ranges = demo.ranges.copy()
+    ranges[:, : int(blind * ranges.shape[1])] = np.inf
+    write_bag(with_fields(demo, ranges=ranges), tmp_path / "blind.bag")
+    with pytest.warns(UserWarning, match=message):
+        read = read_bag(tmp_path / "blind.bag", progress=False)
+    assert read.meta["import"]["quality"]["no_return_fraction"] >= blind
+    saved = tmp_path / "blind.npz"
+    read.save(saved)
+    assert any(message in w for w in Demonstration.load(saved).meta["import"]["warnings"])
+
+
+def test_keyboard_mcap_bag_imports(tmp_path, drive):
+    keys = keyboard(on_ros_clock(drive.slice(0.0, 10.0)))
+    write_bag(keys, tmp_path / "keys.bag")
+    write_bag(keys, tmp_path / "keys_mcap", version=2, storage="mcap")
+    with pytest.warns(UserWarning, match="commands are sparse: 20 messages at 2.0 Hz"):
+        mcap = read_bag(tmp_path / "keys_mcap", progress=False)
+    ros1 = read_bag(tmp_path / "keys.bag", progress=False)
+    np.testing.assert_allclose(mcap.cmd_times, ros1.cmd_times, rtol=0, atol=1e-6)
+    np.testing.assert_array_equal(mcap.commands, ros1.commands)
+    assert mcap.meta["import"]["commands"]["scored_after"] == 1.0

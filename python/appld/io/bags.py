@@ -558,7 +558,10 @@ def _window(fields, start, end, trim_idle, info):
         cmd = (fields["cmd_times"] >= t0) & (fields["cmd_times"] <= t1)
         odo = (fields["odom_times"] >= t0) & (fields["odom_times"] <= t1)
         span = active_span(
-            fields["cmd_times"][cmd], fields["commands"][cmd], fields["odom_times"][odo], fields["velocities"][odo]
+            fields["cmd_times"][cmd],
+            fields["commands"][cmd],
+            fields["odom_times"][odo],
+            fields["velocities"][odo],
         )
         if span is None:
             _warn(info, "the robot never moves and no command asks it to: nothing was demonstrated")
@@ -583,7 +586,9 @@ def _window(fields, start, end, trim_idle, info):
 
 def _replace(demo, **changes):
     fields = {name: getattr(demo, name) for name in ARRAYS + SCAN_GEOMETRY}
-    fields.update(static_map=demo.static_map, region_labels=demo.region_labels, region_names=demo.region_names)
+    fields.update(
+        static_map=demo.static_map, region_labels=demo.region_labels, region_names=demo.region_names
+    )
     fields.update(changes)
     return Demonstration(**fields)
 

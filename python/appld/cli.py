@@ -4,8 +4,9 @@ Subcommands::
 
     appld simulate --world jackal_maze --demonstrator human|planted [--seed S] [-o demo.npz]
     appld simulate --run --world W --planner dwa|eband [--params P.yaml] [--seed S] [--time-limit T]
-    appld import-bag BAG -o demo.npz [--scan /scan --odom /odom --cmd /cmd_vel --goal T --map T
-                                      --joy T --header-stamps]
+    appld import-bag BAG -o demo.npz [--scan /scan --odom /odom --cmd /cmd_vel --goal T|x,y[,yaw]
+                                      --map T --joy T --header-stamps --laser-pose x,y,yaw
+                                      --cmd-hold S --start T --end T --keep-idle]
     appld tune demo.npz [more.npz ...] --planner dwa -o model.json [--workers N] [--seed S]
                [--max-evals N] [--validate trials=3,candidates=8 | --no-validate]
     appld map demo.npz -o DIR [--resolution R] [--margin M]   (occupancy map of the scans)
@@ -256,7 +257,9 @@ def _add_import_bag(subparsers) -> None:
     p = subparsers.add_parser(
         "import-bag",
         help="convert a ROS bag into a demonstration (.npz)",
-        description="Read a ROS 1 .bag file or a ROS 2 bag directory into a demonstration.",
+        description="Read a ROS 1 .bag file or a ROS 2 bag directory into a demonstration: scans "
+        "moved into the base frame, sparse (keyboard) commands held between messages, idle ends "
+        "trimmed, data-quality problems reported.",
     )
     p.add_argument("bag", metavar="BAG", help="ROS 1 .bag file or ROS 2 bag directory")
     p.add_argument("-o", "--output", metavar="demo.npz", required=True, help="where to save it")
@@ -264,39 +267,126 @@ def _add_import_bag(subparsers) -> None:
     p.add_argument("--odom", default="/odom", help="Odometry topic (default /odom)")
     p.add_argument("--cmd", default="/cmd_vel", help="Twist/TwistStamped command topic (default /cmd_vel)")
     p.add_argument("--joy", default=None, help="Joy topic to read commands from instead of --cmd")
-    p.add_argument("--goal", default=None, help="PoseStamped goal topic (default: the final pose)")
+    p.add_argument(
+        "--goal",
+        default=None,
+        metavar="TOPIC|x,y[,yaw]",
+        help="PoseStamped goal topic, or the goal's coordinates in the odometry frame "
+        "(default: the final pose)",
+    )
     p.add_argument("--map", default=None, help="OccupancyGrid topic for the static map")
     p.add_argument(
         "--header-stamps",
         action="store_true",
         help="time stamps from header.stamp instead of the receive time",
     )
+    p.add_argument(
+        "--laser-pose",
+        default=None,
+        metavar="x,y,yaw",
+        help="the laser's mount in the base frame (m, m, rad), instead of the bag's /tf_static and /tf",
+    )
+    p.add_argument(
+        "--cmd-hold",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="hold each command at most this long (the base's cmd_vel timeout); 0 keeps the messages "
+        "as recorded (default: sparse commands hold until the next one or until the robot rests 0.5 s)",
+    )
+    p.add_argument(
+        "--start",
+        type=float,
+        default=None,
+        metavar="T",
+        help="cut before T s from the recording's first sample",
+    )
+    p.add_argument(
+        "--end", type=float, default=None, metavar="T", help="cut after T s from the recording's first sample"
+    )
+    p.add_argument("--keep-idle", action="store_true", help="do not trim idle time at the ends")
     p.set_defaults(func=_cmd_import_bag)
 
 
 def _cmd_import_bag(args) -> int:
+    import os
+    import warnings
+
     from appld.io import read_bag
 
-    parent = Path(args.output).resolve().parent
+    output = Path(args.output)
+    if output.is_dir():
+        raise CliError(f"output {str(output)!r} is a directory; give the demonstration .npz file to write")
+    if output.suffix in (".bag", ".json", ".yaml", ".db3", ".mcap"):
+        raise CliError(f"output {str(output)!r} ends in {output.suffix}: the output is a demonstration .npz")
+    parent = output.resolve().parent
     if not parent.is_dir():
         raise CliError(f"output directory {str(parent)!r} does not exist")
-    demo = read_bag(
-        args.bag,
-        scan=args.scan,
-        odom=args.odom,
-        cmd=args.cmd,
-        goal=args.goal,
-        map=args.map,
-        joy=args.joy,
-        use_header_stamps=args.header_stamps,
-    )
+    if not os.access(parent, os.W_OK):
+        raise CliError(f"output directory {str(parent)!r} is not writable")
+    goal_topic, goal_pose = None, None
+    if args.goal is not None:
+        # A ROS name starts with a letter, "/" or "~"; coordinates start with a digit, sign or dot.
+        if args.goal[:1].isdigit() or args.goal[:1] in "+-.":
+            goal_pose = args.goal
+        else:
+            goal_topic = args.goal
+    laser_pose = None
+    if args.laser_pose is not None:
+        laser_pose = args.laser_pose.split(",")
+        if len(laser_pose) != 3:
+            raise CliError(f"--laser-pose must be x,y,yaw, got {args.laser_pose!r}")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # each one is in meta["import"]["warnings"], printed below
+        demo = read_bag(
+            args.bag,
+            scan=args.scan,
+            odom=args.odom,
+            cmd=args.cmd,
+            goal=goal_topic,
+            map=args.map,
+            joy=args.joy,
+            use_header_stamps=args.header_stamps,
+            laser_pose=laser_pose,
+            cmd_hold=args.cmd_hold,
+            trim_idle=not args.keep_idle,
+            start=args.start,
+            end=args.end,
+            goal_pose=goal_pose,
+        )
+    info = demo.meta["import"]
     print(f"bag        {args.bag}")
     print(
         f"topics     scan {args.scan}, odom {args.odom}, "
         + (f"joy {args.joy}" if args.joy else f"cmd {args.cmd}")
-        + f", goal {args.goal or '(final pose)'}, map {args.map or '(none)'}"
+        + f", goal {goal_topic or '(none)'}, map {args.map or '(none)'}"
         + (", header stamps" if args.header_stamps else ", receive times")
     )
+    mount = info["laser_mount"]
+    print(
+        f"laser      {mount['source']}"
+        + (
+            f": ({mount['x']:.3f}, {mount['y']:.3f}) m, yaw {mount['yaw']:.3f} rad"
+            + (", upside down" if mount["upside_down"] else "")
+            if "x" in mount
+            else ""
+        )
+    )
+    commands = info["commands"]
+    print(
+        f"commands   {commands['messages']} messages, {commands['rule']}; drive time scored "
+        f"{100 * commands['scored_before']:.0f} % -> {100 * commands['scored_after']:.0f} %"
+    )
+    window = info["window"]
+    print(
+        f"kept       {window['start_s']:.2f} .. {window['end_s']:.2f} s of {window['recording_s']:.2f} s "
+        f"(idle trimmed: {window['idle_leading_s']:.2f} s at the start, "
+        f"{window['idle_trailing_s']:.2f} s at the end)"
+    )
+    goal = info["goal"]
+    print(f"goal from  {goal['source']}")
+    for message in info["warnings"]:
+        print(f"appld: warning: {message}", file=sys.stderr)
     _summary(demo)
     demo.save(args.output)
     print(f"saved      {args.output}")

@@ -422,8 +422,11 @@ def test_not_a_bag(tmp_path):
     with pytest.raises(ValueError, match="does not exist"):
         read_bag(tmp_path / "absent.bag", progress=False)
     (tmp_path / "demo.db3").write_bytes(b"")
-    with pytest.raises(ValueError, match=r"must end in \.bag"):
+    with pytest.raises(ValueError, match=r"ROS 2 storage file \(give its directory\)"):
         read_bag(tmp_path / "demo.db3", progress=False)
+    (tmp_path / "demo.txt").write_bytes(b"")
+    with pytest.raises(ValueError, match=r"must end in \.bag"):
+        read_bag(tmp_path / "demo.txt", progress=False)
 
 
 def test_distinct_topics_required(tmp_path):

@@ -189,7 +189,8 @@ def test_hold_rule_by_hand():
     # Command 0 holds until the robot's 1.7 s rest from 1.5 s; command 1 (a 0.2 s rest) to the end.
     expected = np.where(times[:, None] < 1.5, commands[0], np.where(times[:, None] >= 3.0, commands[1], 0.0))
     np.testing.assert_array_equal(held, expected)
-    assert info["scored_before"] == pytest.approx(6 / 51) and info["scored_after"] == 1.0
+    # Moving: 0.2-1.4 s and 3.2-5.0 s (32 samples); 0.2 s and 3.2 s are within 0.25 s of a message.
+    assert info["scored_before"] == pytest.approx(2 / 32) and info["scored_after"] == 1.0
     times, held, _ = hold_commands(cmd_times, commands, odom_times, velocities, hold=1.0)
     inside = (times < 1.0) | (times >= 3.0) & (times < 4.0)
     np.testing.assert_array_equal(np.any(held != 0, axis=1), inside)
@@ -353,3 +354,77 @@ def test_keyboard_mcap_bag_imports(tmp_path, drive):
     np.testing.assert_allclose(mcap.cmd_times, ros1.cmd_times, rtol=0, atol=1e-6)
     np.testing.assert_array_equal(mcap.commands, ros1.commands)
     assert mcap.meta["import"]["commands"]["scored_after"] == 1.0
+
+
+# --- output files and the command line ----------------------------------------------------
+
+
+def test_wrong_kinds_of_file(tmp_path, drive):
+    demo = drive.slice(0.0, 2.0)
+    demo.save(tmp_path / "demo.npz")
+    (tmp_path / "model.json").write_text('{"planner": "dwa"}')
+    write_bag(demo, tmp_path / "demo.bag")
+    write_bag(demo, tmp_path / "ros2", version=2)
+    for given, kind in (("demo.npz", "a demonstration .npz"), ("model.json", "a model .json")):
+        with pytest.raises(
+            ValueError, match=rf"is {kind}.*expected a ROS 1 \.bag file or a ROS 2 bag directory"
+        ):
+            read_bag(tmp_path / given, progress=False)
+    with pytest.raises(ValueError, match="directory without metadata.yaml"):
+        read_bag(tmp_path, progress=False)
+    with pytest.raises(ValueError, match=r"is a ROS 1 bag, not a demonstration \.npz.*appld import-bag"):
+        Demonstration.load(tmp_path / "demo.bag")
+    with pytest.raises(ValueError, match=r"\(a ROS 2 bag\), not a demonstration \.npz"):
+        Demonstration.load(tmp_path / "ros2")
+    with pytest.raises(ValueError, match=r"looks like JSON \(a model"):
+        Demonstration.load(tmp_path / "model.json")
+
+
+def test_save_is_atomic(tmp_path, drive, monkeypatch):
+    demo = drive.slice(0.0, 2.0)
+    target = tmp_path / "demo.npz"
+    target.write_bytes(b"old")
+
+    def fail(*args, **kwargs):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(np, "savez_compressed", fail)
+    with pytest.raises(OSError, match="disk full"):
+        demo.save(target)
+    assert target.read_bytes() == b"old" and sorted(p.name for p in tmp_path.iterdir()) == ["demo.npz"]
+    monkeypatch.undo()
+    demo.save(target)
+    assert Demonstration.load(target).duration == pytest.approx(demo.duration)
+    with pytest.raises(ValueError, match="is a directory"):
+        demo.save(tmp_path)
+
+
+def test_cli_import_of_a_keyboard_recording(tmp_path, drive, capsys):
+    from appld.cli import EXIT_OK, EXIT_USAGE, main
+
+    bag = tmp_path / "parked.bag"
+    write_bag(parked(keyboard(drive.slice(5.0, 20.0)), before=3.0, after=6.0), bag)
+    out = tmp_path / "demo.npz"
+    for target, message in (
+        (tmp_path, "is a directory"),
+        (tmp_path / "no" / "demo.npz", "does not exist"),
+        (tmp_path / "demo.bag", "the output is a demonstration .npz"),
+    ):
+        assert main(["import-bag", str(bag), "-o", str(target)]) == EXIT_USAGE
+        assert message in capsys.readouterr().err
+    assert (
+        main(["import-bag", str(bag), "-o", str(out), "--goal", "3,4.5", "--laser-pose", "0,0,0"]) == EXIT_OK
+    )
+    captured = capsys.readouterr()
+    assert "idle trimmed: 2.50 s at the start" in captured.out
+    assert "goal from  given (heading of the final pose)" in captured.out
+    assert "laser      laser_pose: (0.000, 0.000) m, yaw 0.000 rad" in captured.out
+    # 2 Hz messages, each matched for 0.25 s: 13 of every 25 odometry samples.
+    assert "drive time scored 52 % -> 100 %" in captured.out
+    assert "appld: warning: commands are sparse: 31 messages at 2.0 Hz" in captured.err
+    assert "appld: warning: goal (3.000, 4.500) is" in captured.err
+    saved = Demonstration.load(out)
+    np.testing.assert_allclose(saved.goal[:2], [3.0, 4.5])
+    assert saved.meta["import"]["window"]["idle_leading_s"] == pytest.approx(2.5)
+    assert main(["import-bag", str(bag), "-o", str(out), "--goal", "1,nan"]) == EXIT_USAGE
+    assert "goal (1, nan) must be finite" in capsys.readouterr().err

@@ -134,10 +134,7 @@ def read_bag(
     path = Path(path)
     if not path.exists():
         raise ValueError(f"bag {str(path)!r} does not exist")
-    if path.is_file() and path.suffix != ".bag":
-        raise ValueError(
-            f"bag {str(path)!r}: a ROS 1 bag file must end in .bag; a ROS 2 bag is read from its directory"
-        )
+    _refuse_other_kinds(path)
     command_topic = joy if joy is not None else cmd
     if command_topic is None:
         raise ValueError("read_bag needs a command topic: cmd (Twist) or joy (Joy)")
@@ -348,6 +345,31 @@ def _read_topics(path, wanted, optional, use_header_stamps, progress):
         if not messages[topic]:
             raise _TopicError(f"topic {topic!r} in bag {str(path)!r} has no messages")
     return messages, skew
+
+
+BAG_KINDS = "a ROS 1 .bag file or a ROS 2 bag directory (metadata.yaml with .db3 or .mcap files)"
+
+_OTHER_KINDS = {
+    ".npz": "a demonstration .npz (already imported)",
+    ".json": "a model .json from appld tune",
+    ".yaml": "a YAML file (a ROS 2 bag's metadata.yaml? give its directory)",
+    ".db3": "a ROS 2 storage file (give its directory)",
+    ".mcap": "a ROS 2 storage file (give its directory)",
+}
+
+
+def _refuse_other_kinds(path):
+    """A clear message naming the expected kinds for a path that is evidently no bag."""
+    if path.is_file():
+        if path.suffix in _OTHER_KINDS:
+            raise ValueError(f"bag {str(path)!r} is {_OTHER_KINDS[path.suffix]}; expected {BAG_KINDS}")
+        if path.suffix != ".bag":
+            raise ValueError(
+                f"bag {str(path)!r}: a ROS 1 bag file must end in .bag; a ROS 2 bag is read from its "
+                f"directory (expected {BAG_KINDS})"
+            )
+    elif path.is_dir() and not (path / "metadata.yaml").is_file():
+        raise ValueError(f"bag {str(path)!r} is a directory without metadata.yaml; expected {BAG_KINDS}")
 
 
 def _topic(topic, convert):

@@ -73,13 +73,13 @@ def hold_commands(cmd_times, commands, odom_times, velocities, hold=None):
     """(times, commands, info): the command stream with every moment of the drive covered.
 
     See the module docstring for the rule; ``info`` says which rule applied and how much of
-    the drive (odometry time from the first command on) is scored before and after.
+    the drive (:func:`scored_fraction`) is scored before and after.
     """
     cmd_times, commands = np.asarray(cmd_times, float), np.asarray(commands, float)
     odom_times, velocities = np.asarray(odom_times, float), np.asarray(velocities, float)
     if hold is not None and not (np.isfinite(hold) and hold >= 0):
         raise ValueError(f"cmd_hold must be a non-negative number of seconds, got {hold}")
-    info = dict(messages=len(cmd_times), scored_before=scored_fraction(cmd_times, odom_times))
+    info = dict(messages=len(cmd_times), scored_before=scored_fraction(cmd_times, odom_times, velocities))
     if hold == 0 or (hold is None and is_regular(cmd_times)):
         info.update(rule="as recorded" if hold == 0 else "regular stream, as recorded")
         info["scored_after"] = info["scored_before"]
@@ -111,14 +111,14 @@ def hold_commands(cmd_times, commands, odom_times, velocities, hold=None):
     times = np.union1d(cmd_times, extra[close > 1e-6])
     source = np.searchsorted(cmd_times, times, side="right") - 1
     held = np.where((times < ends[source])[:, None], commands[source], 0.0)
-    info["scored_after"] = scored_fraction(times, odom_times)
+    info["scored_after"] = scored_fraction(times, odom_times, velocities)
     return times, held, info
 
 
-def scored_fraction(cmd_times, odom_times) -> float:
-    """Fraction of odometry moments from the first command on with a command at most
-    ``SCORE_WINDOW`` before them."""
-    moments = odom_times[odom_times >= cmd_times[0]]
+def scored_fraction(cmd_times, odom_times, velocities) -> float:
+    """Fraction of the drive's moments (odometry samples from the first command on in which
+    the robot is not at rest) with a command at most ``SCORE_WINDOW`` before them."""
+    moments = odom_times[(odom_times >= cmd_times[0]) & ~_at_rest(velocities)]
     if len(moments) == 0:
         return 0.0
     last = cmd_times[np.searchsorted(cmd_times, moments, side="right") - 1]

@@ -370,7 +370,7 @@ def test_wrong_kinds_of_file(tmp_path, drive):
             ValueError, match=rf"is {kind}.*expected a ROS 1 \.bag file or a ROS 2 bag directory"
         ):
             read_bag(tmp_path / given, progress=False)
-    with pytest.raises(ValueError, match="directory without metadata.yaml"):
+    with pytest.raises(ValueError, match=r"directory without metadata\.yaml"):
         read_bag(tmp_path, progress=False)
     with pytest.raises(ValueError, match=r"is a ROS 1 bag, not a demonstration \.npz.*appld import-bag"):
         Demonstration.load(tmp_path / "demo.bag")
@@ -428,3 +428,18 @@ def test_cli_import_of_a_keyboard_recording(tmp_path, drive, capsys):
     assert saved.meta["import"]["window"]["idle_leading_s"] == pytest.approx(2.5)
     assert main(["import-bag", str(bag), "-o", str(out), "--goal", "1,nan"]) == EXIT_USAGE
     assert "goal (1, nan) must be finite" in capsys.readouterr().err
+
+
+def test_imported_keyboard_drive_tunes_below_the_defaults(tmp_path, drive):
+    import appld
+    from appld.learn.optimize import optimize
+
+    keys = keyboard(parked(drive.slice(10.0, 18.0), before=2.0, after=3.0))
+    write_bag(keys, tmp_path / "keys.bag")
+    demo = read_bag(tmp_path / "keys.bag", progress=False)
+    assert demo.meta["import"]["commands"]["scored_after"] == 1.0
+    default = appld.bc_loss(demo, "dwa")
+    tuned = optimize(demo, "dwa", max_evals=20, workers=2, progress=False)
+    print(f"BC loss: defaults {default:.4f}, tuned {tuned.loss:.4f} ({tuned.evaluations} evaluations)")
+    assert tuned.loss < default
+    assert appld.bc_loss(demo, "dwa", tuned.params) == pytest.approx(tuned.loss)

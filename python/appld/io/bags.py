@@ -194,15 +194,13 @@ def read_bag(
     else:
         fields.update(_topic(cmd, lambda: _twist_commands(messages[cmd])))
     cmd_times = fields["cmd_times"]
-    held_until = cmd_times[-1] + (math.inf if cmd_hold is None else cmd_hold)
+    # A held command stream lasts as long as its last command is held (hold_commands' rule).
+    as_recorded = cmd_hold == 0 or (cmd_hold is None and is_regular(cmd_times))
+    held_until = cmd_times[-1] + (0.0 if as_recorded else math.inf if cmd_hold is None else cmd_hold)
     spans = {
         f"scans {scan}": (fields["scan_times"][0], fields["scan_times"][-1]),
         f"odometry {odom}": (fields["odom_times"][0], fields["odom_times"][-1]),
-        f"commands {command_topic}"
-        + (" (held)" if held_until > cmd_times[-1] and not is_regular(cmd_times) else ""): (
-            cmd_times[0],
-            cmd_times[-1] if is_regular(cmd_times) else held_until,
-        ),
+        f"commands {command_topic}" + ("" if as_recorded else " (held)"): (cmd_times[0], held_until),
     }
     try:
         found, info["quality"] = check_streams(spans, cmd_times, fields["ranges"], skew)

@@ -11,7 +11,7 @@ import pytest
 
 from appld.demonstration import Demonstration
 from appld.io import read_bag, write_bag
-from appld.io.mount import planar_pose, scans_in_base_frame, transform_matrix
+from appld.io.mount import chain, mount_summary, planar_pose, scans_in_base_frame, transform_matrix
 from appld.io.teleop import hold_commands
 from appld.native.simulator import Simulator
 from appld.sim import human, make_world
@@ -443,3 +443,20 @@ def test_imported_keyboard_drive_tunes_below_the_defaults(tmp_path, drive):
     print(f"BC loss: defaults {default:.4f}, tuned {tuned.loss:.4f} ({tuned.evaluations} evaluations)")
     assert tuned.loss < default
     assert appld.bc_loss(demo, "dwa", tuned.params) == pytest.approx(tuned.loss)
+
+
+def test_transform_chain_over_several_links():
+    # base_footprint -> base_link (0.2 m up), base_link -> mast (0.3 m ahead, turned 90°), and
+    # laser -> mast recorded the other way round (the laser as parent): chained and inverted.
+    edges = {
+        ("base_footprint", "base_link"): transform_matrix((0.0, 0.0, 0.2), (0, 0, 0, 1)),
+        ("base_link", "mast"): planar_pose(0.3, 0.0, math.pi / 2),
+        ("laser", "mast"): np.linalg.inv(planar_pose(0.0, -0.1, 0.0)),
+        ("odom", "base_footprint"): planar_pose(5.0, 5.0, 1.0),
+    }
+    matrix, path = chain(edges, "base_footprint", "laser")
+    assert path == ["base_footprint", "base_link", "mast", "laser"]
+    # 0.1 m to the right of the mast, which faces +y: at x = 0.3 + 0.1, y = 0, turned 90°.
+    np.testing.assert_allclose(matrix[:3, 3], [0.4, 0.0, 0.2], atol=1e-12)
+    assert mount_summary(matrix)["yaw"] == pytest.approx(math.pi / 2)
+    assert chain(edges, "base_footprint", "camera") == (None, None)

@@ -224,7 +224,7 @@ class BagBuilder:
 
     def scan(self, topic, receive_ns, stamp_ns=None, ranges=(1.0, 2.0, 3.0)):
         msg = self.types["sensor_msgs/msg/LaserScan"](
-            header=self.header(receive_ns if stamp_ns is None else stamp_ns, "laser"),
+            header=self.header(receive_ns if stamp_ns is None else stamp_ns, "base_link"),
             angle_min=-0.5,
             angle_max=0.5,
             angle_increment=0.5,
@@ -422,8 +422,11 @@ def test_not_a_bag(tmp_path):
     with pytest.raises(ValueError, match="does not exist"):
         read_bag(tmp_path / "absent.bag", progress=False)
     (tmp_path / "demo.db3").write_bytes(b"")
-    with pytest.raises(ValueError, match=r"must end in \.bag"):
+    with pytest.raises(ValueError, match=r"ROS 2 storage file \(give its directory\)"):
         read_bag(tmp_path / "demo.db3", progress=False)
+    (tmp_path / "demo.txt").write_bytes(b"")
+    with pytest.raises(ValueError, match=r"must end in \.bag"):
+        read_bag(tmp_path / "demo.txt", progress=False)
 
 
 def test_distinct_topics_required(tmp_path):
@@ -435,8 +438,11 @@ def test_distinct_topics_required(tmp_path):
 def test_map_round_trip_keeps_unknown(tmp_path):
     demo = make_demo()
     write_bag(demo, tmp_path / "m", version=2)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")  # same frame for goal, map and odometry: no warning
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         read = read_bag(tmp_path / "m", map="/map", goal="/move_base_simple/goal", progress=False)
+    # Same frame for goal, map and odometry: no frame warning (the random goal is off the map).
+    assert not [w for w in caught if "frame" in str(w.message)]
+    assert read.meta["import"]["warnings"] == [str(w.message) for w in caught]
     assert read.static_map.occupancy[2, 3] == 255 and read.static_map.occupancy[1, 1] == 37
     assert math.isclose(read.static_map.map_resolution, 0.05, rel_tol=1e-7)

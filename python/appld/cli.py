@@ -418,7 +418,24 @@ def _add_tune(subparsers) -> None:
     p.add_argument("--max-evals", type=int, default=120, help="CMA-ES evaluations per context")
     p.add_argument("--window", type=int, default=5, help="mode filter window p, in scans")
     _add_validate_flags(p)
+    p.add_argument(
+        "--force", action="store_true", help="write the model even when the loss did not change with θ"
+    )
     p.set_defaults(func=_cmd_tune)
+
+
+def _writable_file(path: str, what: str) -> None:
+    """Refuses, before any work, a target that cannot be written as a file."""
+    target = Path(path)
+    if target.is_dir():
+        raise CliError(f"{what} {path!r} is a directory, not a file")
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise CliError(f"the folder of {what} {path!r} does not exist")
+    import os
+
+    if not os.access(parent, os.W_OK):
+        raise CliError(f"the folder of {what} {path!r} is not writable")
 
 
 def _add_map(subparsers) -> None:
@@ -491,6 +508,7 @@ def _cmd_tune(args) -> int:
     from appld.tune import tune
 
     validate = _validation(args)
+    _writable_file(args.output, "the model file")
     demos = [Demonstration.load(path) for path in args.demo]
     demo = demos[0]
     model = tune(
@@ -522,6 +540,14 @@ def _cmd_tune(args) -> int:
     if model.report.get("validation"):
         print("\nClosed-loop validation")
         print(validation_summary(model))
+    if model.report.get("flat_loss") and not args.force:
+        print(
+            "appld: error: the BC loss did not change with θ in any search, so these parameters "
+            "mean nothing; not writing the model (check the import: a mirrored laser, the robot "
+            "inside obstacles, no motion), or give --force",
+            file=sys.stderr,
+        )
+        return EXIT_FAILED
     model.save(args.output)
     print(f"\nmodel written to {args.output}")
     return EXIT_OK
@@ -555,6 +581,7 @@ def _add_export(subparsers) -> None:
         help="costmap InflationLayer plugin name(s) to write inflation_radius under "
         "(repeatable; default: inflation_layer and inflater_layer)",
     )
+    p.add_argument("--force", action="store_true", help="export a model tuned on a flat loss")
     p.set_defaults(func=_cmd_export)
 
 
@@ -563,8 +590,20 @@ def _cmd_export(args) -> int:
         raise CliError(f"unknown export format {args.format!r} (known: {', '.join(EXPORT_FORMATS)})")
     if not Path(args.model).is_file():
         raise CliError(f"model file {args.model!r} does not exist")
+    import json
+
     from appld.io.rosparam import DEFAULT_INFLATION_LAYERS, export_rosparam
 
+    with open(args.model, encoding="utf-8") as f:
+        try:
+            flat = bool((json.load(f).get("report") or {}).get("flat_loss"))
+        except (ValueError, AttributeError):
+            flat = False  # the exporter's own parser names what is wrong with the file
+    if flat and not args.force:
+        raise CliError(
+            f"{args.model!r} was tuned on a loss that did not change with θ: its parameters mean "
+            "nothing (give --force to export them anyway)"
+        )
     index = export_rosparam(
         args.model, args.output, inflation_layers=tuple(args.inflation_layer or DEFAULT_INFLATION_LAYERS)
     )

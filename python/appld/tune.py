@@ -11,6 +11,7 @@ import dataclasses
 import functools
 import math
 import time
+import warnings
 
 import numpy as np
 
@@ -197,6 +198,16 @@ def tune(
             )
             for k in range(k_total)
         ]
+    searches = results + ([whole] if k_total > 1 else [])
+    flat = all(r.evaluations > 1 and r.worst_loss == r.loss for r in searches)
+    if flat:
+        warnings.warn(
+            "the BC loss did not change with the planner's parameters in any search "
+            f"(every evaluation scored {whole.loss:.6g}): the planner's commands do not depend on θ "
+            "on this demonstration (e.g. it never moves: scans mirrored or the robot inside "
+            "obstacles?), so the tuned parameters mean nothing",
+            stacklevel=2,
+        )
     chosen = [(r.params, r.loss) for r in results]
     validation = None
     if validate:
@@ -259,6 +270,8 @@ def tune(
         "classifier": classifier_report,
         # The search's own best loss per context (before closed-loop validation).
         "search_loss": [r.loss for r in results],
+        # True when no search saw the loss change with θ: the model says nothing.
+        "flat_loss": bool(flat),
         "validation": validation,
         "seed": int(seed),
         "max_evals": int(max_evals),

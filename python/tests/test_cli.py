@@ -249,3 +249,52 @@ def test_tune_takes_several_demonstrations(bwi_npz, tmp_path, capsys):
     model = appld.load_model(path)
     # The same hallway twice is one context met in both files.
     assert len(model.contexts) == 1 and model.contexts[0].demos == [0, 1]
+
+
+def test_tune_checks_its_output_before_the_work(bwi_npz, tmp_path, capsys):
+    argv = ["tune", str(bwi_npz), "--planner", "eband", "--max-evals", "2", "--no-validate"]
+    assert main([*argv, "-o", str(tmp_path)]) == EXIT_USAGE
+    assert "is a directory" in capsys.readouterr().err
+    assert main([*argv, "-o", str(tmp_path / "no" / "m.json")]) == EXIT_USAGE
+    assert "does not exist" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []  # nothing written, not even a temporary
+
+
+def test_a_flat_loss_is_refused_unless_forced(tmp_path, capsys):
+    # A robot that never moves and is never told to: every θ replays as the same zeros.
+    from appld.native.planning import World
+    from appld.sim import make_world
+
+    spec = make_world("jackal_maze", 0)
+    t = np.arange(0.0, 4.0, 0.1)
+    pose = np.array(spec.regions[0].start)
+    scan = World(spec.occupancy, spec.resolution, spec.origin).scan(pose)
+    demo = Demonstration(
+        scan_times=t,
+        ranges=np.tile(scan.ranges, (t.size, 1)),
+        angle_min=scan.angle_min,
+        angle_increment=scan.angle_increment,
+        range_min=scan.range_min,
+        range_max=scan.range_max,
+        odom_times=t,
+        poses=np.tile(pose, (t.size, 1)),
+        velocities=np.zeros((t.size, 2)),
+        cmd_times=t,
+        commands=np.zeros((t.size, 2)),
+        goal=pose,
+        static_map=spec.static_map(),
+    )
+    path = tmp_path / "still.npz"
+    demo.save(path)
+    model = tmp_path / "m.json"
+    argv = ["tune", str(path), "-o", str(model), "--max-evals", "3", "--no-validate"]
+    with pytest.warns(UserWarning, match="did not change"):
+        assert main(argv) == EXIT_FAILED
+    assert "not writing the model" in capsys.readouterr().err and not model.exists()
+    with pytest.warns(UserWarning, match="did not change"):
+        assert main([*argv, "--force"]) == EXIT_OK
+    assert main(["export", str(model), "--format", "rosparam", "-o", str(tmp_path / "p")]) == EXIT_USAGE
+    assert "--force" in capsys.readouterr().err
+    assert (
+        main(["export", str(model), "--format", "rosparam", "-o", str(tmp_path / "p"), "--force"]) == EXIT_OK
+    )

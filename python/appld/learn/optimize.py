@@ -39,7 +39,9 @@ class OptimizeResult:
     and after every generation, `runs` the number of CMA-ES runs (the first and its
     restarts), and `archive` the best `archive_size` distinct evaluated θs as (loss,
     params) pairs, lowest loss first (ties in the order of θ, so any number of workers
-    gives the same archive): closed-loop validation picks its candidates from it."""
+    gives the same archive): closed-loop validation picks its candidates from it.
+    `worst_loss` is the highest loss evaluated: equal to `loss`, the loss did not
+    change with θ anywhere the search looked."""
 
     params: dict
     loss: float
@@ -49,6 +51,7 @@ class OptimizeResult:
     runs: int = 0
     wall_time: float = 0.0
     archive: list = field(default_factory=list)
+    worst_loss: float = math.nan
 
 
 def default_workers() -> int:
@@ -116,6 +119,10 @@ class _Objective:
     @property
     def evaluations(self) -> int:
         return len(self._memo)
+
+    def worst(self) -> float:
+        with self._memo_lock:
+            return max(self._memo.values(), default=math.nan)
 
     def best(self, count: int) -> list:
         """The `count` lowest-loss distinct θs evaluated so far, as (loss, θ) pairs."""
@@ -309,4 +316,5 @@ def optimize(
         runs,
         time.perf_counter() - started,
         [(loss, _param_dict(objective.spec, theta)) for loss, theta in objective.best(archive_size)],
+        objective.worst(),
     )

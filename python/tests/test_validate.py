@@ -184,7 +184,5 @@ def test_without_a_static_map_the_check_drives_on_the_map_of_the_scans(curve_dem
     assert not world.occupancy[rows, cols].any()
     config = ValidationConfig(trials=1, candidates=1, course=False)
     segment = (float(demo.scan_times[0]), float(demo.cmd_times[-1]))
-    chosen, report, _ = validate_contexts(
-        demo, "dwa", [_search([(0.0, CURVE_THETA)])], [[(0, segment)]], config
-    )
+    _, report, _ = validate_contexts(demo, "dwa", [_search([(0.0, CURVE_THETA)])], [[(0, segment)]], config)
     assert report["world"] == "scans" and report["contexts"][0]["tried"][0]["outcomes"] == ["success"]

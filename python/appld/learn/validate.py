@@ -40,8 +40,8 @@ class ValidationConfig:
     more than `min_distance` in the unit box of the parameter bounds, Euclidean), each
     driven `trials` times; a leg's time limit is `time_factor` × the demonstrator's time
     plus `time_margin` seconds. `unknown_reach`: see `validation_world`. `course` also
-    drives the whole demonstrated route with the adaptive model. `seed` seeds the trials (trial t of every candidate gets the same
-    noise)."""
+    drives the whole demonstrated route with the adaptive model. `seed` seeds the trials
+    (trial t of every candidate gets the same noise)."""
 
     trials: int = 3
     candidates: int = 8

@@ -146,11 +146,20 @@ class Model:
         }
 
     def save(self, path) -> None:
+        """Writes the model file atomically: a temporary file in the same folder, flushed to
+        disk, then renamed over `path`; on any failure nothing is left behind."""
         text = json.dumps(self.to_dict(), indent=1, allow_nan=True)
         tmp = f"{os.fspath(path)}.tmp"
-        with open(tmp, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
+        try:
+            with open(tmp, "w") as f:
+                f.write(text)
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.isfile(tmp):
+                os.remove(tmp)
+            raise
 
     @classmethod
     def from_dict(cls, d) -> Model:

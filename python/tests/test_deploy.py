@@ -219,3 +219,22 @@ def test_bad_input(model, model_path, tmp_path, world):
     # the BWIBot's LiDAR has 682 beams: a Jackal model cannot drive it
     with pytest.raises(ValueError, match="682 beams"):
         run_model(Simulator(world, robot="bwibot"), model_path, world.regions[0].start, world.regions[0].goal)
+
+
+def test_a_failed_save_leaves_nothing_behind(model, tmp_path):
+    target = tmp_path / "m.json"
+    model.save(target)
+    before = target.read_bytes()
+    (tmp_path / "m.json.tmp").mkdir()  # the temporary cannot be written
+    with pytest.raises(OSError):
+        model.save(target)
+    assert target.read_bytes() == before  # the old file is untouched
+    (tmp_path / "m.json.tmp").rmdir()
+    bad = tmp_path / "bad.json"
+    model.report["unserialisable"] = object()
+    try:
+        with pytest.raises(TypeError):
+            model.save(bad)
+    finally:
+        del model.report["unserialisable"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.json"]

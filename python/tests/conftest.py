@@ -68,3 +68,24 @@ def halves(demo):
 @pytest.fixture(scope="session")
 def two_halves():
     return halves
+
+
+def with_fields(demo, **changes):
+    """`demo`'s recorded streams and goal (no static map, labels or metadata) as a new
+    Demonstration, with `changes` replacing fields."""
+    fields = dict(
+        scan_times=demo.scan_times,
+        ranges=demo.ranges,
+        angle_min=demo.angle_min,
+        angle_increment=demo.angle_increment,
+        range_min=demo.range_min,
+        range_max=demo.range_max,
+        odom_times=demo.odom_times,
+        poses=demo.poses,
+        velocities=demo.velocities,
+        cmd_times=demo.cmd_times,
+        commands=demo.commands,
+        goal=demo.goal,
+    )
+    fields.update(changes)
+    return appld.Demonstration(**fields)

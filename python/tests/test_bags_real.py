@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import with_fields
 
 from appld.demonstration import Demonstration
 from appld.io import read_bag, write_bag
@@ -33,25 +34,6 @@ def drive(world):
 def pose_at(demo, t):
     i = np.clip(np.searchsorted(demo.odom_times, t), 0, len(demo.odom_times) - 1)
     return demo.poses[i]
-
-
-def with_fields(demo, **changes):
-    fields = dict(
-        scan_times=demo.scan_times,
-        ranges=demo.ranges,
-        angle_min=demo.angle_min,
-        angle_increment=demo.angle_increment,
-        range_min=demo.range_min,
-        range_max=demo.range_max,
-        odom_times=demo.odom_times,
-        poses=demo.poses,
-        velocities=demo.velocities,
-        cmd_times=demo.cmd_times,
-        commands=demo.commands,
-        goal=demo.goal,
-    )
-    fields.update(changes)
-    return Demonstration(**fields)
 
 
 def mounted_scans(world, demo, mount):

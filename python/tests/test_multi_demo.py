@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from conftest import halves
+from conftest import halves, with_fields
 
 import appld
 from appld.learn.cluster import cluster_segments, segment_distances
@@ -72,23 +72,17 @@ def test_the_maze_driven_both_ways_gives_four_contexts_not_eight(both_ways):
 
 def test_demonstrations_with_other_scans_are_refused(both_ways, curve_demo):
     with pytest.raises(ValueError, match="one kind of scan"):
-        appld.tune([both_ways[0], _other_beams(curve_demo)], "dwa", max_evals=2)
+        appld.tune(
+            [
+                both_ways[0],
+                with_fields(
+                    curve_demo,
+                    ranges=curve_demo.ranges[:, ::2],
+                    angle_increment=2 * curve_demo.angle_increment,
+                ),
+            ],
+            "dwa",
+            max_evals=2,
+        )
     with pytest.raises(ValueError, match="no demonstration"):
         appld.tune([], "dwa", max_evals=2)
-
-
-def _other_beams(demo):
-    return appld.Demonstration(
-        scan_times=demo.scan_times,
-        ranges=demo.ranges[:, ::2],
-        angle_min=demo.angle_min,
-        angle_increment=2 * demo.angle_increment,
-        range_min=demo.range_min,
-        range_max=demo.range_max,
-        odom_times=demo.odom_times,
-        poses=demo.poses,
-        velocities=demo.velocities,
-        cmd_times=demo.cmd_times,
-        commands=demo.commands,
-        goal=demo.goal,
-    )

@@ -4,7 +4,7 @@ import json
 
 import numpy as np
 import pytest
-from conftest import CURVE_THETA, halves
+from conftest import CURVE_THETA, halves, with_fields
 
 import appld
 from appld.learn.optimize import OptimizeResult
@@ -155,26 +155,9 @@ def test_a_leg_runs_from_the_segments_first_pose_to_its_last(curve_demo):
     assert leg["time_limit"] == pytest.approx(2.0 * (t1 - t0) + 5.0)
 
 
-def _without_map(demo):
-    return appld.Demonstration(
-        scan_times=demo.scan_times,
-        ranges=demo.ranges,
-        angle_min=demo.angle_min,
-        angle_increment=demo.angle_increment,
-        range_min=demo.range_min,
-        range_max=demo.range_max,
-        odom_times=demo.odom_times,
-        poses=demo.poses,
-        velocities=demo.velocities,
-        cmd_times=demo.cmd_times,
-        commands=demo.commands,
-        goal=demo.goal,
-    )
-
-
 @pytest.mark.slow
 def test_without_a_static_map_the_check_drives_on_the_map_of_the_scans(curve_demo):
-    demo = _without_map(curve_demo)
+    demo = with_fields(curve_demo)
     world, source = validation_world(demo)
     assert source == "scans"
     # Every pose the demonstrator drove through is free on the map of its own scans.

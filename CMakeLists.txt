@@ -9,6 +9,18 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(APPLD_BUILD_TESTS "Build the GoogleTest suite and the consumer test" ON)
+# tools/sanitize.sh builds the library and its tests a second time with sanitizers, e.g.
+# -DAPPLD_SANITIZE=address,undefined or =thread. Every target gets the flags (added before
+# any target exists) so that no uninstrumented project code calls into instrumented code.
+set(APPLD_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), empty for none")
+if(APPLD_SANITIZE)
+  add_compile_options(-fsanitize=${APPLD_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${APPLD_SANITIZE})
+  if(APPLD_SANITIZE MATCHES "undefined")
+    # A finding fails the run instead of scrolling past in the log.
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(nlohmann_json 3.2 REQUIRED)
@@ -83,6 +95,7 @@ if(APPLD_BUILD_TESTS AND NOT SKBUILD)
              -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}
              -DCONSUMER_SRC=${CMAKE_CURRENT_SOURCE_DIR}/examples/consumer
              -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test
+             -DSANITIZE=${APPLD_SANITIZE}
              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer_test.cmake)
 
   file(GLOB APPLD_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/*.cpp)

@@ -15,6 +15,7 @@ $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake ninja-build pkg-config clang-format \
   libopencv-imgproc-dev libgtest-dev nlohmann-json3-dev \
+  libasan8 libubsan1 libtsan2 \
   python3-venv python3-dev \
   python3-rosbag python3-sensor-msgs python3-nav-msgs python3-geometry-msgs >/dev/null
 

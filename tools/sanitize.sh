@@ -29,7 +29,8 @@ build() {
 # with the library when cffi opens it.
 libasan=$(gcc -print-file-name=libasan.so)
 libtsan=$(gcc -print-file-name=libtsan.so)
-for lib in "$libasan" "$libtsan"; do
+libstdcxx=$(gcc -print-file-name=libstdc++.so)
+for lib in "$libasan" "$libtsan" "$libstdcxx"; do
   # gcc prints the bare name when it has no such file.
   if [ ! -e "$lib" ]; then
     echo "sanitize: gcc has no $lib (tools/setup.sh installs libasan8, libubsan1, libtsan2)" >&2
@@ -44,12 +45,15 @@ asan_ctest() {
 }
 
 asan_pytest() {
-  # LeakSanitizer is off for Python alone: CPython does not free its interned objects,
-  # modules and arenas at exit, so every run "leaks" thousands of blocks that are not the
-  # library's. The library's own leaks are caught by CTest above. PYTHONMALLOC=malloc
+  # LeakSanitizer is off for Python alone: CPython does not free everything it allocated
+  # before exit (`import numpy` by itself reports 53 leaked blocks), so every run would
+  # fail on leaks that are not the library's. The library's own are caught by CTest above. PYTHONMALLOC=malloc
   # hands every Python allocation to ASan, so a C read past a Python buffer is caught.
+  # libstdc++ is preloaded too: ASan finds the __cxa_throw it wraps when it starts, and
+  # CPython does not link libstdc++, so the first C++ exception in any extension (the
+  # library's, matplotlib's) would stop the run.
   (cd /tmp && ASAN_OPTIONS=$asan_options:detect_leaks=0 PYTHONMALLOC=malloc \
-    LD_PRELOAD="$libasan" APPLD_LIBRARY="$root/build-asan" \
+    LD_PRELOAD="$libasan $libstdcxx" APPLD_LIBRARY="$root/build-asan" \
     "$root/.venv/bin/python" -m pytest -q -p no:cacheprovider -m "not slow" "$root/python/tests")
 }
 

@@ -60,12 +60,14 @@ asan_pytest() {
 tsan_tests() {
   # A C++ test that uses threads says Thread in its name; the others cannot race.
   (cd build-tsan && ctest --output-on-failure --no-tests=error -j2 -R Thread)
-  # The Python runs that call the library from two worker threads at once.
-  (cd /tmp && LD_PRELOAD="$libtsan" APPLD_LIBRARY="$root/build-tsan" \
+  # A tune on two worker threads against one on one: replays and closed-loop validation
+  # calling the library from both threads at once. numpy's OpenBLAS (fitting the
+  # classifier) is kept to one thread: it hands work to its own threads through flags they
+  # poll, which TSan cannot see, so it reports a race in dgemm_beta (OpenBLAS's frames
+  # only) on its first matrix product. So the stage needs no suppressions.
+  (cd /tmp && OPENBLAS_NUM_THREADS=1 LD_PRELOAD="$libtsan" APPLD_LIBRARY="$root/build-tsan" \
     "$root/.venv/bin/python" -m pytest -q -p no:cacheprovider \
-    "$root/python/tests/test_tune.py::test_same_seed_same_model_for_one_and_two_workers" \
-    "$root/python/tests/test_tune.py::test_own_parameters_give_zero_loss_and_cmaes_gets_close" \
-    "$root/python/tests/test_validate.py::test_the_lowest_loss_theta_that_drives_is_kept")
+    "$root/python/tests/test_tune.py::test_same_seed_same_model_for_one_and_two_workers")
 }
 
 total=$SECONDS

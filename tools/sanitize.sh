@@ -38,6 +38,9 @@ for lib in "$libasan" "$libtsan" "$libstdcxx"; do
   fi
 done
 export UBSAN_OPTIONS=print_stacktrace=1
+# The checkout's Python package, the same sources as the C++ just built, whatever version
+# .venv has installed.
+export PYTHONPATH="$root/python"
 asan_options=check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1
 
 asan_ctest() {

@@ -17,9 +17,9 @@ part() {
 }
 
 build() {
-  # -O1 -g1: instrumented GoogleTest files take minutes each at -O2 -g, and line tables are
-  # all a report's stack needs. Only the library and its tests: the benchmarks say nothing
-  # a test does not.
+  # -O1 -g1: instrumented GoogleTest files compile several times slower at -O2 -g, and
+  # line tables are all a report's stack needs. Only the library and its tests: the
+  # benchmarks are not run here.
   cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DAPPLD_SANITIZE="$2" >/dev/null
   cmake --build "$1" -j2 --target appld_tests

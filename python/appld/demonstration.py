@@ -269,7 +269,17 @@ class Demonstration:
                 fields = {name: npz[name] for name in npz.files}
         except FileNotFoundError:
             raise ValueError(f"demonstration file {os.fspath(path)!r} does not exist") from None
-        except (OSError, EOFError, ValueError, zipfile.BadZipFile, zlib.error) as e:
+        # zipfile raises NotImplementedError for an unknown extract version and RuntimeError
+        # for an entry flagged as encrypted (both found by tools/fuzz/fuzz_demo_load.py).
+        except (
+            OSError,
+            EOFError,
+            ValueError,
+            NotImplementedError,
+            RuntimeError,
+            zipfile.BadZipFile,
+            zlib.error,
+        ) as e:
             raise ValueError(
                 f"demonstration file {os.fspath(path)!r} is not a readable "
                 f"demonstration .npz (corrupt or truncated?): {e}"

@@ -41,10 +41,12 @@ class APPLD_API Costmap {
     // exactly on a cell boundary (origin + 0.15 at 0.05 m) into the other cell.
     const double fx = (x - origin_.x) / resolution_;
     const double fy = (y - origin_.y) / resolution_;
-    if (fx < 0.0 || fy < 0.0) return false;
+    // Compared as doubles before the cast: a NaN or a coordinate beyond int's range (a
+    // rollout from a huge velocity) would make the cast undefined and index out of bounds.
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_)) return false;
     cx = static_cast<int>(fx);
     cy = static_cast<int>(fy);
-    return cx < width_ && cy < height_;
+    return true;
   }
   Point2 cellCenter(int cx, int cy) const {
     return {origin_.x + (cx + 0.5) * resolution_, origin_.y + (cy + 0.5) * resolution_};

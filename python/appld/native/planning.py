@@ -152,7 +152,8 @@ class World:
             raise ValueError(f"occupancy must be a non-empty 2-D array, got shape {grid.shape}")
         self.occupancy = np.ascontiguousarray(grid != 0, dtype=np.uint8)
         self.resolution = float(resolution)
-        self.origin = (float(origin[0]), float(origin[1]))
+        ox, oy = _vector(origin, 2, "origin")
+        self.origin = (float(ox), float(oy))
         out = ffi.new("appld_world **")
         h, w = self.occupancy.shape
         check(

@@ -110,6 +110,19 @@ int appld_replay_cache_create(const appld_demo* demo, const char* planner_kind,
   });
 }
 
+int appld_replay_cache_create_for(const appld_demo* demo, const char* planner_kind,
+                                  const char* robot, appld_replay_cache** out) {
+  return guarded([&] {
+    requireNonNull(demo, "demo");
+    requireNonNull(planner_kind, "planner_kind");
+    requireNonNull(out, "out");
+    const appld::RobotProfile profile =
+        appld::RobotProfile::resolve(robot == nullptr ? "" : robot, planner_kind);
+    const double r_in = appld::makePlanner(planner_kind, profile)->footprint().inscribedRadius();
+    *out = new appld_replay_cache{appld::ReplayCache(appld::capi::readDemo(*demo), r_in)};
+  });
+}
+
 void appld_replay_cache_destroy(appld_replay_cache* cache) { delete cache; }
 
 int appld_replay_cache_memory(const appld_replay_cache* cache, int64_t* bytes_out) {

@@ -86,7 +86,8 @@ int appld_sim_create(const appld_world* world, const char* robot, appld_sim** ou
     requireNonNull(world, "world");
     requireNonNull(robot, "robot");
     requireNonNull(out, "out");
-    *out = new appld_sim{appld::Simulator(world->world, appld::RobotModel::byName(robot))};
+    *out = new appld_sim{appld::Simulator(
+        world->world, appld::RobotModel::fromProfile(appld::RobotProfile::resolve(robot, "dwa")))};
   });
 }
 

@@ -2,12 +2,23 @@
 
 #include "appld/dwa/dwa_planner.hpp"
 #include "appld/eband/eband_planner.hpp"
+#include "appld/robot_profile.hpp"
 
 namespace appld {
 
 std::unique_ptr<LocalPlanner> makePlanner(const std::string& kind) {
-  if (kind == "dwa") return std::make_unique<dwa::DwaPlanner>();
-  if (kind == "eband") return std::make_unique<eband::EbandPlanner>();
+  return makePlanner(kind, RobotProfile::forPlanner(kind));
+}
+
+std::unique_ptr<LocalPlanner> makePlanner(const std::string& kind, const RobotProfile& robot) {
+  if (kind == "dwa") {
+    return std::make_unique<dwa::DwaPlanner>(robot.dwa, robot.planningFootprint(),
+                                             robot.spec(kind));
+  }
+  if (kind == "eband") {
+    return std::make_unique<eband::EbandPlanner>(robot.eband, robot.planningFootprint(),
+                                                 robot.spec(kind));
+  }
   throw Error("unknown planner '" + kind + "' (known: dwa, eband)");
 }
 

@@ -8,18 +8,12 @@
 
 namespace appld {
 
+RobotModel RobotModel::fromProfile(const RobotProfile& profile) {
+  return {profile.name, profile.body(), profile.limits, profile.lidar};
+}
+
 RobotModel RobotModel::byName(const std::string& name) {
-  if (name == "jackal") {
-    return {name, Footprint::jackalBody(), RobotLimits{2.0, 4.0, 4.0, 8.0}, LidarConfig{}};
-  }
-  if (name == "bwibot") {
-    LidarConfig hokuyo;
-    hokuyo.fov = 4.18879020478639;  // 240 degrees
-    hokuyo.beams = 682;
-    hokuyo.range_max = 20.0;
-    return {name, Footprint::circle(0.3), RobotLimits{1.0, 2.0, 1.5, 3.0}, hokuyo};
-  }
-  throw Error("unknown robot '" + name + "' (known: jackal, bwibot)");
+  return fromProfile(RobotProfile::builtin(name));
 }
 
 Simulator::Simulator(World world, RobotModel robot)

@@ -93,6 +93,24 @@ int appld_lidar_geometry(const appld_lidar_config* lidar, double* angle_min_out,
  * "expert" for "eband" (the paper's expert-tuned BWIBot values). */
 int appld_planner_preset(const char* kind, const char* preset, double* values_out, int64_t n);
 
+/* Robot profiles (robot_profile.hpp). Wherever a function takes `robot`, it is a built-in's
+ * name ("jackal", "bwibot"), a profile as a JSON object (any key may be left out: ROS's own
+ * defaults), or NULL / "" for the planner kind's built-in robot (the Jackal for "dwa", the
+ * BWIBot for "eband"). */
+/* The profile with every value explicit, as JSON: *length_out = its length; with out not
+ * NULL, the text and a NUL are written there (capacity must hold both). kind may be NULL
+ * when robot names one. */
+int appld_robot_profile_json(const char* robot, const char* kind, char* out, int64_t capacity,
+                             int64_t* length_out);
+/* The kind's tuned space on that robot: the table's names, the robot's defaults, bounds
+ * narrowed to the robot's own speed limits unless the profile sets them. */
+int appld_robot_spec_size(const char* kind, const char* robot, int32_t* n_out);
+int appld_robot_spec_get(const char* kind, const char* robot, int32_t index,
+                         appld_param_spec* out);
+/* appld_planner_preset on that robot ("default": the robot's own values). */
+int appld_robot_preset(const char* kind, const char* robot, const char* preset,
+                       double* values_out, int64_t n);
+
 /* Worlds: cells is width*height uint8, row-major, row index = y, non-zero = occupied. */
 int appld_world_create(const uint8_t* cells, int32_t width, int32_t height, double resolution,
                        double origin_x, double origin_y, appld_world** out);
@@ -102,7 +120,13 @@ int appld_world_scan(const appld_world* world, const double* pose3, const appld_
 
 /* Planners: parameters ordered like the kind's spec. */
 int appld_planner_create(const char* kind, appld_planner** out);
+/* A planner for that robot: its padded footprint, fixed values and tuned space. */
+int appld_planner_create_for(const char* kind, const char* robot, appld_planner** out);
 void appld_planner_destroy(appld_planner* planner);
+/* The footprint the planner plans with (padded), body frame: *n_out vertices; the first
+ * min(*n_out, capacity) go to xy_out as (x, y) rows (xy_out may be NULL when capacity is 0). */
+int appld_planner_footprint(const appld_planner* planner, double* xy_out, int64_t capacity,
+                            int64_t* n_out);
 int appld_planner_set_params(appld_planner* planner, const double* values, int64_t n);
 /* One cycle from a scan: fresh costmap, Dijkstra toward the goal unless path_xy
  * (n_path x 2) is given, then the planner. */
@@ -173,9 +197,12 @@ enum {
 };
 
 void appld_replay_options_default(appld_replay_options* out);
-/* The cache depends on the planner kind only through its footprint. */
+/* The cache depends on the planner kind and robot only through the planning footprint;
+ * appld_replay_cache_create is the kind's built-in robot. */
 int appld_replay_cache_create(const appld_demo* demo, const char* planner_kind,
                               appld_replay_cache** out);
+int appld_replay_cache_create_for(const appld_demo* demo, const char* planner_kind,
+                                  const char* robot, appld_replay_cache** out);
 void appld_replay_cache_destroy(appld_replay_cache* cache);
 int appld_replay_cache_memory(const appld_replay_cache* cache, int64_t* bytes_out);
 /* Thread-safe for different planners on the same cache. */
@@ -224,7 +251,8 @@ int appld_scan_features(const double* ranges, int32_t beams, double range_min, d
                         int32_t bins, double clip, double* out);
 /* The default feature spec: sectors, and the clip distance in metres (either may be NULL). */
 void appld_feature_spec_default(int32_t* bins_out, double* clip_out);
-/* The simulator: robot is "jackal" or "bwibot". */
+/* The simulator: robot is a built-in's name or a profile as JSON (its body, base limits
+ * and LiDAR; never NULL here: a world has no planner kind). */
 typedef struct appld_sim appld_sim;
 typedef struct appld_run appld_run;
 

@@ -50,8 +50,16 @@ class APPLD_API LocalPlanner {
   virtual void reset() {}
 };
 
-// "dwa" or "eband"; throws appld::Error for another name.
+struct RobotProfile;
+
+// "dwa" or "eband" on the kind's built-in robot (RobotProfile::forPlanner), or on
+// `robot`: its planning footprint, fixed values and tuned space. Throws appld::Error
+// for another name.
 APPLD_API std::unique_ptr<LocalPlanner> makePlanner(const std::string& kind);
+APPLD_API std::unique_ptr<LocalPlanner> makePlanner(const std::string& kind,
+                                                    const RobotProfile& robot);
+// The kind's own table: names, the paper's robot's defaults, the widest search bounds
+// (a robot narrows them: RobotProfile::spec).
 APPLD_API const std::vector<ParamSpec>& plannerSpec(const std::string& kind);
 APPLD_API std::vector<std::string> plannerKinds();
 // Named parameter sets: "default" for every kind; "expert" for "eband" (the paper's

@@ -9,19 +9,10 @@
 
 #include "appld/footprint.hpp"
 #include "appld/laser_scan.hpp"
+#include "appld/robot_profile.hpp"
 #include "appld/world.hpp"
 
 namespace appld {
-
-// What the base itself can do, whatever the planner asks: the wheel controller's
-// velocity and acceleration limits. They belong to the robot, not to the planner's
-// acc_lim_x / acc_lim_theta, which only shape the planner's velocity window.
-struct RobotLimits {
-  double max_v;      // m/s
-  double max_omega;  // rad/s
-  double acc_v;      // m/s^2
-  double acc_omega;  // rad/s^2
-};
 
 struct APPLD_API RobotModel {
   std::string name;
@@ -31,13 +22,9 @@ struct APPLD_API RobotModel {
   RobotLimits limits;
   LidarConfig lidar;
 
-  // "jackal": its 0.42 x 0.33 m outline (the planners pad it to 0.62 x 0.53); 2 m/s and
-  // 4 rad/s, jackal_control's velocity limits; 4 m/s^2 and 8 rad/s^2, the project's
-  // estimate of what the base's motors deliver (jackal_control's controller would allow
-  // 20 m/s^2 and 25 rad/s^2; with those the maze's planted demonstration gets stuck, so
-  // the change is left to a run of the main job). "bwibot": 0.3 m circle; 1 m/s,
-  // 1.5 m/s^2, 2 rad/s, 3 rad/s^2 (the Segway-based BWIBot, for which no controller
-  // file is public: the project's own estimate).
+  // The profile's body, base limits and LiDAR.
+  static RobotModel fromProfile(const RobotProfile& profile);
+  // A built-in profile's (RobotProfile::builtin).
   static RobotModel byName(const std::string& name);
 };
 

@@ -9,7 +9,7 @@ namespace appld {
 
 AdaptivePlanner::AdaptivePlanner(std::shared_ptr<const Model> model)
     : model_(std::move(model)),
-      planner_(model_ ? makePlanner(model_->planner) : nullptr),
+      planner_(model_ ? makePlanner(model_->planner, model_->robot) : nullptr),
       filter_(model_ ? model_->window : 1) {
   if (!model_) throw Error("adaptive planner: the model is null");
   if (model_->contexts.empty()) throw Error("adaptive planner: the model has no contexts");

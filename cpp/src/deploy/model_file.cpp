@@ -315,12 +315,21 @@ Model parseModel(const std::string& json_text, const std::string& source) {
   }
   Model m;
   m.planner = rd.string(rd.field(d, "planner", ""), "planner");
-  const std::vector<ParamSpec>* spec = nullptr;
+  std::vector<ParamSpec> robot_spec;
   try {
-    spec = &plannerSpec(m.planner);
+    plannerSpec(m.planner);
   } catch (const Error& e) {
     rd.fail(std::string("planner: ") + e.what());
   }
+  try {
+    const auto robot = d.find("robot");
+    m.robot = robot == d.end() ? RobotProfile::forPlanner(m.planner)
+                               : RobotProfile::fromJson(robot->dump());
+    robot_spec = m.robot.spec(m.planner);
+  } catch (const Error& e) {
+    rd.fail(std::string("robot: ") + e.what());
+  }
+  const std::vector<ParamSpec>* spec = &robot_spec;
   const json& names = rd.field(d, "param_names", "");
   if (!names.is_array()) rd.fail("param_names must be a list of strings");
   bool match = names.size() == spec->size();

@@ -31,6 +31,11 @@ DwaParams DwaParams::fromVector(const std::vector<double>& values) {
   return fromValues(kFields, dwaParamSpec(), values);
 }
 
+DwaParams DwaParams::fromVector(const std::vector<double>& values,
+                                const std::vector<ParamSpec>& spec) {
+  return fromValues(kFields, spec, values);
+}
+
 std::vector<double> DwaParams::toVector() const { return fieldValues(*this, kFields); }
 
 }  // namespace appld::dwa

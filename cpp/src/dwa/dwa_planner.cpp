@@ -37,15 +37,17 @@ void count(PlannerWork& work, int steps) {
 
 }  // namespace
 
-DwaPlanner::DwaPlanner(const DwaFixedConfig& config, const Footprint& footprint)
+DwaPlanner::DwaPlanner(const DwaFixedConfig& config, const Footprint& footprint,
+                       const std::vector<ParamSpec>& spec)
     : footprint_(footprint),
       generator_(config),
-      params_(),
+      spec_(spec),
+      params_(DwaParams::fromVector(defaultParams(spec_), spec_)),
       values_(params_.toVector()),
       obstacle_(footprint, inflationFor(footprint, params_, config, kInitialResolution)) {}
 
 void DwaPlanner::setParams(const std::vector<double>& values) {
-  params_ = DwaParams::fromVector(values);
+  params_ = DwaParams::fromVector(values, spec_);
   values_ = values;
 }
 

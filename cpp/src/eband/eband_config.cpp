@@ -28,6 +28,11 @@ EbandParams EbandParams::fromVector(const std::vector<double>& values) {
   return fromValues(kFields, ebandParamSpec(), values);
 }
 
+EbandParams EbandParams::fromVector(const std::vector<double>& values,
+                                const std::vector<ParamSpec>& spec) {
+  return fromValues(kFields, spec, values);
+}
+
 std::vector<double> EbandParams::toVector() const { return fieldValues(*this, kFields); }
 
 EbandParams expertParams() { return EbandParams::fromVector({0.5, 0.5, 3.0, 2.0, 15.0}); }

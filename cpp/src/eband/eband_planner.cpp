@@ -53,15 +53,17 @@ void planHeadings(const PlanningFrame& frame, std::vector<double>& out) {
 
 }  // namespace
 
-EbandPlanner::EbandPlanner(const EbandFixedConfig& config, const Footprint& footprint)
+EbandPlanner::EbandPlanner(const EbandFixedConfig& config, const Footprint& footprint,
+                           const std::vector<ParamSpec>& spec)
     : config_(config),
       footprint_(footprint),
-      params_(),
+      spec_(spec),
+      params_(EbandParams::fromVector(defaultParams(spec_), spec_)),
       values_(params_.toVector()),
       controller_(config) {}
 
 void EbandPlanner::setParams(const std::vector<double>& values) {
-  params_ = EbandParams::fromVector(values);
+  params_ = EbandParams::fromVector(values, spec_);
   values_ = values;
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "appld/deploy/context_classifier.hpp"
+#include "appld/robot_profile.hpp"
 #include "appld/scan_features.hpp"
 
 namespace appld {
@@ -34,6 +35,10 @@ struct ModelScan {
 
 struct Model {
   std::string planner;  // "dwa" | "eband"
+  // The robot it was tuned for (the file's "robot"; a file without one, written before
+  // profiles existed, gets the planner's built-in robot). Every theta is checked against
+  // this robot's parameter space.
+  RobotProfile robot;
   std::vector<std::string> param_names;
   std::vector<double> default_params;           // in the planner's spec order
   std::vector<double> no_context_params;        // one theta for the whole demonstration

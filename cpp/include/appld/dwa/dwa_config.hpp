@@ -23,8 +23,9 @@ struct APPLD_API DwaParams {
   // The table's defaults (the Jackal's: the paper's DEFAULT row).
   DwaParams();
 
-  // Throws appld::Error (see validateParams).
+  // Throws appld::Error (see validateParams): against the table's spec, or a robot's.
   static DwaParams fromVector(const std::vector<double>& values);
+  static DwaParams fromVector(const std::vector<double>& values, const std::vector<ParamSpec>& spec);
   std::vector<double> toVector() const;
 };
 
@@ -50,7 +51,8 @@ enum class DwaSampling { kRos, kFullWindow };
 enum class DwaBiasScaling { kResolution, kNone };
 
 // The Jackal's values from jackal_navigation's base_local_planner_params.yaml (and
-// costmap_2d's cost_scaling_factor, footprint_padding).
+// costmap_2d's cost_scaling_factor); a robot profile (robot_profile.hpp) holds another
+// robot's.
 struct DwaFixedConfig {
   double acc_lim_x = 10.0;
   double acc_lim_theta = 20.0;
@@ -71,7 +73,10 @@ struct DwaFixedConfig {
   double trans_stopped_velocity = 0.01;
   double rot_stopped_velocity = 0.01;
   double cost_scaling_factor = 10.0;
-  double footprint_padding = 0.1;
+  // What the planner models: TrajectoryPlannerROS with dwa: true on a differential
+  // drive. A robot profile whose parameters say otherwise is refused (RobotProfile::spec).
+  bool dwa_mode = true;
+  bool holonomic_robot = false;
   DwaSampling sampling = DwaSampling::kRos;
   DwaBiasScaling bias_scaling = DwaBiasScaling::kResolution;
   // Not a robot setting: how the planner finds ROS's choice. false (the default):

@@ -33,11 +33,14 @@ namespace appld::dwa {
 
 class APPLD_API DwaPlanner : public LocalPlanner {
  public:
+  // `spec`: the tuned space (a robot's, RobotProfile::spec); the planner starts at its
+  // defaults and setParams checks against it.
   explicit DwaPlanner(const DwaFixedConfig& config = DwaFixedConfig(),
-                      const Footprint& footprint = Footprint::jackal());
+                      const Footprint& footprint = Footprint::jackal(),
+                      const std::vector<ParamSpec>& spec = dwaParamSpec());
 
   std::string kind() const override { return "dwa"; }
-  const std::vector<ParamSpec>& spec() const override { return dwaParamSpec(); }
+  const std::vector<ParamSpec>& spec() const override { return spec_; }
   void setParams(const std::vector<double>& values) override;
   const std::vector<double>& params() const override { return values_; }
   const Footprint& footprint() const override { return footprint_; }
@@ -91,6 +94,7 @@ class APPLD_API DwaPlanner : public LocalPlanner {
 
   Footprint footprint_;
   TrajectoryGenerator generator_;
+  std::vector<ParamSpec> spec_;
   DwaParams params_;
   std::vector<double> values_;
   ObstacleCritic obstacle_;

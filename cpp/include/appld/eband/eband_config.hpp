@@ -22,8 +22,9 @@ struct APPLD_API EbandParams {
   // The table's defaults (the BWIBot's: the paper's DEFAULT row).
   EbandParams();
 
-  // Throws appld::Error (see validateParams).
+  // Throws appld::Error (see validateParams): against the table's spec, or a robot's.
   static EbandParams fromVector(const std::vector<double>& values);
+  static EbandParams fromVector(const std::vector<double>& values, const std::vector<ParamSpec>& spec);
   std::vector<double> toVector() const;
 };
 

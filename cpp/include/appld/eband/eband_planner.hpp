@@ -41,11 +41,14 @@ class APPLD_API EbandPlanner : public LocalPlanner {
   // The BWIBot: a circular robot of radius 0.3 m, costmap_2d's 16-gon of that radius, so
   // an inscribed radius of 0.3 cos(pi/16) (inflation) and a circumscribed one of 0.3
   // (the heading scale of the bubble difference), both read from the footprint.
+  // `spec`: the tuned space (a robot's, RobotProfile::spec); the planner starts at its
+  // defaults and setParams checks against it.
   explicit EbandPlanner(const EbandFixedConfig& config = EbandFixedConfig(),
-                        const Footprint& footprint = Footprint::circle(0.3));
+                        const Footprint& footprint = Footprint::circle(0.3),
+                        const std::vector<ParamSpec>& spec = ebandParamSpec());
 
   std::string kind() const override { return "eband"; }
-  const std::vector<ParamSpec>& spec() const override { return ebandParamSpec(); }
+  const std::vector<ParamSpec>& spec() const override { return spec_; }
   void setParams(const std::vector<double>& values) override;
   const std::vector<double>& params() const override { return values_; }
   const Footprint& footprint() const override { return footprint_; }
@@ -67,6 +70,7 @@ class APPLD_API EbandPlanner : public LocalPlanner {
 
   EbandFixedConfig config_;
   Footprint footprint_;
+  std::vector<ParamSpec> spec_;
   EbandParams params_;
   std::vector<double> values_;
   DiffDriveController controller_;

@@ -22,6 +22,7 @@ struct appld_adaptive {
   appld::AdaptivePlanner planner;
 };
 
+using appld::capi::copyText;
 using appld::capi::guarded;
 using appld::capi::readPose;
 using appld::capi::requireNonNull;
@@ -92,6 +93,14 @@ int appld_model_planner_kind(const appld_model* model, const char** kind_out) {
   return guarded([&] {
     requireNonNull(kind_out, "kind_out");
     *kind_out = modelOf(model).planner.c_str();
+  });
+}
+
+int appld_model_robot_json(const appld_model* model, char* out, int64_t capacity,
+                           int64_t* length_out) {
+  return guarded([&] {
+    requireNonNull(model, "model");
+    copyText(modelOf(model).robot.toJson(), out, capacity, length_out);
   });
 }
 

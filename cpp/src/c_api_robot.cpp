@@ -9,6 +9,7 @@
 #include "c_api_support.hpp"
 #include "c_api_types.hpp"
 
+using appld::capi::copyText;
 using appld::capi::guarded;
 using appld::capi::requireNonNull;
 
@@ -16,19 +17,6 @@ namespace {
 
 appld::RobotProfile profileOf(const char* robot, const char* kind) {
   return appld::RobotProfile::resolve(robot == nullptr ? "" : robot, kind == nullptr ? "" : kind);
-}
-
-// *length_out = the text's length; the text and a NUL go to `out` when it is not NULL
-// (capacity must then hold both).
-void copyText(const std::string& text, char* out, int64_t capacity, int64_t* length_out) {
-  requireNonNull(length_out, "length_out");
-  *length_out = static_cast<int64_t>(text.size());
-  if (out == nullptr) return;
-  if (capacity < static_cast<int64_t>(text.size()) + 1) {
-    throw appld::Error("out holds " + std::to_string(capacity) + " bytes, the text needs " +
-                       std::to_string(text.size() + 1));
-  }
-  std::memcpy(out, text.c_str(), text.size() + 1);
 }
 
 }  // namespace

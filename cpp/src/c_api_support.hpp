@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <exception>
 #include <new>
 #include <string>
@@ -45,6 +47,19 @@ inline Pose2D readPose(const double* p3, const char* what) {
     throw appld::Error(std::string(what) + " is not finite");
   }
   return p;
+}
+
+// *length_out = the text's length; the text and a NUL go to `out` when it is not NULL
+// (capacity must then hold both).
+inline void copyText(const std::string& text, char* out, int64_t capacity, int64_t* length_out) {
+  requireNonNull(length_out, "length_out");
+  *length_out = static_cast<int64_t>(text.size());
+  if (out == nullptr) return;
+  if (capacity < static_cast<int64_t>(text.size()) + 1) {
+    throw appld::Error("out holds " + std::to_string(capacity) + " bytes, the text needs " +
+                       std::to_string(text.size() + 1));
+  }
+  std::memcpy(out, text.c_str(), text.size() + 1);
 }
 
 }  // namespace appld::capi

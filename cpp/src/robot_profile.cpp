@@ -535,8 +535,11 @@ std::vector<ParamSpec> RobotProfile::spec(const std::string& kind) const {
       if (s.integer && (s.lower != std::floor(s.lower) || s.upper != std::floor(s.upper)))
         Reader::fail("bounds." + s.name + " must be whole numbers");
     } else {
+      // A default faster than the base (another planner's, the robot never set it)
+      // becomes the base's limit; a slower one widens the lower bound.
       if (isLinearSpeed(s.name)) s.upper = std::min(s.upper, limits.max_v);
       if (isAngularSpeed(s.name)) s.upper = std::min(s.upper, limits.max_omega);
+      s.default_value = std::min(s.default_value, s.upper);
       s.lower = std::min(s.lower, s.default_value);
     }
     if (!(s.lower <= s.default_value && s.default_value <= s.upper)) {

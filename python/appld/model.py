@@ -5,6 +5,8 @@ and read back by Python here and by the C++ deployment.
 File layout (``format`` "appld.model", ``version`` 1)::
 
     planner          "dwa" | "eband"
+    robot            the robot profile (`appld.robot`): footprint, limits, fixed planner values,
+                     tuned bounds; optional (a file without one is the planner's built-in robot)
     param_names      the planner's tunable parameters, in spec order
     default_params   {name: value}
     no_context       {"params": {name: value}, "loss": float}     one θ for the whole demo
@@ -84,6 +86,9 @@ class Model:
     window: int
     scan: dict
     report: dict = field(default_factory=dict)
+    robot: dict | None = None
+    """The robot profile's keys (`appld.robot.RobotProfile.to_dict`); None: the planner's
+    built-in robot."""
 
     def params_for(self, context: int) -> dict:
         """θ* of context index `context`."""
@@ -121,7 +126,7 @@ class Model:
 
     def planner_for(self, context: int) -> LocalPlanner:
         """A plain planner with context `context`'s parameters."""
-        return LocalPlanner(self.params_for(context), kind=self.planner)
+        return LocalPlanner(self.params_for(context), kind=self.planner, robot=self.robot)
 
     def adaptive_planner(self):
         """The C++ deployment of this model: classify, mode-filter, switch θ, plan."""
@@ -134,6 +139,7 @@ class Model:
             "format": FORMAT,
             "version": FORMAT_VERSION,
             "planner": self.planner,
+            **({} if self.robot is None else {"robot": dict(self.robot)}),
             "param_names": list(self.param_names),
             "default_params": dict(self.default_params),
             "no_context": {"params": dict(self.no_context["params"]), "loss": self.no_context["loss"]},
@@ -215,6 +221,7 @@ def _from_deployed(deployed: DeployedModel, d: dict) -> Model:
             "range_max": range_max,
         },
         report if isinstance(report, dict) else {},
+        json.loads(deployed.robot),
     )
 
 

@@ -24,6 +24,7 @@ from appld.learn.segment import segment as champ_segment
 from appld.learn.validate import ValidationConfig, validate_contexts, validate_course
 from appld.model import Context, Model
 from appld.native.planning import planner_preset, planner_spec
+from appld.robot import robot_profile
 
 _NO_CONTEXT_SEED_OFFSET = 1000
 """The no-context search runs under seed + 1000, away from the contexts' seed + k."""
@@ -48,7 +49,7 @@ def _check_segments(segments, demo):
     return out
 
 
-def _pieces_loss(demos, planner, pieces, epsilon, weights) -> float:
+def _pieces_loss(demos, planner, pieces, epsilon, weights, robot=None) -> float:
     """BC loss over stretches of several demonstrations, each with its own θ: `pieces`
     lists (θ, demonstration index, (t0, t1)); the mean over all their demonstrated
     commands (stretches without commands count for nothing)."""
@@ -56,7 +57,7 @@ def _pieces_loss(demos, planner, pieces, epsilon, weights) -> float:
     for params, i, seg in pieces:
         n = demos[i].command_count(*seg)
         if n:
-            losses.append(bc_loss(demos[i], planner, params, seg, epsilon, weights))
+            losses.append(bc_loss(demos[i], planner, params, seg, epsilon, weights, robot=robot))
             counts.append(n)
     if not counts:
         raise ValueError("the segments hold no demonstrated command")
@@ -103,6 +104,7 @@ def tune(
     sigma0: float = 0.3,
     validate: ValidationConfig | bool = True,
     progress: bool | None = None,
+    robot=None,
 ) -> Model:
     """Tunes `planner` ("dwa", "eband") to the demonstration `demo`, or to a list of
     demonstrations of the same robot.
@@ -127,8 +129,15 @@ def tune(
     every trial (when none does, the most successful); then the adaptive model drives
     every demonstrated route. The report's "validation" holds every trial. The same
     inputs and seed give the same model for any number of `workers`.
+
+    `robot` is the robot the demonstration was driven with (`appld.robot.robot_profile`:
+    a built-in's name, a profile file, a mapping or a RobotProfile; None: the planner's
+    built-in robot, the Jackal for "dwa" and the BWIBot for "eband"). Its footprint plans,
+    its fixed planner values hold, its speed limits bound the search, its body drives the
+    closed-loop check, and it goes into the model.
     """
-    spec = planner_spec(planner)
+    robot = robot_profile(robot, planner)
+    spec = planner_spec(planner, robot)
     several = isinstance(demo, (list, tuple))
     demos = list(demo) if several else [demo]
     if not demos:
@@ -156,11 +165,12 @@ def tune(
     k_total = max(labels) + 1
     members = [[p for p, label in zip(pieces, labels) if label == k] for k in range(k_total)]
 
-    defaults = planner_preset(planner, "default")
+    defaults = planner_preset(planner, "default", robot)
     search = functools.partial(
         optimize,
         demos if several else demo,
         planner,
+        robot=robot,
         workers=workers,
         restarts=restarts,
         sigma0=sigma0,
@@ -219,13 +229,16 @@ def tune(
             validate,
             workers=workers,
             progress=progress,
+            robot=robot,
         )
         chosen = [(p, c["chosen_loss"]) for p, c in zip(params, validation["contexts"])]
         if k_total == 1:
             whole = dataclasses.replace(whole, params=chosen[0][0], loss=chosen[0][1])
 
     def loss_of(params, k):
-        return _pieces_loss(demos, planner, [(params, i, (a, b)) for i, a, b in members[k]], epsilon, weights)
+        return _pieces_loss(
+            demos, planner, [(params, i, (a, b)) for i, a, b in members[k]], epsilon, weights, robot
+        )
 
     contexts = [
         Context(
@@ -262,7 +275,7 @@ def tune(
         + ([[list(p) for p in whole.curve]] if k_total > 1 else []),
         "whole_demo_loss": {
             "default": _pieces_loss(
-                demos, planner, [(defaults, i, (a, b)) for i, a, b in pieces], epsilon, weights
+                demos, planner, [(defaults, i, (a, b)) for i, a, b in pieces], epsilon, weights, robot
             ),
             "no_context": whole.loss,
             "appld": float(np.average([c.loss for c in contexts], weights=counts)),
@@ -290,6 +303,7 @@ def tune(
         int(window),
         scan,
         report,
+        robot.to_dict(),
     )
     if validate and validate.course:
         validation["course"] = validate_course(validators, model)

@@ -367,6 +367,9 @@ int appld_model_parse(const char* json_text, appld_model** out);
 void appld_model_destroy(appld_model* model);
 /* kind_out points into the model: valid while it lives. */
 int appld_model_planner_kind(const appld_model* model, const char** kind_out);
+/* The model's robot profile as JSON (appld_robot_profile_json's conventions). */
+int appld_model_robot_json(const appld_model* model, char* out, int64_t capacity,
+                           int64_t* length_out);
 int appld_model_context_count(const appld_model* model, int32_t* n_out);
 int appld_model_window(const appld_model* model, int32_t* window_out);
 int appld_model_beams(const appld_model* model, int32_t* beams_out);

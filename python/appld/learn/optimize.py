@@ -62,10 +62,10 @@ class _Objective:
     """The BC loss of a unit-box point, evaluated on one or more stretches of one or more
     demonstrations: `pieces` lists (demonstration, (t0, t1) or None for all of it)."""
 
-    def __init__(self, pieces, kind, epsilon, weights):
-        self.pieces, self.kind = pieces, kind
+    def __init__(self, pieces, kind, epsilon, weights, robot=None):
+        self.pieces, self.kind, self.robot = pieces, kind, robot
         self.epsilon, self.weights = epsilon, weights
-        self.spec = planner_spec(kind)
+        self.spec = planner_spec(kind, robot)
         self.lower = np.array([p.lower for p in self.spec])
         self.upper = np.array([p.upper for p in self.spec])
         self.integer = np.array([p.integer for p in self.spec])
@@ -76,8 +76,9 @@ class _Objective:
         self.counts = np.array(counts, dtype=float)
         if self.counts.sum() == 0:
             raise ValueError("the segments hold no demonstrated command")
+        robot_json = LocalPlanner(kind=kind, robot=robot).robot
         for d, _ in pieces:
-            replay_cache(d, kind)  # build the shared caches once, before the threads start
+            replay_cache(d, kind, robot_json)  # build the shared caches once, before the threads start
 
     def theta(self, z) -> np.ndarray:
         z = np.clip(np.asarray(z, dtype=float), 0.0, 1.0)
@@ -99,7 +100,7 @@ class _Objective:
                 return self._memo[key]
         planner = getattr(self._local, "planner", None)
         if planner is None:
-            planner = self._local.planner = LocalPlanner(kind=self.kind)
+            planner = self._local.planner = LocalPlanner(kind=self.kind, robot=self.robot)
         planner.set_params(np.array(key))
         losses = [
             bc_loss(d, planner, None, seg, self.epsilon, self.weights) if n else 0.0
@@ -187,6 +188,7 @@ def optimize(
     progress: bool | None = None,
     label: str = "",
     archive_size: int = 32,
+    robot=None,
 ) -> OptimizeResult:
     """CMA-ES for the parameters of `planner` minimising the BC loss on `segments`
     (a list of (t0, t1); the whole demonstration when None), weighted by each
@@ -205,7 +207,8 @@ def optimize(
     best θ so far with twice the population each time (IPOP). The search ends when
     `max_evals` distinct evaluations are spent (a generation that would exceed it is not
     run), after `restarts` restarts (None: no limit), when the loss reaches 0, or when two
-    IPOP runs in a row found nothing better (the loss is flat)."""
+    IPOP runs in a row found nothing better (the loss is flat). The planner runs on
+    `robot` (None: the kind's built-in robot), whose space bounds the search."""
     if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
         raise ValueError(f"max_evals must be a positive integer, got {max_evals!r}")
     if restarts is not None and (not isinstance(restarts, (int, np.integer)) or restarts < 0):
@@ -214,13 +217,13 @@ def optimize(
         raise ValueError(f"sigma0 is relative to the unit box and must lie in (0, 1], got {sigma0}")
     if not isinstance(patience, (int, np.integer)) or patience < 1:
         raise ValueError(f"patience must be a positive integer, got {patience!r}")
-    objective = _Objective(_pieces(demo, segments), planner, epsilon, weights)
+    objective = _Objective(_pieces(demo, segments), planner, epsilon, weights, robot)
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
     n = len(objective.spec)
     initial = [objective.theta(np.full(n, 0.5))]
-    initial += [objective.snap(param_vector(planner, s)) for s in starts]
+    initial += [objective.snap(param_vector(planner, s, spec=objective.spec)) for s in starts]
     started = time.perf_counter()
     bar = progress_bar(max_evals, label or "tuning", progress)
     best_theta, best_loss, curve, generations, runs = None, math.inf, [], 0, 0

@@ -17,20 +17,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from appld.native.binding import array_ptr, check, ffi, lib, struct_defaults
+from appld.native.binding import array_ptr, check, ffi, lib, robot_arg, struct_defaults
 from appld.native.demo import c_demo
 from appld.native.planning import LocalPlanner
 
 
 class ReplayCache:
-    """The θ-independent replay inputs of one demonstration for one planner kind."""
+    """The θ-independent replay inputs of one demonstration for one planner kind on one
+    robot (None: the kind's built-in robot)."""
 
-    def __init__(self, demo, planner_kind: str):
+    def __init__(self, demo, planner_kind: str, robot=None):
         self.demo = demo
         self.planner_kind = planner_kind
         c, _keep = c_demo(demo)
         out = ffi.new("appld_replay_cache **")
-        check(lib().appld_replay_cache_create(c, planner_kind.encode(), out))
+        check(lib().appld_replay_cache_create_for(c, planner_kind.encode(), robot_arg(robot), out))
         self._handle = ffi.gc(out[0], lib().appld_replay_cache_destroy)
 
     @property
@@ -44,13 +45,14 @@ _caches: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _caches_lock = threading.Lock()
 
 
-def replay_cache(demo, planner_kind: str) -> ReplayCache:
-    """The shared cache of `demo` for `planner_kind` (built on first use)."""
+def replay_cache(demo, planner_kind: str, robot: str | None = None) -> ReplayCache:
+    """The shared cache of `demo` for `planner_kind` on `robot` (a planner's ``robot``
+    JSON; None: the kind's built-in robot), built on first use."""
     with _caches_lock:
         per_demo = _caches.setdefault(demo, {})
-        cache = per_demo.get(planner_kind)
+        cache = per_demo.get((planner_kind, robot))
         if cache is None:
-            cache = per_demo[planner_kind] = ReplayCache(demo, planner_kind)
+            cache = per_demo[(planner_kind, robot)] = ReplayCache(demo, planner_kind, robot)
         return cache
 
 
@@ -84,9 +86,11 @@ def _options(segment, epsilon, weights, controller_frequency, jitter, seed):
     return o
 
 
-def _planner(planner, params) -> LocalPlanner:
+def _planner(planner, params, robot) -> LocalPlanner:
     if isinstance(planner, str):
-        return LocalPlanner(params, kind=planner)
+        return LocalPlanner(params, kind=planner, robot=robot)
+    if robot is not None:
+        raise ValueError("robot is given by the planner object; pass a planner kind to name a robot")
     if params is not None:
         planner.set_params(params)
     return planner
@@ -103,11 +107,13 @@ def bc_loss(
     controller_frequency: float | None = None,
     jitter: float = 0.0,
     seed: int = 0,
+    robot=None,
 ) -> float:
     """BC loss of `planner` ("dwa", "eband" or a planner object) with `params` on `demo`
-    (restricted to commands in `segment` = (t0, t1) when given)."""
-    p = _planner(planner, params)
-    cache = replay_cache(demo, p.kind)
+    (restricted to commands in `segment` = (t0, t1) when given); a planner kind runs on
+    `robot` (None: the kind's built-in robot; see `appld.robot`)."""
+    p = _planner(planner, params, robot)
+    cache = replay_cache(demo, p.kind, p.robot)
     loss = ffi.new("double *")
     check(
         lib().appld_bc_loss(
@@ -130,6 +136,7 @@ def pieces_bc_loss(
     *,
     jitter: float = 0.0,
     seed: int = 0,
+    robot=None,
 ) -> float:
     """BC loss over several stretches of `demo`, each replayed with its own θ: `pieces` is
     ``[(params, (t0, t1)), ...]``. The mean over every demonstrated command of all of them,
@@ -140,7 +147,9 @@ def pieces_bc_loss(
         n = demo.command_count(t0, t1)
         if n:
             losses.append(
-                bc_loss(demo, planner, params, (t0, t1), epsilon, weights, jitter=jitter, seed=seed)
+                bc_loss(
+                    demo, planner, params, (t0, t1), epsilon, weights, jitter=jitter, seed=seed, robot=robot
+                )
             )
             counts.append(n)
     if not counts:
@@ -170,10 +179,11 @@ def replay(
     controller_frequency: float | None = None,
     jitter: float = 0.0,
     seed: int = 0,
+    robot=None,
 ) -> ReplayOutput:
     """Like `bc_loss`, returning the planner's timed outputs and the matched commands."""
-    p = _planner(planner, params)
-    cache = replay_cache(demo, p.kind)
+    p = _planner(planner, params, robot)
+    cache = replay_cache(demo, p.kind, p.robot)
     out = ffi.new("appld_replay_result **")
     check(
         lib().appld_replay_run(

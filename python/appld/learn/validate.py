@@ -28,9 +28,7 @@ from appld.demonstration import OCCUPIED, UNKNOWN
 from appld.learn.optimize import progress_bar
 from appld.native.planning import LocalPlanner, World, planner_spec
 from appld.native.simulator import RunConfig, Simulator
-
-ROBOT_FOR_PLANNER = {"dwa": "jackal", "eband": "bwibot"}
-"""The simulated robot a planner kind is validated on (until robots get profiles)."""
+from appld.robot import robot_profile
 
 
 @dataclass(frozen=True)
@@ -94,7 +92,7 @@ def _parse_bool(text: str) -> bool:
     raise ValueError(text)
 
 
-def validation_world(demo, robot: str = "jackal", unknown_reach: float = 1.0):
+def validation_world(demo, robot="jackal", unknown_reach: float = 1.0):
     """(World, source): the simulator world of the check, from the demonstration's static
     map ("static map") or from its scans ("scans"). On the map of the scans, an unknown
     cell within the robot's body radius plus `unknown_reach` metres of a demonstrated
@@ -116,7 +114,7 @@ def validation_world(demo, robot: str = "jackal", unknown_reach: float = 1.0):
     return World(blocked.astype(np.uint8), grid.map_resolution, grid.map_origin), source
 
 
-def _body_radius(robot: str) -> float:
+def _body_radius(robot) -> float:
     return Simulator(World(np.zeros((1, 1), np.uint8)), robot).body_radius
 
 
@@ -142,10 +140,10 @@ def pose_at(demo, t: float) -> np.ndarray:
     return np.array(demo.poses[max(i, 0)], dtype=float)
 
 
-def distinct_candidates(archive, kind: str, count: int, min_distance: float) -> list:
+def distinct_candidates(archive, kind: str, count: int, min_distance: float, robot=None) -> list:
     """Up to `count` (loss, θ) pairs from `archive` (lowest loss first), skipping a θ
-    within `min_distance` (unit box) of one already taken."""
-    spec = planner_spec(kind)
+    within `min_distance` (unit box of the space on `robot`) of one already taken."""
+    spec = planner_spec(kind, robot)
     lower = np.array([p.lower for p in spec])
     span = np.array([p.upper - p.lower for p in spec])
     taken, units = [], []
@@ -161,11 +159,14 @@ def distinct_candidates(archive, kind: str, count: int, min_distance: float) -> 
 
 
 class Validator:
-    """Drives θs through legs of one demonstration's world in closed loop."""
+    """Drives θs through legs of one demonstration's world in closed loop, with `robot`
+    (a profile; None: the planner kind's built-in robot) as planner and simulated body."""
 
-    def __init__(self, demo, kind: str, config: ValidationConfig, workers: int | None = None):
+    def __init__(
+        self, demo, kind: str, config: ValidationConfig, workers: int | None = None, robot=None
+    ):
         self.demo, self.kind, self.config = demo, kind, config
-        self.robot = ROBOT_FOR_PLANNER[kind]
+        self.robot = robot_profile(robot, kind)
         self.world, self.source = validation_world(demo, self.robot, config.unknown_reach)
         self.workers = workers or max(1, os.cpu_count() or 1)
 
@@ -201,7 +202,10 @@ class Validator:
             r = run_model(sim, model, leg["start"], leg["goal"], self._config(leg, trial))
         else:
             r = sim.run(
-                LocalPlanner(params, kind=self.kind), leg["start"], leg["goal"], self._config(leg, trial)
+                LocalPlanner(params, kind=self.kind, robot=self.robot),
+                leg["start"],
+                leg["goal"],
+                self._config(leg, trial),
             )
         return {"outcome": r.outcome, "time": float(r.time)}
 
@@ -233,7 +237,7 @@ class Validator:
 
 
 def validate_contexts(
-    demos, kind, searches, members, config: ValidationConfig, *, workers=None, progress=None
+    demos, kind, searches, members, config: ValidationConfig, *, workers=None, progress=None, robot=None
 ):
     """Per context k (its search result `searches[k]` with an archive, where it occurred
     `members[k]` as (demonstration index, (t0, t1))): the validated choice, driven on the
@@ -244,7 +248,7 @@ def validate_contexts(
 
     def validator(i):
         if i not in validators:
-            validators[i] = Validator(demos[i], kind, config, workers)
+            validators[i] = Validator(demos[i], kind, config, workers, robot)
         return validators[i]
 
     started = time.perf_counter()
@@ -255,7 +259,9 @@ def validate_contexts(
     try:
         with ThreadPoolExecutor(max_workers=workers) as pool:
             for search, where in zip(searches, members):
-                candidates = distinct_candidates(search.archive, kind, config.candidates, config.min_distance)
+                candidates = distinct_candidates(
+                    search.archive, kind, config.candidates, config.min_distance, robot
+                )
                 # The search's best θ is always the first candidate, even if the archive is empty.
                 if not candidates or candidates[0][1] != search.params:
                     candidates = [(search.loss, dict(search.params))] + candidates[: config.candidates - 1]

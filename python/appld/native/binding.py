@@ -119,6 +119,24 @@ def array_ptr(array, name: str, dtype=np.float64, shape=None):
     return ffi.cast(ctype, ffi.from_buffer(array))
 
 
+def robot_arg(robot):
+    """A robot as the C library takes it (see ``appld.h``): NULL for the planner kind's
+    built-in robot, else a built-in's name or a profile's JSON, as bytes kept alive by the
+    caller. `robot` is None, a string (name or JSON), a mapping of the profile's keys, or
+    anything with ``to_json()`` (an `appld.robot.RobotProfile`)."""
+    if robot is None:
+        return ffi.NULL
+    if isinstance(robot, str):
+        return robot.encode()
+    if hasattr(robot, "to_json"):
+        return robot.to_json().encode()
+    if isinstance(robot, dict):
+        import json
+
+        return json.dumps(robot, allow_nan=False).encode()
+    raise TypeError(f"robot must be a name, a profile or None, got {type(robot).__name__}")
+
+
 @functools.cache
 def struct_defaults(ctype: str, fill: str) -> dict:
     """The C library's defaults of a settings struct: ``fill`` (an ``appld_*_default``

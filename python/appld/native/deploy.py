@@ -62,7 +62,12 @@ class DeployedModel:
         self.scan_geometry = tuple(
             float(g[0]) for g in geometry
         )  # angle_min, angle_increment, range_min, range_max
-        self.spec = planner_spec(self.kind)
+        n_text = ffi.new("int64_t *")
+        check(lib().appld_model_robot_json(self._handle, ffi.NULL, 0, n_text))
+        text = ffi.new("char[]", n_text[0] + 1)
+        check(lib().appld_model_robot_json(self._handle, text, n_text[0] + 1, n_text))
+        self.robot = ffi.string(text).decode()  # the robot profile's JSON
+        self.spec = planner_spec(self.kind, self.robot)
 
         bins, clip = ffi.new("int32_t *"), ffi.new("double *")
         check(lib().appld_model_feature_spec(self._handle, bins, clip))

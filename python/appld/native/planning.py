@@ -11,7 +11,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from appld.native.binding import array_ptr, c_default, check, ffi, lib
+from appld.native.binding import array_ptr, c_default, check, ffi, lib, robot_arg
 
 
 @dataclass(frozen=True)
@@ -32,16 +32,19 @@ def planner_kinds() -> list[str]:
     ]
 
 
-def planner_spec(kind: str) -> list[ParamSpec]:
-    """The parameter space of planner `kind` ("dwa", "eband"), in the planner's order."""
+def planner_spec(kind: str, robot=None) -> list[ParamSpec]:
+    """The parameter space of planner `kind` ("dwa", "eband"), in the planner's order, on
+    `robot` (None: the kind's built-in robot; a name, a profile or its JSON): the robot's
+    defaults, and search bounds that stop at its own speed limits."""
     if not isinstance(kind, str):
         raise TypeError(f"planner kind must be a string, got {type(kind).__name__}")
     n = ffi.new("int32_t *")
-    check(lib().appld_planner_spec_size(kind.encode(), n))
+    r = robot_arg(robot)
+    check(lib().appld_robot_spec_size(kind.encode(), r, n))
     out = []
     spec = ffi.new("appld_param_spec *")
     for i in range(n[0]):
-        check(lib().appld_planner_spec_get(kind.encode(), i, spec))
+        check(lib().appld_robot_spec_get(kind.encode(), r, i, spec))
         out.append(
             ParamSpec(
                 ffi.string(spec.name).decode(), spec.default_value, spec.lower, spec.upper, bool(spec.integer)
@@ -50,20 +53,23 @@ def planner_spec(kind: str) -> list[ParamSpec]:
     return out
 
 
-def planner_preset(kind: str, preset: str) -> dict:
-    """A named parameter set of planner `kind` ("default"; "expert" for "eband")."""
-    spec = planner_spec(kind)
+def planner_preset(kind: str, preset: str, robot=None) -> dict:
+    """A named parameter set of planner `kind` ("default": the robot's own values;
+    "expert" for "eband") on `robot` (see `planner_spec`)."""
+    spec = planner_spec(kind, robot)
     values = np.empty(len(spec))
     check(
-        lib().appld_planner_preset(kind.encode(), preset.encode(), array_ptr(values, "values"), values.size)
+        lib().appld_robot_preset(
+            kind.encode(), robot_arg(robot), preset.encode(), array_ptr(values, "values"), values.size
+        )
     )
     return {p.name: (int(v) if p.integer else float(v)) for p, v in zip(spec, values)}
 
 
-def param_vector(kind: str, params) -> np.ndarray:
+def param_vector(kind: str, params, robot=None, spec=None) -> np.ndarray:
     """θ as a float64 vector in spec order from a mapping (missing names take their
-    defaults) or a full sequence; unknown names are an error."""
-    spec = planner_spec(kind)
+    defaults on `robot`) or a full sequence; unknown names are an error."""
+    spec = planner_spec(kind, robot) if spec is None else spec
     values = np.array([p.default for p in spec], dtype=np.float64)
     if params is None:
         return values
@@ -196,18 +202,34 @@ class LocalPlanner:
 
     kind = ""
 
-    def __init__(self, params=None, *, kind: str | None = None):
+    def __init__(self, params=None, *, kind: str | None = None, robot=None):
         if kind is not None:
             self.kind = kind
         out = ffi.new("appld_planner **")
-        check(lib().appld_planner_create(self.kind.encode(), out))
+        r = robot_arg(robot)
+        check(lib().appld_planner_create_for(self.kind.encode(), r, out))
         self._handle = ffi.gc(out[0], lib().appld_planner_destroy)
-        self.spec = planner_spec(self.kind)
+        # The robot's JSON, every value explicit: what replay caches are keyed by.
+        n = ffi.new("int64_t *")
+        check(lib().appld_robot_profile_json(r, self.kind.encode(), ffi.NULL, 0, n))
+        text = ffi.new("char[]", n[0] + 1)
+        check(lib().appld_robot_profile_json(r, self.kind.encode(), text, n[0] + 1, n))
+        self.robot = ffi.string(text).decode()
+        self.spec = planner_spec(self.kind, self.robot)
         self.last_result: dict = {}
         self.set_params(params)
 
+    @property
+    def footprint(self) -> np.ndarray:
+        """The outline the planner plans with (the robot's, padded), body frame, (N, 2)."""
+        n = ffi.new("int64_t *")
+        check(lib().appld_planner_footprint(self._handle, ffi.NULL, 0, n))
+        out = np.empty((n[0], 2))
+        check(lib().appld_planner_footprint(self._handle, array_ptr(out, "footprint"), n[0], n))
+        return out
+
     def set_params(self, params) -> None:
-        values = param_vector(self.kind, params)
+        values = param_vector(self.kind, params, spec=self.spec)
         check(lib().appld_planner_set_params(self._handle, array_ptr(values, "params"), values.size))
         self.params = {p.name: (int(v) if p.integer else float(v)) for p, v in zip(self.spec, values)}
 
@@ -276,14 +298,16 @@ class LocalPlanner:
 
 
 class DwaPlanner(LocalPlanner):
-    """base_local_planner's TrajectoryPlanner (dwa: true) with the Jackal's settings."""
+    """base_local_planner's TrajectoryPlanner (dwa: true), on the Jackal unless `robot`
+    says otherwise."""
 
     kind = "dwa"
 
 
 class EbandPlanner(LocalPlanner):
-    """eband_local_planner (differential drive) with the BWIBot's settings: a circular
-    robot of radius 0.3 m. The band persists between cycles until :meth:`reset`."""
+    """eband_local_planner (differential drive), on the BWIBot (a circular robot of radius
+    0.3 m) unless `robot` says otherwise. The band persists between cycles until
+    :meth:`reset`."""
 
     kind = "eband"
 

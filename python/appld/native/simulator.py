@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 from appld.demonstration import Demonstration, StaticMap
-from appld.native.binding import NativeError, array_ptr, c_default, check, ffi, lib, struct_defaults
+from appld.native.binding import NativeError, array_ptr, c_default, check, ffi, lib, robot_arg, struct_defaults
 from appld.native.planning import LidarConfig, LocalPlanner, World, _vector, param_vector
 
 
@@ -147,10 +147,12 @@ class RunResult:
 
 
 class Simulator:
-    """A robot ("jackal" or "bwibot") in a world (an `appld.World` or a
-    `appld.sim.WorldSpec`)."""
+    """A robot in a world (an `appld.World` or a `appld.sim.WorldSpec`): a built-in's name
+    ("jackal", "bwibot"), a robot profile (`appld.robot.RobotProfile`) or its JSON; by
+    default the world spec's robot, else the Jackal. The robot's body collides, its base
+    limits bound the motion, its LiDAR scans."""
 
-    def __init__(self, world, robot: str | None = None):
+    def __init__(self, world, robot=None):
         self.spec = None
         if not isinstance(world, World):
             self.spec = world
@@ -159,7 +161,7 @@ class Simulator:
         self.world = world
         self.robot = robot or "jackal"
         out = ffi.new("appld_sim **")
-        check(lib().appld_sim_create(world._handle, self.robot.encode(), out))
+        check(lib().appld_sim_create(world._handle, robot_arg(self.robot), out))
         self._handle = ffi.gc(out[0], lib().appld_sim_destroy)
         c = ffi.new("appld_lidar_config *")
         check(lib().appld_sim_lidar(self._handle, c))

@@ -58,8 +58,8 @@ int appld_robot_spec_get(const char* kind, const char* robot, int32_t index,
   });
 }
 
-int appld_robot_preset(const char* kind, const char* robot, const char* preset,
-                       double* values_out, int64_t n) {
+int appld_robot_preset(const char* kind, const char* robot, const char* preset, double* values_out,
+                       int64_t n) {
   return guarded([&] {
     requireNonNull(kind, "kind");
     requireNonNull(preset, "preset");

@@ -12,9 +12,9 @@ namespace appld {
 
 namespace {
 
-using nlohmann::json;
 using dwa::DwaFixedConfig;
 using eband::EbandFixedConfig;
+using nlohmann::json;
 
 constexpr const char* kFormat = "appld.robot";
 constexpr int kVersion = 1;
@@ -57,8 +57,8 @@ constexpr RealKey<DwaFixedConfig> kDwaKeys[] = {
 // biases are also read under their current ROS names.
 const std::map<std::string, double>& dwaTunedRosDefaults() {
   static const std::map<std::string, double> d = {
-      {"max_vel_x", 0.55},   {"max_vel_theta", 1.0}, {"vx_samples", 20},  {"vtheta_samples", 20},
-      {"occdist_scale", 0.01}, {"pdist_scale", 0.6},  {"gdist_scale", 0.8},
+      {"max_vel_x", 0.55},     {"max_vel_theta", 1.0}, {"vx_samples", 20},   {"vtheta_samples", 20},
+      {"occdist_scale", 0.01}, {"pdist_scale", 0.6},   {"gdist_scale", 0.8},
   };
   return d;
 }
@@ -209,8 +209,8 @@ void readDwa(const json& sec, RobotProfile& p, double& controller_frequency,
       // searchParam finds the planner's own value before move_base's.
       controller_frequency = Reader::positive(v, name);
     } else if (key == "meter_scoring") {
-      p.dwa.bias_scaling = Reader::flag(v, name) ? dwa::DwaBiasScaling::kResolution
-                                                 : dwa::DwaBiasScaling::kNone;
+      p.dwa.bias_scaling =
+          Reader::flag(v, name) ? dwa::DwaBiasScaling::kResolution : dwa::DwaBiasScaling::kNone;
     } else if (key == "dwa") {
       p.dwa.dwa_mode = Reader::flag(v, name);
     } else if (key == "holonomic_robot") {
@@ -267,10 +267,12 @@ void readEband(const json& sec, RobotProfile& p, json& explicit_speeds) {
 void readBase(const json& sec, RobotLimits& limits) {
   Reader::object(sec, "base");
   Reader::onlyKeys(sec, {"max_vel_x", "max_vel_theta", "acc_lim_x", "acc_lim_theta"}, "base");
-  if (sec.contains("max_vel_x")) limits.max_v = Reader::positive(sec["max_vel_x"], "base.max_vel_x");
+  if (sec.contains("max_vel_x"))
+    limits.max_v = Reader::positive(sec["max_vel_x"], "base.max_vel_x");
   if (sec.contains("max_vel_theta"))
     limits.max_omega = Reader::positive(sec["max_vel_theta"], "base.max_vel_theta");
-  if (sec.contains("acc_lim_x")) limits.acc_v = Reader::positive(sec["acc_lim_x"], "base.acc_lim_x");
+  if (sec.contains("acc_lim_x"))
+    limits.acc_v = Reader::positive(sec["acc_lim_x"], "base.acc_lim_x");
   if (sec.contains("acc_lim_theta"))
     limits.acc_omega = Reader::positive(sec["acc_lim_theta"], "base.acc_lim_theta");
 }
@@ -357,7 +359,8 @@ RobotProfile RobotProfile::builtin(const std::string& name) {
     throw Error("unknown robot '" + name + "' (known: jackal, bwibot)");
   }
   p.eband.inflation_radius = p.inflation_radius;
-  for (const ParamSpec& s : plannerSpec("eband")) p.tuned_defaults["eband"][s.name] = s.default_value;
+  for (const ParamSpec& s : plannerSpec("eband"))
+    p.tuned_defaults["eband"][s.name] = s.default_value;
   return p;
 }
 
@@ -400,7 +403,8 @@ RobotProfile RobotProfile::fromJson(const std::string& json_text) {
   for (const auto& k : kEbandKeys) p.eband.*k.member = k.ros_default;
   for (const auto& k : kEbandIntKeys) p.eband.*k.member = k.ros_default;
   p.tuned_defaults["dwa"] = dwaTunedRosDefaults();
-  for (const ParamSpec& s : plannerSpec("eband")) p.tuned_defaults["eband"][s.name] = s.default_value;
+  for (const ParamSpec& s : plannerSpec("eband"))
+    p.tuned_defaults["eband"][s.name] = s.default_value;
 
   p.name = "custom";
   if (d.contains("name")) {
@@ -429,8 +433,7 @@ RobotProfile RobotProfile::fromJson(const std::string& json_text) {
                          ? Reader::positive(d["controller_frequency"], "controller_frequency")
                          : kRosControllerFrequency;
   json speeds = json::object();
-  if (d.contains("TrajectoryPlannerROS"))
-    readDwa(d["TrajectoryPlannerROS"], p, frequency, speeds);
+  if (d.contains("TrajectoryPlannerROS")) readDwa(d["TrajectoryPlannerROS"], p, frequency, speeds);
   if (d.contains("EBandPlannerROS")) readEband(d["EBandPlannerROS"], p, speeds);
   p.dwa.controller_frequency = frequency;
   p.dwa.cost_scaling_factor = scaling;
@@ -445,12 +448,12 @@ RobotProfile RobotProfile::fromJson(const std::string& json_text) {
       if (speeds.contains(k)) best = std::max(best, speeds[k].get<double>());
     return best > 0.0 ? best : fallback;
   };
-  p.limits.max_v = fastest({"max_vel_x", "max_vel_lin"},
-                           std::max(p.tuned_defaults["dwa"]["max_vel_x"],
-                                    p.tuned_defaults["eband"]["max_vel_lin"]));
-  p.limits.max_omega = fastest({"max_vel_theta", "max_vel_th"},
-                               std::max(p.tuned_defaults["dwa"]["max_vel_theta"],
-                                        p.tuned_defaults["eband"]["max_vel_th"]));
+  p.limits.max_v = fastest(
+      {"max_vel_x", "max_vel_lin"},
+      std::max(p.tuned_defaults["dwa"]["max_vel_x"], p.tuned_defaults["eband"]["max_vel_lin"]));
+  p.limits.max_omega = fastest(
+      {"max_vel_theta", "max_vel_th"},
+      std::max(p.tuned_defaults["dwa"]["max_vel_theta"], p.tuned_defaults["eband"]["max_vel_th"]));
   p.limits.acc_v = speeds.contains("acc_lim_x") ? p.dwa.acc_lim_x : 2.5;
   p.limits.acc_omega = speeds.contains("acc_lim_theta") ? p.dwa.acc_lim_theta : 3.2;
   if (d.contains("base")) readBase(d["base"], p.limits);
@@ -493,7 +496,7 @@ std::string RobotProfile::toJson() const {
   t["meter_scoring"] = dwa.bias_scaling == dwa::DwaBiasScaling::kResolution;
   t["dwa"] = dwa.dwa_mode;
   t["holonomic_robot"] = dwa.holonomic_robot;
-  for (const ParamSpec& s : spec("dwa")) {
+  for (const ParamSpec& s : space("dwa")) {
     if (s.name == "inflation_radius") continue;
     if (s.integer)
       t[s.name] = static_cast<int>(s.default_value);
@@ -505,7 +508,7 @@ std::string RobotProfile::toJson() const {
   for (const auto& k : kEbandKeys) e[k.name] = eband.*k.member;
   for (const auto& k : kEbandIntKeys) e[k.name] = eband.*k.member;
   e["disallow_hysteresis"] = eband.disallow_hysteresis;
-  for (const ParamSpec& s : spec("eband")) e[s.name] = s.default_value;
+  for (const ParamSpec& s : space("eband")) e[s.name] = s.default_value;
   d["EBandPlannerROS"] = e;
   json b = json::object();
   for (const auto& [n, lohi] : bounds) b[n] = {lohi.first, lohi.second};
@@ -518,7 +521,7 @@ Footprint RobotProfile::body() const { return Footprint(footprint); }
 
 Footprint RobotProfile::planningFootprint() const { return body().padded(footprint_padding); }
 
-std::vector<ParamSpec> RobotProfile::spec(const std::string& kind) const {
+std::vector<ParamSpec> RobotProfile::space(const std::string& kind) const {
   std::vector<ParamSpec> out = plannerSpec(kind);
   const auto tuned = tuned_defaults.find(kind);
   for (ParamSpec& s : out) {
@@ -549,6 +552,11 @@ std::vector<ParamSpec> RobotProfile::spec(const std::string& kind) const {
                    (given != bounds.end() ? "" : "; widen them with bounds." + s.name));
     }
   }
+  return out;
+}
+
+std::vector<ParamSpec> RobotProfile::spec(const std::string& kind) const {
+  std::vector<ParamSpec> out = space(kind);
   if (kind == "dwa") {
     if (!dwa.dwa_mode) {
       Reader::fail("robot '" + name +

@@ -4,9 +4,12 @@
 
 #include <cmath>
 
+#include "appld/deploy/adaptive_planner.hpp"
+#include "appld/deploy/model_file.hpp"
 #include "appld/dwa/dwa_planner.hpp"
 #include "appld/local_planner.hpp"
 #include "appld/simulator.hpp"
+#include "deploy_fixtures.hpp"
 
 namespace appld {
 namespace {
@@ -51,9 +54,9 @@ TEST(RobotProfile, UnsetKeysTakeRosDefaults) {
   EXPECT_EQ(p.name, "custom");
   EXPECT_EQ(p.footprint.size(), 16u);
   EXPECT_NEAR(p.body().circumscribedRadius(), 0.17, 1e-12);
-  EXPECT_EQ(p.footprint_padding, 0.01);     // costmap_2d
-  EXPECT_EQ(p.inflation_radius, 0.55);      // costmap_2d
-  EXPECT_EQ(p.dwa.sim_time, 1.7);           // BaseLocalPlanner.cfg, not initialize()'s 1.0
+  EXPECT_EQ(p.footprint_padding, 0.01);  // costmap_2d
+  EXPECT_EQ(p.inflation_radius, 0.55);   // costmap_2d
+  EXPECT_EQ(p.dwa.sim_time, 1.7);        // BaseLocalPlanner.cfg, not initialize()'s 1.0
   EXPECT_EQ(p.dwa.escape_reset_theta, M_PI / 2);
   EXPECT_EQ(p.dwa.min_vel_x, 0.0);
   EXPECT_FALSE(p.dwa.dwa_mode);
@@ -126,9 +129,8 @@ TEST(RobotProfile, UserBoundsWidenTheSpace) {
 }
 
 TEST(RobotProfile, JsonRoundTripsEveryValue) {
-  for (const RobotProfile& p :
-       {RobotProfile::builtin("jackal"), RobotProfile::builtin("bwibot"),
-        RobotProfile::fromJson(kSmallRobot)}) {
+  for (const RobotProfile& p : {RobotProfile::builtin("jackal"), RobotProfile::builtin("bwibot"),
+                                RobotProfile::fromJson(kSmallRobot)}) {
     const std::string text = p.toJson();
     const RobotProfile q = RobotProfile::fromJson(text);
     EXPECT_EQ(q.toJson(), text) << p.name;
@@ -149,9 +151,9 @@ TEST(RobotProfile, BadInputNamesTheKey) {
   EXPECT_NE(message(R"({"robot_radius": -1})").find("robot_radius must be positive"),
             std::string::npos);
   EXPECT_NE(message(R"({"footprint": [[0, 0], [1, 0]]})").find("footprint"), std::string::npos);
-  EXPECT_NE(message(R"({"robot_radius": 0.2, "footprint": [[1,1],[1,-1],[-1,0]]})")
-                .find("not both"),
-            std::string::npos);
+  EXPECT_NE(
+      message(R"({"robot_radius": 0.2, "footprint": [[1,1],[1,-1],[-1,0]]})").find("not both"),
+      std::string::npos);
   EXPECT_NE(message(R"({"robt_radius": 0.2})").find("unknown key 'robt_radius'"),
             std::string::npos);
   EXPECT_NE(message(R"({"TrajectoryPlannerROS": {"sim_time": "long"}})")
@@ -159,7 +161,8 @@ TEST(RobotProfile, BadInputNamesTheKey) {
             std::string::npos);
   EXPECT_NE(message(R"({"bounds": {"max_vel_x": [1, 0.5]}})").find("lower < upper"),
             std::string::npos);
-  EXPECT_NE(message(R"({"bounds": {"speed": [0, 1]}})").find("no planner tunes"), std::string::npos);
+  EXPECT_NE(message(R"({"bounds": {"speed": [0, 1]}})").find("no planner tunes"),
+            std::string::npos);
   EXPECT_NE(message("{not json").find("not valid JSON"), std::string::npos);
   EXPECT_THROW(RobotProfile::builtin("roomba"), Error);
   EXPECT_EQ(RobotProfile::resolve("", "eband").name, "bwibot");
@@ -177,6 +180,33 @@ TEST(RobotProfile, SimulatorTakesBodyLimitsAndLidar) {
   EXPECT_EQ(m.lidar.beams, 682);
   EXPECT_EQ(m.limits.max_v, 1.0);
   EXPECT_NEAR(m.body.circumscribedRadius(), 0.3, 1e-12);
+}
+
+TEST(RobotProfile, ModelFileCarriesTheRobotIntoDeployment) {
+  nlohmann::json m = deploy_test::smallModel();
+  const Model plain = parseModel(m.dump());
+  EXPECT_EQ(plain.robot.name, "jackal");  // a file from before profiles
+
+  RobotProfile small = RobotProfile::fromJson(kSmallRobot);
+  small.bounds["max_vel_x"] = {0.1, 0.6};  // the fixture's contexts drive at 0.3 and 0.5
+  m["robot"] = nlohmann::json::parse(small.toJson());
+  const Model tuned = parseModel(m.dump());
+  EXPECT_EQ(tuned.robot.toJson(), small.toJson());
+  AdaptivePlanner adaptive(tuned);
+  EXPECT_EQ(adaptive.footprint().circumscribedRadius(),
+            small.planningFootprint().circumscribedRadius());
+
+  // A theta outside this robot's space is refused at load time.
+  small.bounds.erase("max_vel_x");
+  m["robot"] = nlohmann::json::parse(small.toJson());
+  try {
+    parseModel(m.dump(), "m.json");
+    FAIL() << "a model faster than its robot was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("max_vel_x"), std::string::npos) << e.what();
+  }
+  m["robot"] = {{"robot_radius", "wide"}};
+  EXPECT_THROW(parseModel(m.dump()), Error);
 }
 
 }  // namespace

@@ -412,6 +412,24 @@ def _add_tune(subparsers) -> None:
         help="demonstration .npz (appld simulate / appld import-bag); several tune into one model",
     )
     p.add_argument("--planner", default="dwa", help="dwa or eband (default dwa)")
+    robot = p.add_mutually_exclusive_group()
+    robot.add_argument(
+        "--robot",
+        default=None,
+        metavar="NAME|FILE",
+        help="the robot that drove the demonstration: jackal, bwibot, or a profile file (YAML or "
+        "JSON of the ROS keys; see the README). Default: the planner's robot (dwa: jackal, "
+        "eband: bwibot)",
+    )
+    robot.add_argument(
+        "--ros-params",
+        nargs="+",
+        default=None,
+        metavar="YAML",
+        help="the robot's own ROS parameter files (base_local_planner_params.yaml, "
+        "costmap_common_params.yaml, ...): TrajectoryPlannerROS / EBandPlannerROS, footprint or "
+        "robot_radius, footprint_padding, inflation_radius; unset keys take ROS's defaults",
+    )
     p.add_argument("-o", "--output", default="model.json", help="model file to write")
     p.add_argument("--workers", type=int, default=None, help="threads (default: all cores)")
     p.add_argument("--seed", type=int, default=0)
@@ -502,6 +520,26 @@ def _validation(args):
     return False if args.no_validate else ValidationConfig.parse(f"seed={args.seed},{args.validate}")
 
 
+def _robot(args):
+    """The robot profile of --robot / --ros-params, checked for the planner before any
+    work; its ignored keys are reported."""
+    from appld.robot import RobotProfile, robot_profile
+
+    if args.ros_params:
+        robot = RobotProfile.from_ros_params(args.ros_params)
+    else:
+        robot = robot_profile(args.robot, args.planner)
+    robot.spec(args.planner)
+    print(
+        f"robot {robot.name!r}: footprint of {len(robot.footprint)} points, padding "
+        f"{robot.footprint_padding:g} m, base {robot.limits['max_vel_x']:g} m/s, "
+        f"{robot.limits['max_vel_theta']:g} rad/s"
+    )
+    for key in robot.ignored:
+        print(f"  not modelled, ignored: {key}")
+    return robot
+
+
 def _cmd_tune(args) -> int:
     from appld.demonstration import Demonstration
     from appld.paper.report import loss_table, parameter_table, preset_rows, validation_summary
@@ -509,11 +547,13 @@ def _cmd_tune(args) -> int:
 
     validate = _validation(args)
     _writable_file(args.output, "the model file")
+    robot = _robot(args)
     demos = [Demonstration.load(path) for path in args.demo]
     demo = demos[0]
     model = tune(
         demos if len(demos) > 1 else demo,
         args.planner,
+        robot=robot,
         seed=args.seed,
         workers=args.workers,
         max_evals=args.max_evals,

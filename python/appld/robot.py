@@ -182,7 +182,9 @@ def _read_yaml(path) -> dict:
     if data is None:
         return {}
     if not isinstance(data, dict):
-        raise ValueError(f"{os.fspath(path)} must hold a mapping of ROS parameters, got {type(data).__name__}")
+        raise ValueError(
+            f"{os.fspath(path)} must hold a mapping of ROS parameters, got {type(data).__name__}"
+        )
     return data
 
 
@@ -219,7 +221,9 @@ def _profile_keys(doc: dict, source: str) -> dict:
         try:
             out["footprint"] = yaml.safe_load(out["footprint"])
         except yaml.YAMLError:
-            raise ValueError(f"{source}: footprint {out['footprint']!r} is not a list of [x, y] points") from None
+            raise ValueError(
+                f"{source}: footprint {out['footprint']!r} is not a list of [x, y] points"
+            ) from None
     return out
 
 

@@ -105,11 +105,10 @@ int appld_robot_profile_json(const char* robot, const char* kind, char* out, int
 /* The kind's tuned space on that robot: the table's names, the robot's defaults, bounds
  * narrowed to the robot's own speed limits unless the profile sets them. */
 int appld_robot_spec_size(const char* kind, const char* robot, int32_t* n_out);
-int appld_robot_spec_get(const char* kind, const char* robot, int32_t index,
-                         appld_param_spec* out);
+int appld_robot_spec_get(const char* kind, const char* robot, int32_t index, appld_param_spec* out);
 /* appld_planner_preset on that robot ("default": the robot's own values). */
-int appld_robot_preset(const char* kind, const char* robot, const char* preset,
-                       double* values_out, int64_t n);
+int appld_robot_preset(const char* kind, const char* robot, const char* preset, double* values_out,
+                       int64_t n);
 
 /* Worlds: cells is width*height uint8, row-major, row index = y, non-zero = occupied. */
 int appld_world_create(const uint8_t* cells, int32_t width, int32_t height, double resolution,

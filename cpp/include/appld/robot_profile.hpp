@@ -80,6 +80,9 @@ struct APPLD_API RobotProfile {
   // smaller default; `bounds` overrides both. Throws appld::Error when a default lies
   // outside its bounds.
   std::vector<ParamSpec> spec(const std::string& kind) const;
+  // spec() without the check that the planner models what the robot's parameters select
+  // (TrajectoryPlannerROS's dwa / holonomic_robot), e.g. to write the profile out.
+  std::vector<ParamSpec> space(const std::string& kind) const;
   // "default" (spec defaults) or, for "eband", "expert" (checked against spec).
   std::vector<double> preset(const std::string& kind, const std::string& preset) const;
 };

@@ -29,7 +29,7 @@ EbandParams EbandParams::fromVector(const std::vector<double>& values) {
 }
 
 EbandParams EbandParams::fromVector(const std::vector<double>& values,
-                                const std::vector<ParamSpec>& spec) {
+                                    const std::vector<ParamSpec>& spec) {
   return fromValues(kFields, spec, values);
 }
 

@@ -162,9 +162,7 @@ class Validator:
     """Drives θs through legs of one demonstration's world in closed loop, with `robot`
     (a profile; None: the planner kind's built-in robot) as planner and simulated body."""
 
-    def __init__(
-        self, demo, kind: str, config: ValidationConfig, workers: int | None = None, robot=None
-    ):
+    def __init__(self, demo, kind: str, config: ValidationConfig, workers: int | None = None, robot=None):
         self.demo, self.kind, self.config = demo, kind, config
         self.robot = robot_profile(robot, kind)
         self.world, self.source = validation_world(demo, self.robot, config.unknown_reach)
@@ -309,7 +307,7 @@ def validate_contexts(
             [c["params"] for c in chosen],
             {
                 "world": first.source,
-                "robot": first.robot,
+                "robot": first.robot.name,
                 "config": {k: getattr(config, k) for k in config.__dataclass_fields__},
                 "contexts": contexts,
                 "wall_time": time.perf_counter() - started,

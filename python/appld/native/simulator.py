@@ -12,7 +12,16 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 from appld.demonstration import Demonstration, StaticMap
-from appld.native.binding import NativeError, array_ptr, c_default, check, ffi, lib, robot_arg, struct_defaults
+from appld.native.binding import (
+    NativeError,
+    array_ptr,
+    c_default,
+    check,
+    ffi,
+    lib,
+    robot_arg,
+    struct_defaults,
+)
 from appld.native.planning import LidarConfig, LocalPlanner, World, _vector, param_vector
 
 

@@ -197,7 +197,9 @@ def evaluate(
     kind = planner or (
         model.planner if model is not None else ("eband" if world_spec.robot == "bwibot" else "dwa")
     )
-    planner_spec(kind)
+    # A model drives its own robot (planner footprint and simulated body); else the world's.
+    robot = model.robot if model is not None else None
+    planner_spec(kind, robot)
     resolved = [_policy_params(p, model) for p in policies]
     if any(k == "model" for _, k, _ in resolved) and model_path is None:
         raise ValueError("the APPLD policy needs model_path (the saved model file) for the C++ deployment")
@@ -214,14 +216,14 @@ def evaluate(
         li, pi, t = job
         _name, start, goal, limit, _ = legs[li]
         _label, pkind, params = resolved[pi]
-        sim = Simulator(world_spec)
+        sim = Simulator(world_spec, robot)
         config = RunConfig(time_limit=limit, jitter=jitter, seed=trial_seed(seed, t))
         if pkind == "model":
             from appld.native.deploy import run_model
 
             result = run_model(sim, model_path, start, goal, config)
         else:
-            result = sim.run(LocalPlanner(params, kind=kind), start, goal, config)
+            result = sim.run(LocalPlanner(params, kind=kind, robot=robot), start, goal, config)
         return result
 
     bar = None

@@ -89,11 +89,18 @@ def preset_rows(model, demo, epsilon=None, weights=None):
     rows, columns = [], []
     for name in ("expert",):
         try:
-            params = planner_preset(model.planner, name)
+            params = planner_preset(model.planner, name, model.robot)
         except ValueError:
             continue
         per_context = [
-            pieces_bc_loss(demo, model.planner, [(params, seg) for seg in c.segments], epsilon, weights)
+            pieces_bc_loss(
+                demo,
+                model.planner,
+                [(params, seg) for seg in c.segments],
+                epsilon,
+                weights,
+                robot=model.robot,
+            )
             for c in model.contexts
         ]
         counts = [sum(demo.command_count(*seg) for seg in c.segments) for c in model.contexts]

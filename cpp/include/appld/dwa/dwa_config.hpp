@@ -25,7 +25,8 @@ struct APPLD_API DwaParams {
 
   // Throws appld::Error (see validateParams): against the table's spec, or a robot's.
   static DwaParams fromVector(const std::vector<double>& values);
-  static DwaParams fromVector(const std::vector<double>& values, const std::vector<ParamSpec>& spec);
+  static DwaParams fromVector(const std::vector<double>& values,
+                              const std::vector<ParamSpec>& spec);
   std::vector<double> toVector() const;
 };
 

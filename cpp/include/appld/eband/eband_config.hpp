@@ -24,7 +24,8 @@ struct APPLD_API EbandParams {
 
   // Throws appld::Error (see validateParams): against the table's spec, or a robot's.
   static EbandParams fromVector(const std::vector<double>& values);
-  static EbandParams fromVector(const std::vector<double>& values, const std::vector<ParamSpec>& spec);
+  static EbandParams fromVector(const std::vector<double>& values,
+                                const std::vector<ParamSpec>& spec);
   std::vector<double> toVector() const;
 };
 

@@ -103,7 +103,7 @@ def test_trajectory_rollout_defaults_are_refused_for_the_dwa(tmp_path):
     f = tmp_path / "costmap.yaml"
     f.write_text("robot_radius: 0.2\n")
     robot = RobotProfile.from_ros_params([f])
-    with pytest.raises(ValueError, match="TrajectoryPlannerROS.dwa is false"):
+    with pytest.raises(ValueError, match=r"TrajectoryPlannerROS\.dwa is false"):
         planner_spec("dwa", robot)
     assert planner_spec("eband", robot)  # the e-band does not read TrajectoryPlannerROS
 

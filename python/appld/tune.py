@@ -43,9 +43,32 @@ def _check_segments(segments, demo):
             raise ValueError(f"segment {k} = ({a}, {b}) is empty or not finite")
         if out and a < out[-1][1] - 1e-9:
             raise ValueError(f"segment {k} starts before segment {k - 1} ends")
-        if not demo.command_count(a, b):
-            raise ValueError(f"segment {k} = ({a:.2f}, {b:.2f}) holds no demonstrated command")
         out.append((a, b))
+    return _join_empty(out, demo)
+
+
+def _join_empty(segments, demo):
+    """Segments without a demonstrated command (the robot parked, a gap in the commands)
+    join the segment before them, or the one after when they come first: there is nothing
+    to imitate in them, but their time stays inside the context that surrounds it."""
+    if not any(demo.command_count(a, b) for a, b in segments):
+        spans = ", ".join(f"({a:.2f}, {b:.2f})" for a, b in segments)
+        raise ValueError(f"the segments {spans} hold no demonstrated command")
+    out, pending = [], None
+    for a, b in segments:
+        if not demo.command_count(a, b):
+            if out:
+                out[-1] = (out[-1][0], b)
+            else:
+                pending = a if pending is None else pending
+            continue
+        out.append((a if pending is None else pending, b))
+        pending = None
+    if len(out) < len(segments):
+        warnings.warn(
+            f"{len(segments) - len(out)} segment(s) without a demonstrated command joined a neighbour",
+            stacklevel=3,
+        )
     return out
 
 

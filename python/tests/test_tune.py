@@ -111,6 +111,18 @@ def test_model_round_trip_and_tampering(demo, tmp_path):
         appld.load_model(tmp_path / "kind.json")
 
 
+def test_segments_without_commands_join_a_neighbour(demo):
+    from appld.tune import _check_segments
+
+    t0, t1 = float(demo.cmd_times[0]), float(demo.cmd_times[-1])
+    before, gap = t0 - 2.0, (t0 + 1.001, t0 + 1.002)
+    segments = [(before, t0 - 1e-3), (t0 - 1e-3, gap[0]), gap, (gap[1], t1 + 1e-3), (t1 + 1e-3, t1 + 5.0)]
+    assert demo.command_count(*gap) == 0
+    with pytest.warns(UserWarning, match="3 segment"):
+        joined = _check_segments(segments, demo)
+    assert joined == [(before, gap[1]), (gap[1], t1 + 5.0)]
+
+
 def test_bad_input(demo):
     with pytest.raises(ValueError, match="unknown planner"):
         appld.tune(demo, "teb")
@@ -125,7 +137,7 @@ def test_bad_input(demo):
     short = demo.slice(demo.scan_times[0], demo.scan_times[0] + 1.0)
     with pytest.raises(ValueError):
         appld.tune(short, "dwa", max_evals=2)
-    with pytest.raises(ValueError, match="holds no demonstrated command"):
+    with pytest.raises(ValueError, match="hold no demonstrated command"):
         appld.tune(demo, "dwa", max_evals=2, segmenter=lambda d: [(1000.0, 1001.0)])
     with pytest.raises(ValueError, match="segment"):
         appld.bc_loss(demo, "dwa", segment=(5.0, 2.0))

@@ -114,6 +114,17 @@ def test_backward_laser_is_moved_into_the_base_frame(world, backward_bag):
     assert imported.range_max == pytest.approx(laser.range_max + 0.1)
 
 
+def test_mount_published_only_on_tf(world, backward_bag, tmp_path):
+    _, laser, _ = backward_bag
+    path = tmp_path / "tf_only.bag"
+    write_bag(laser, path, laser_pose=BACKWARD, tf_topic="/tf")
+    imported = read_bag(path, progress=False)
+    mount = imported.meta["import"]["laser_mount"]
+    assert mount["frames"] == ["base_link", "base_laser"]
+    assert (mount["x"], mount["y"], abs(mount["yaw"])) == pytest.approx((-0.1, 0.0, math.pi))
+    assert own_cell_free(imported) >= 0.95
+
+
 def test_laser_pose_overrides_the_bag(backward_bag):
     _, _, path = backward_bag
     given = read_bag(path, laser_pose=BACKWARD, progress=False)

@@ -241,7 +241,14 @@ def read_bag(
 
 
 def write_bag(
-    demo: Demonstration, path, version=1, storage="sqlite3", *, laser_pose=(0.0, 0.0, 0.0), stamp_offset=0.0
+    demo: Demonstration,
+    path,
+    version=1,
+    storage="sqlite3",
+    *,
+    laser_pose=(0.0, 0.0, 0.0),
+    stamp_offset=0.0,
+    tf_topic="/tf_static",
 ) -> None:
     """Write ``demo`` as a bag that :func:`read_bag` (and ROS tools) read back.
 
@@ -254,9 +261,12 @@ def write_bag(
     written as they are, i.e. as a laser at ``laser_pose`` saw them; with the default
     (at the base origin, facing forward) reading gives the demonstration back.  Header stamps
     are the receive times plus ``stamp_offset`` seconds, so by default either reading mode
-    gives the same clock (a non-zero offset imitates a sensor on another clock).  Existing
-    paths are not overwritten.
+    gives the same clock (a non-zero offset imitates a sensor on another clock).  ``tf_topic``
+    ``"/tf"`` publishes the mount on ``/tf`` only, as robots without a static publisher do.
+    Existing paths are not overwritten.
     """
+    if tf_topic not in TF_TOPICS:
+        raise ValueError(f"tf_topic must be one of {', '.join(TF_TOPICS)}, got {tf_topic!r}")
     path = Path(path)
     if path.exists():
         raise ValueError(f"{str(path)!r} exists already; write_bag does not overwrite")
@@ -286,7 +296,7 @@ def write_bag(
         ("/odom", ODOMETRY, demo.odom_times, make.odometry(demo)),
         ("/cmd_vel", TWIST, demo.cmd_times, make.twists(demo)),
         ("/move_base_simple/goal", POSE_STAMPED, [start], [make.goal(demo, start)]),
-        ("/tf_static", TF_MESSAGE, [start], [make.tf_static("base_link", "base_laser", mount, start)]),
+        (tf_topic, TF_MESSAGE, [start], [make.tf_static("base_link", "base_laser", mount, start)]),
     ]
     if demo.static_map is not None:
         streams.append(("/map", OCCUPANCY_GRID, [start], [make.static_map(demo.static_map, start)]))

@@ -210,10 +210,19 @@ def plot_profiles(demo, model, path, *, title=None, range_clip: float = RANGE_CL
         for ax in (ax_v, ax_w):
             ax.axvspan(lo, hi, color=_context_colour(k), alpha=0.07, linewidth=0, zorder=0)
 
-    # velocity profiles
+    # velocity profiles: a command holds until the next one (the base keeps executing it),
+    # so commands are drawn as steps
     t_demo = demo.cmd_times - t_ref
-    ax_v.plot(t_demo, demo.commands[:, 0], color=DEMO_COLOUR, linewidth=1.6, label="demonstration", zorder=5)
-    ax_w.plot(t_demo, demo.commands[:, 1], color=DEMO_COLOUR, linewidth=1.6, zorder=5)
+    ax_v.step(
+        t_demo,
+        demo.commands[:, 0],
+        where="post",
+        color=DEMO_COLOUR,
+        linewidth=1.6,
+        label="demonstration",
+        zorder=5,
+    )
+    ax_w.step(t_demo, demo.commands[:, 1], where="post", color=DEMO_COLOUR, linewidth=1.6, zorder=5)
     for label, colour, name in (
         ("DEFAULT", DEFAULT_COLOUR, "DEFAULT"),
         ("NO CONTEXT", NO_CONTEXT_COLOUR, "APPLD (no context)"),
@@ -221,8 +230,17 @@ def plot_profiles(demo, model, path, *, title=None, range_clip: float = RANGE_CL
     ):
         matched, loss = data[label]
         t, v, w = _with_gaps(matched[:, 0] - t_ref, matched[:, 3], matched[:, 4])
-        ax_v.plot(t, v, color=colour, linewidth=1.1, alpha=0.9, label=f"{name} (BC {loss:.3f})", zorder=4)
-        ax_w.plot(t, w, color=colour, linewidth=1.1, alpha=0.9, zorder=4)
+        ax_v.step(
+            t,
+            v,
+            where="post",
+            color=colour,
+            linewidth=1.1,
+            alpha=0.9,
+            label=f"{name} (BC {loss:.3f})",
+            zorder=4,
+        )
+        ax_w.step(t, w, where="post", color=colour, linewidth=1.1, alpha=0.9, zorder=4)
     ax_v.set_ylabel("v (m/s)")
     ax_w.set_ylabel("ω (rad/s)")
     ax_w.set_xlabel("time (s)" if t_ref == 0.0 else f"time (s) since the first scan at t = {t_ref:.3f}")

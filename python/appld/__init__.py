@@ -22,6 +22,7 @@ from appld.native.planning import (
     planner_kinds,
     planner_spec,
 )
+from appld.robot import RobotProfile
 from appld.tune import tune
 
 try:
@@ -40,6 +41,7 @@ __all__ = [
     "Model",
     "ParamSpec",
     "ReplayOutput",
+    "RobotProfile",
     "StaticMap",
     "World",
     "__version__",

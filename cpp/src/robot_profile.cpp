@@ -209,8 +209,10 @@ void readDwa(const json& sec, RobotProfile& p, double& controller_frequency,
       // searchParam finds the planner's own value before move_base's.
       controller_frequency = Reader::positive(v, name);
     } else if (key == "meter_scoring") {
-      p.dwa.bias_scaling =
-          Reader::flag(v, name) ? dwa::DwaBiasScaling::kResolution : dwa::DwaBiasScaling::kNone;
+      // Read, but it does not decide the scaling: reconfigure() rescales by an
+      // uninitialised member whatever it says (DwaBiasScaling); the profile's own
+      // bias_scaling does.
+      Reader::flag(v, name);
     } else if (key == "dwa") {
       p.dwa.dwa_mode = Reader::flag(v, name);
     } else if (key == "holonomic_robot") {
@@ -384,11 +386,12 @@ RobotProfile RobotProfile::fromJson(const std::string& json_text) {
     Reader::fail(std::string("not valid JSON: ") + e.what());
   }
   Reader::object(d, "the profile");
-  Reader::onlyKeys(d,
-                   {"format", "version", "name", "footprint", "robot_radius", "footprint_padding",
-                    "inflation_radius", "cost_scaling_factor", "controller_frequency", "base",
-                    "laser", "TrajectoryPlannerROS", "EBandPlannerROS", "bounds", "ignored"},
-                   "the profile");
+  Reader::onlyKeys(
+      d,
+      {"format", "version", "name", "footprint", "robot_radius", "footprint_padding",
+       "inflation_radius", "cost_scaling_factor", "controller_frequency", "bias_scaling", "base",
+       "laser", "TrajectoryPlannerROS", "EBandPlannerROS", "bounds", "ignored"},
+      "the profile");
   if (d.contains("format") && d["format"] != kFormat)
     Reader::fail(std::string("format must be '") + kFormat + "'");
   if (d.contains("version") && d["version"] != kVersion)
@@ -397,7 +400,6 @@ RobotProfile RobotProfile::fromJson(const std::string& json_text) {
   RobotProfile p;
   // Start from what ROS runs when nothing is set.
   for (const auto& k : kDwaKeys) p.dwa.*k.member = k.ros_default;
-  p.dwa.bias_scaling = dwa::DwaBiasScaling::kNone;
   p.dwa.dwa_mode = false;
   p.dwa.holonomic_robot = true;
   for (const auto& k : kEbandKeys) p.eband.*k.member = k.ros_default;
@@ -433,6 +435,13 @@ RobotProfile RobotProfile::fromJson(const std::string& json_text) {
                          ? Reader::positive(d["controller_frequency"], "controller_frequency")
                          : kRosControllerFrequency;
   json speeds = json::object();
+  if (d.contains("bias_scaling")) {
+    const json& b = d["bias_scaling"];
+    if (b != "resolution" && b != "none")
+      Reader::fail("bias_scaling must be 'resolution' or 'none'");
+    p.dwa.bias_scaling =
+        b == "resolution" ? dwa::DwaBiasScaling::kResolution : dwa::DwaBiasScaling::kNone;
+  }
   if (d.contains("TrajectoryPlannerROS")) readDwa(d["TrajectoryPlannerROS"], p, frequency, speeds);
   if (d.contains("EBandPlannerROS")) readEband(d["EBandPlannerROS"], p, speeds);
   p.dwa.controller_frequency = frequency;
@@ -482,6 +491,7 @@ std::string RobotProfile::toJson() const {
   d["inflation_radius"] = inflation_radius;
   d["cost_scaling_factor"] = dwa.cost_scaling_factor;
   d["controller_frequency"] = dwa.controller_frequency;
+  d["bias_scaling"] = dwa.bias_scaling == dwa::DwaBiasScaling::kResolution ? "resolution" : "none";
   d["base"] = {{"max_vel_x", limits.max_v},
                {"max_vel_theta", limits.max_omega},
                {"acc_lim_x", limits.acc_v},
@@ -493,7 +503,6 @@ std::string RobotProfile::toJson() const {
                 {"noise_std", lidar.noise_std}};
   json t;
   for (const auto& k : kDwaKeys) t[k.name] = dwa.*k.member;
-  t["meter_scoring"] = dwa.bias_scaling == dwa::DwaBiasScaling::kResolution;
   t["dwa"] = dwa.dwa_mode;
   t["holonomic_robot"] = dwa.holonomic_robot;
   for (const ParamSpec& s : space("dwa")) {

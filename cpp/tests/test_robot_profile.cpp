@@ -61,7 +61,9 @@ TEST(RobotProfile, UnsetKeysTakeRosDefaults) {
   EXPECT_EQ(p.dwa.min_vel_x, 0.0);
   EXPECT_FALSE(p.dwa.dwa_mode);
   EXPECT_TRUE(p.dwa.holonomic_robot);
-  EXPECT_EQ(p.dwa.bias_scaling, dwa::DwaBiasScaling::kNone);
+  EXPECT_EQ(p.dwa.bias_scaling, dwa::DwaBiasScaling::kResolution);
+  EXPECT_EQ(RobotProfile::fromJson(R"({"bias_scaling": "none"})").dwa.bias_scaling,
+            dwa::DwaBiasScaling::kNone);
 }
 
 TEST(RobotProfile, DwaIsRefusedWhereRosWouldRunSomethingElse) {

@@ -63,7 +63,7 @@ def test_ros_files_become_a_profile(small):
     assert d["footprint_padding"] == 0.02 and d["inflation_radius"] == 0.25
     assert d["cost_scaling_factor"] == 5.0 and d["controller_frequency"] == 10.0
     t = d["TrajectoryPlannerROS"]
-    assert t["min_vel_x"] == 0.05 and t["sim_time"] == 1.5 and t["meter_scoring"] is True
+    assert t["min_vel_x"] == 0.05 and t["sim_time"] == 1.5 and d["bias_scaling"] == "resolution"
     assert t["escape_vel"] == -0.1  # unset: BaseLocalPlanner.cfg's default
     assert small.limits == {"max_vel_x": 0.26, "max_vel_theta": 1.8, "acc_lim_x": 2.0, "acc_lim_theta": 3.0}
     assert small.ignored == ["TrajectoryPlannerROS.publish_cost_grid_pc"]

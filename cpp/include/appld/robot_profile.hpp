@@ -9,8 +9,10 @@
 // itself would run with: for TrajectoryPlannerROS that is the default of
 // BaseLocalPlanner.cfg, because dynamic_reconfigure calls reconfigure() with it at
 // start-up, overriding the defaults initialize() reads; for costmap_2d and
-// EBandPlannerROS, their own defaults. The profile is part of the model file, so the
-// robot that deploys a model plans with the footprint and limits it was tuned with.
+// EBandPlannerROS, their own defaults. Not a ROS key: bias_scaling ("resolution", the
+// default, or "none"), how the robot's TrajectoryPlanner ends up weighing its biases,
+// which its parameters cannot tell (dwa::DwaBiasScaling). The profile is part of the model file, so
+// the robot that deploys a model plans with the footprint and limits it was tuned with.
 #pragma once
 
 #include <map>

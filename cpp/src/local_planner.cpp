@@ -1,6 +1,7 @@
 #include "appld/local_planner.hpp"
 
 #include "appld/dwa/dwa_planner.hpp"
+#include "appld/dwb/dwb_planner.hpp"
 #include "appld/eband/eband_planner.hpp"
 
 namespace appld {
@@ -8,16 +9,18 @@ namespace appld {
 std::unique_ptr<LocalPlanner> makePlanner(const std::string& kind) {
   if (kind == "dwa") return std::make_unique<dwa::DwaPlanner>();
   if (kind == "eband") return std::make_unique<eband::EbandPlanner>();
-  throw Error("unknown planner '" + kind + "' (known: dwa, eband)");
+  if (kind == "dwb") return std::make_unique<dwb::DwbPlanner>();
+  throw Error("unknown planner '" + kind + "' (known: dwa, eband, dwb)");
 }
 
 const std::vector<ParamSpec>& plannerSpec(const std::string& kind) {
   if (kind == "dwa") return dwa::dwaParamSpec();
   if (kind == "eband") return eband::ebandParamSpec();
-  throw Error("unknown planner '" + kind + "' (known: dwa, eband)");
+  if (kind == "dwb") return dwb::dwbParamSpec();
+  throw Error("unknown planner '" + kind + "' (known: dwa, eband, dwb)");
 }
 
-std::vector<std::string> plannerKinds() { return {"dwa", "eband"}; }
+std::vector<std::string> plannerKinds() { return {"dwa", "eband", "dwb"}; }
 
 std::vector<double> plannerPreset(const std::string& kind, const std::string& preset) {
   if (preset == "default") return defaultParams(plannerSpec(kind));

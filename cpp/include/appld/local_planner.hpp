@@ -50,7 +50,7 @@ class APPLD_API LocalPlanner {
   virtual void reset() {}
 };
 
-// "dwa" or "eband"; throws appld::Error for another name.
+// "dwa", "eband" or "dwb"; throws appld::Error for another name.
 APPLD_API std::unique_ptr<LocalPlanner> makePlanner(const std::string& kind);
 APPLD_API const std::vector<ParamSpec>& plannerSpec(const std::string& kind);
 APPLD_API std::vector<std::string> plannerKinds();

@@ -1,0 +1,63 @@
+// Nav2's DWB controller (dwb_core::DWBLocalPlanner) as the controller server runs it
+// with nav2_params.yaml's FollowPath configuration. Each cycle takes the plan segment the
+// path handler would hand over (planSegment); if SimpleGoalChecker finds the goal reached
+// it stops with goal_reached. Otherwise the critics, in Nav2's order (RotateToGoal,
+// Oscillation, BaseObstacle, GoalAlign, PathAlign, PathDist, GoalDist), are prepared,
+// every twist of the velocity iterator is rolled out and scored as the sum of scale *
+// raw score over the critics, skipping critics of scale 0; a critic's veto drops the
+// trajectory; with short_circuit_trajectory_evaluation the sum stops once it exceeds a
+// positive best so far. The lowest total wins (the first of equals). With no legal
+// trajectory DWB throws NoLegalTrajectoriesException and the controller server publishes
+// a zero twist: an invalid result here. The critics are debriefed with the command (zero
+// when none), and reset on a new goal and by reset().
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "appld/dwb/base_obstacle_critic.hpp"
+#include "appld/dwb/dwb_config.hpp"
+#include "appld/dwb/goal_checker.hpp"
+#include "appld/dwb/trajectory_critic.hpp"
+#include "appld/dwb/trajectory_generator.hpp"
+#include "appld/local_planner.hpp"
+
+namespace appld::dwb {
+
+class APPLD_API DwbPlanner : public LocalPlanner {
+ public:
+  explicit DwbPlanner(const DwbFixedConfig& config = DwbFixedConfig(),
+                      const Footprint& footprint = Footprint::jackal());
+
+  std::string kind() const override { return "dwb"; }
+  const std::vector<ParamSpec>& spec() const override { return dwbParamSpec(); }
+  void setParams(const std::vector<double>& values) override;
+  const std::vector<double>& params() const override { return values_; }
+  const Footprint& footprint() const override { return footprint_; }
+  PlanResult plan(const PlanningFrame& frame, const Pose2D& pose,
+                  const Velocity& velocity) override;
+  void reset() override;
+
+  const DwbParams& dwbParams() const { return params_; }
+  const DwbFixedConfig& config() const { return config_; }
+  const std::vector<std::unique_ptr<TrajectoryCritic>>& critics() const { return critics_; }
+
+ private:
+  void applyScales();
+
+  DwbFixedConfig config_;
+  Footprint footprint_;
+  DwbParams params_;
+  std::vector<double> values_;
+  TrajectoryGenerator generator_;
+  SimpleGoalChecker goal_checker_;
+  std::vector<std::unique_ptr<TrajectoryCritic>> critics_;
+  BaseObstacleCritic* obstacle_ = nullptr;
+  std::vector<Velocity> twists_;
+  Trajectory traj_;
+  std::vector<Point2> segment_;
+  bool have_goal_ = false;
+  Pose2D last_goal_;
+};
+
+}  // namespace appld::dwb

@@ -3,7 +3,7 @@
 Subcommands::
 
     appld simulate --world jackal_maze --demonstrator human|planted [--seed S] [-o demo.npz]
-    appld simulate --run --world W --planner dwa|eband [--params P.yaml] [--seed S] [--time-limit T]
+    appld simulate --run --world W --planner dwa|eband|dwb [--params P.yaml] [--seed S] [--time-limit T]
     appld import-bag BAG -o demo.npz [--scan /scan --odom /odom --cmd /cmd_vel --goal T|x,y[,yaw]
                                       --map T --joy T --header-stamps --laser-pose x,y,yaw
                                       --cmd-hold S --start T --end T --keep-idle]
@@ -153,7 +153,7 @@ def _add_simulate(subparsers) -> None:
     )
     p.add_argument(
         "--planner",
-        choices=("dwa", "eband"),
+        choices=("dwa", "eband", "dwb"),
         default=None,
         help="planner for --run and --demonstrator planted "
         "(default: eband for the BWIBot worlds, dwa otherwise)",
@@ -411,7 +411,7 @@ def _add_tune(subparsers) -> None:
         nargs="+",
         help="demonstration .npz (appld simulate / appld import-bag); several tune into one model",
     )
-    p.add_argument("--planner", default="dwa", help="dwa or eband (default dwa)")
+    p.add_argument("--planner", default="dwa", help="dwa, eband or dwb (default dwa)")
     p.add_argument("-o", "--output", default="model.json", help="model file to write")
     p.add_argument("--workers", type=int, default=None, help="threads (default: all cores)")
     p.add_argument("--seed", type=int, default=0)
@@ -751,7 +751,7 @@ def _add_benchmark(subparsers) -> None:
         default="default",
         help="default, a tuned model (.json, run by the adaptive planner) or a parameter file (.yaml)",
     )
-    b.add_argument("--planner", choices=("dwa", "eband"), default="dwa")
+    b.add_argument("--planner", choices=("dwa", "eband", "dwb"), default="dwa")
     b.add_argument("--workers", type=int, default=None)
     b.add_argument("-o", "--output", required=True)
     b.set_defaults(func=_cmd_benchmark)

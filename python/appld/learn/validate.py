@@ -29,7 +29,7 @@ from appld.learn.optimize import progress_bar
 from appld.native.planning import LocalPlanner, World, planner_spec
 from appld.native.simulator import RunConfig, Simulator
 
-ROBOT_FOR_PLANNER = {"dwa": "jackal", "eband": "bwibot"}
+ROBOT_FOR_PLANNER = {"dwa": "jackal", "eband": "bwibot", "dwb": "jackal"}
 """The simulated robot a planner kind is validated on (until robots get profiles)."""
 
 

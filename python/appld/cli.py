@@ -10,7 +10,7 @@ Subcommands::
     appld tune demo.npz [more.npz ...] --planner dwa -o model.json [--workers N] [--seed S]
                [--max-evals N] [--validate trials=3,candidates=8 | --no-validate]
     appld map demo.npz -o DIR [--resolution R] [--margin M]   (occupancy map of the scans)
-    appld export model.json --format rosparam -o DIR
+    appld export model.json --format rosparam|nav2 -o DIR
     appld evaluate model.json --world jackal_maze [--demo demo.npz] [--trials N] [-o DIR]
     appld plot demo.npz model.json -o DIR [--world jackal_maze]
     appld reproduce [-o DIR] [--trials N] [--max-evals N]   (the main job: both experiments; alias: demo)
@@ -557,7 +557,7 @@ def _cmd_tune(args) -> int:
 # export
 # --------------------------------------------------------------------------------------------
 
-EXPORT_FORMATS = ("rosparam",)
+EXPORT_FORMATS = ("rosparam", "nav2")
 
 
 def _add_export(subparsers) -> None:
@@ -566,7 +566,8 @@ def _add_export(subparsers) -> None:
         help="write a model's parameters per context for the robot",
         description="Export a tuned model: --format rosparam writes one YAML per context plus "
         "default.yaml, no_context.yaml and index.yaml into DIR, each loadable with "
-        "`rosparam load FILE /move_base`.",
+        "`rosparam load FILE /move_base`; --format nav2 (DWB models) writes ROS 2 parameter "
+        "files for Nav2's controller_server and local costmap, controllers.yaml and index.yaml.",
     )
     p.add_argument("model", help="model file (appld tune -o model.json)")
     p.add_argument(
@@ -579,7 +580,7 @@ def _add_export(subparsers) -> None:
         default=None,
         metavar="NAME",
         help="costmap InflationLayer plugin name(s) to write inflation_radius under "
-        "(repeatable; default: inflation_layer and inflater_layer)",
+        "(repeatable; default: inflation_layer and inflater_layer; nav2: one, default inflation_layer)",
     )
     p.add_argument("--force", action="store_true", help="export a model tuned on a flat loss")
     p.set_defaults(func=_cmd_export)
@@ -604,6 +605,8 @@ def _cmd_export(args) -> int:
             f"{args.model!r} was tuned on a loss that did not change with θ: its parameters mean "
             "nothing (give --force to export them anyway)"
         )
+    if args.format == "nav2":
+        return _export_nav2(args)
     index = export_rosparam(
         args.model, args.output, inflation_layers=tuple(args.inflation_layer or DEFAULT_INFLATION_LAYERS)
     )
@@ -615,6 +618,25 @@ def _cmd_export(args) -> int:
     print(f"  {'no context':<14s} {out / index['no_context']['file']}")
     print(f"index      {out / 'index.yaml'}  (mode filter window {index['window']} scans)")
     print(f"load with  rosparam load FILE {index['node']}")
+    return EXIT_OK
+
+
+def _export_nav2(args) -> int:
+    from appld.io.nav2 import INFLATION_LAYER, export_nav2
+
+    layers = args.inflation_layer or [INFLATION_LAYER]
+    if len(layers) != 1:
+        raise CliError("--format nav2 takes one --inflation-layer (the local costmap's plugin name)")
+    index = export_nav2(args.model, args.output, layer=layers[0])
+    out = Path(args.output)
+    print(f"model      {args.model} (dwb, sha256 {index['model']['sha256'][:16]})")
+    for c in index["contexts"]:
+        print(f"  {c['name']:<14s} {out / c['file']}  (loss {c['loss']:.4f})")
+    print(f"  {'default':<14s} {out / index['default']['file']}")
+    print(f"  {'no context':<14s} {out / index['no_context']['file']}")
+    print(f"  {'controllers':<14s} {out / index['controllers_file']}  (one plugin per context)")
+    print(f"index      {out / 'index.yaml'}  (mode filter window {index['window']} scans)")
+    print("load with  controller_server --ros-args --params-file FILE")
     return EXIT_OK
 
 

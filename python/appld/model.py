@@ -4,7 +4,7 @@ and read back by Python here and by the C++ deployment.
 
 File layout (``format`` "appld.model", ``version`` 1)::
 
-    planner          "dwa" | "eband"
+    planner          "dwa" | "eband" | "dwb"
     param_names      the planner's tunable parameters, in spec order
     default_params   {name: value}
     no_context       {"params": {name: value}, "loss": float}     one θ for the whole demo

@@ -28,7 +28,7 @@ def test_dwb_is_a_kind_with_nav2_names_and_defaults():
     ]
     assert [p.default for p in spec] == [0.26, 1.0, 20, 20, 1.7, 0.02, 32.0, 32.0, 24.0, 24.0, 0.70]
     assert spec[2].integer and not spec[4].integer
-    with pytest.raises(ValueError, match="BaseObstacle.scale"):
+    with pytest.raises(ValueError, match=r"BaseObstacle\.scale"):
         appld.LocalPlanner({"BaseObstacle.scale": 0.0}, kind="dwb")
 
 

@@ -79,7 +79,8 @@ TEST(DwbMapGrid, PathDistWithoutPlanOnTheMapMakesEverythingIllegal) {
   const std::vector<Point2> plan = {{-5.0, -5.0}, {-4.0, -5.0}};
   PathDistCritic c(32.0);
   EXPECT_FALSE(c.prepare(inputs(map, plan)));
-  EXPECT_EQ(c.cellValue(3, 3), 101.0);  // cells + 1
+  EXPECT_EQ(c.unreachableScore(), 101.0);  // cells + 1
+  EXPECT_EQ(c.cellValue(3, 3), 101.0);
   double s;
   EXPECT_FALSE(c.score(endingAt({1.0, 1.0, 0.0}), s));
   // PathAlign (no stop_on_failure) scores the unreachable value instead.

@@ -45,6 +45,11 @@ TEST(DwbPlanner, ParameterTableHasNav2NamesAndDefaults) {
   EXPECT_EQ(makePlanner("dwb")->kind(), "dwb");
   EXPECT_EQ(plannerPreset("dwb", "default"), DwbParams().toVector());
   DwbPlanner p;
+  // nav2_params.yaml's critics list, in its order (it decides what short-circuiting skips).
+  std::vector<std::string> critics;
+  for (const auto& c : p.critics()) critics.push_back(c->name());
+  EXPECT_EQ(critics, (std::vector<std::string>{"RotateToGoal", "Oscillation", "BaseObstacle",
+                                               "GoalAlign", "PathAlign", "PathDist", "GoalDist"}));
   std::vector<double> bad = DwbParams().toVector();
   bad[5] = 0.0;  // BaseObstacle.scale 0 would switch collision checking off
   EXPECT_THROW(p.setParams(bad), Error);

@@ -10,6 +10,12 @@
 // trajectory DWB throws NoLegalTrajectoriesException and the controller server publishes
 // a zero twist: an invalid result here. The critics are debriefed with the command (zero
 // when none), and reset on a new goal and by reset().
+//
+// PlannerWork counts DWB's own work: rollouts are the twists rolled out (419 at the
+// defaults), steps their integration steps, footprint_checks the poses BaseObstacle
+// looked up (its centre-cell check stands where DWA's footprint check does, and also
+// stands for the other critics' per-pose lookups). The four MapGrid grids built each
+// cycle are not priced, as DWA's are not.
 #pragma once
 
 #include <memory>

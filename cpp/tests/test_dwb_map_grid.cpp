@@ -3,7 +3,10 @@
 // with the origin at (0, 0).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <utility>
 
 #include "appld/dwb/goal_align_critic.hpp"
 #include "appld/dwb/goal_dist_critic.hpp"
@@ -72,6 +75,28 @@ TEST(DwbMapGrid, PathDistIsManhattanToTheNearestPlanCellThroughObstacles) {
   EXPECT_EQ(s, 4.0);  // the last pose's value
   // A pose off the map is illegal.
   EXPECT_FALSE(c.score(endingAt({-0.1, 0.1, 0.0}), s));
+}
+
+TEST(DwbMapGrid, EveryCellHoldsTheSmallestManhattanDistanceToAPlanCell) {
+  // A winding plan over a 10 x 10 map with walls: each value against the brute-force
+  // minimum over the seeded cells.
+  const Costmap map = map10(/*wall_x=*/6);
+  const std::vector<Point2> plan = {centre(1, 8), centre(4, 2), centre(8, 5), centre(2, 1)};
+  PathDistCritic c(32.0);
+  ASSERT_TRUE(c.prepare(inputs(map, plan)));
+  std::vector<std::pair<int, int>> seeds;
+  for (const Point2& p : adjustPlanResolution(plan, 0.25)) {
+    int cx, cy;
+    ASSERT_TRUE(map.worldToCell(p.x, p.y, cx, cy));
+    seeds.push_back({cx, cy});
+  }
+  for (int y = 0; y < 10; ++y) {
+    for (int x = 0; x < 10; ++x) {
+      int best = 1000;
+      for (const auto& [sx, sy] : seeds) best = std::min(best, std::abs(sx - x) + std::abs(sy - y));
+      EXPECT_EQ(c.cellValue(x, y), best) << x << ", " << y;
+    }
+  }
 }
 
 TEST(DwbMapGrid, PathDistWithoutPlanOnTheMapMakesEverythingIllegal) {

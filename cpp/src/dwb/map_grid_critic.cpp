@@ -1,6 +1,7 @@
 #include "appld/dwb/map_grid_critic.hpp"
 
 #include <cmath>
+#include <cstddef>
 
 namespace appld::dwb {
 
@@ -31,32 +32,37 @@ void MapGridCritic::clear(const Costmap& map) {
   map_ = &map;
   resolution_ = map.resolution();
   const std::size_t n = static_cast<std::size_t>(map.width()) * map.height();
-  unreachable_ = static_cast<double>(n) + 1.0;
+  unreachable_ = static_cast<std::int32_t>(n) + 1;
   values_.assign(n, unreachable_);
-  queue_.clear();
 }
 
-void MapGridCritic::addSeed(int cx, int cy) {
-  const std::size_t i = map_->index(cx, cy);
-  // CostmapQueue enqueues a cell once; a repeated plan cell is no second seed.
-  if (values_[i] == 0.0) return;
-  values_[i] = 0.0;
-  queue_.push_back(static_cast<int>(i));
-}
+void MapGridCritic::addSeed(int cx, int cy) { values_[map_->index(cx, cy)] = 0; }
 
 void MapGridCritic::propagate() {
+  // The smallest Manhattan distance to a seed on an open rectangle is what a forward and
+  // a backward sweep of the two-neighbour chamfer give (exact for the L1 metric); it
+  // equals DWB's queue order without a queue. Every real distance is below the
+  // unreachable value, so unseeded maps keep it.
   const int w = map_->width(), h = map_->height();
-  for (std::size_t head = 0; head < queue_.size(); ++head) {
-    const int i = queue_[head];
-    const int x = i % w, y = i / w;
-    const double next = values_[i] + 1.0;
-    const int nb[4] = {x > 0 ? i - 1 : -1, y > 0 ? i - w : -1, x < w - 1 ? i + 1 : -1,
-                       y < h - 1 ? i + w : -1};
-    for (int j : nb) {
-      if (j >= 0 && values_[j] == unreachable_) {
-        values_[j] = next;
-        queue_.push_back(j);
-      }
+  std::int32_t* d = values_.data();
+  for (int y = 0; y < h; ++y) {
+    std::int32_t* row = d + static_cast<std::ptrdiff_t>(y) * w;
+    const std::int32_t* up = y > 0 ? row - w : nullptr;
+    for (int x = 0; x < w; ++x) {
+      std::int32_t v = row[x];
+      if (x > 0 && row[x - 1] + 1 < v) v = row[x - 1] + 1;
+      if (up != nullptr && up[x] + 1 < v) v = up[x] + 1;
+      row[x] = v;
+    }
+  }
+  for (int y = h - 1; y >= 0; --y) {
+    std::int32_t* row = d + static_cast<std::ptrdiff_t>(y) * w;
+    const std::int32_t* down = y + 1 < h ? row + w : nullptr;
+    for (int x = w - 1; x >= 0; --x) {
+      std::int32_t v = row[x];
+      if (x + 1 < w && row[x + 1] + 1 < v) v = row[x + 1] + 1;
+      if (down != nullptr && down[x] + 1 < v) v = down[x] + 1;
+      row[x] = v;
     }
   }
 }

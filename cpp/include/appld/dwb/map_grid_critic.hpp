@@ -3,8 +3,8 @@
 // cell, spread from the seeds over the whole map. DWB's queue (a CostmapQueue ordered
 // by Manhattan distance whose validCellToQueue always answers true, despite its comment
 // about avoiding obstacles) crosses obstacles, so on a rectangular grid the value of
-// every cell is exactly the smallest Manhattan distance to a seed, which a plain
-// breadth-first search gives. Cells no search reaches (there was no seed) keep the
+// every cell is exactly the smallest Manhattan distance to a seed, which two chamfer
+// sweeps give. Cells no search reaches (there was no seed) keep the
 // "unreachable" value, the cell count + 1; the "obstacle" value (the cell count) is never
 // assigned. A trajectory is scored by its last pose's value (aggregation "last"); with
 // stop_on_failure (PathDist, GoalDist) every pose is looked up first and a pose on an
@@ -12,6 +12,7 @@
 // applies is resolution * 0.5 * the configured scale.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "appld/dwb/trajectory_critic.hpp"
@@ -44,9 +45,9 @@ class APPLD_API MapGridCritic : public TrajectoryCritic {
 
  private:
   double resolution_ = 0.05;
-  double unreachable_ = 1.0;
-  std::vector<double> values_;
-  std::vector<int> queue_;
+  // Whole cells: exact, and half the memory the sweeps stream through.
+  std::int32_t unreachable_ = 1;
+  std::vector<std::int32_t> values_;
 };
 
 }  // namespace appld::dwb

@@ -13,6 +13,7 @@ from appld.learn.replay import ReplayOutput, bc_loss, replay
 from appld.model import Context, Model, load_model
 from appld.native.planning import (
     DwaPlanner,
+    DwbPlanner,
     EbandPlanner,
     LaserScan,
     LidarConfig,
@@ -33,6 +34,7 @@ __all__ = [
     "Context",
     "Demonstration",
     "DwaPlanner",
+    "DwbPlanner",
     "EbandPlanner",
     "LaserScan",
     "LidarConfig",

@@ -34,7 +34,8 @@ def test_dwb_is_a_kind_with_nav2_names_and_defaults():
 
 def test_dwb_open_space_forward():
     world = appld.World(np.zeros((200, 200), dtype=np.uint8), 0.05, (-5.0, -5.0))
-    planner = appld.LocalPlanner(kind="dwb")
+    planner = appld.DwbPlanner()
+    assert planner.kind == "dwb"
     v, w = planner.plan(world.scan((0, 0, 0)), (0, 0, 0), (0.2, 0.0), (4.0, 0.0, 0.0))
     assert 0.2 < v <= 0.26
     assert abs(w) < 0.1

@@ -33,7 +33,7 @@ def planner_kinds() -> list[str]:
 
 
 def planner_spec(kind: str) -> list[ParamSpec]:
-    """The parameter space of planner `kind` ("dwa", "eband"), in the planner's order."""
+    """The parameter space of planner `kind` ("dwa", "eband", "dwb"), in the planner's order."""
     if not isinstance(kind, str):
         raise TypeError(f"planner kind must be a string, got {type(kind).__name__}")
     n = ffi.new("int32_t *")
@@ -188,7 +188,7 @@ class World:
 
 
 class LocalPlanner:
-    """A local planner of the C++ core ("dwa" or "eband") with parameters θ.
+    """A local planner of the C++ core ("dwa", "eband" or "dwb") with parameters θ.
 
     `params` is a mapping name → value (missing names keep their defaults) or a full
     vector in spec order; values outside their bounds are a ValueError.
@@ -279,6 +279,14 @@ class DwaPlanner(LocalPlanner):
     """base_local_planner's TrajectoryPlanner (dwa: true) with the Jackal's settings."""
 
     kind = "dwa"
+
+
+class DwbPlanner(LocalPlanner):
+    """Nav2's DWB controller (dwb_core::DWBLocalPlanner) with nav2_params.yaml's FollowPath
+    settings on the Jackal's footprint. Its critics keep state between cycles (oscillation
+    flags, RotateToGoal's latches) until :meth:`reset` or a new goal."""
+
+    kind = "dwb"
 
 
 class EbandPlanner(LocalPlanner):

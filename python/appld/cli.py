@@ -14,8 +14,9 @@ Subcommands::
     appld evaluate model.json --world jackal_maze [--demo demo.npz] [--trials N] [-o DIR]
     appld plot demo.npz model.json -o DIR [--world jackal_maze]
     appld reproduce [-o DIR] [--trials N] [--max-evals N]   (the main job: both experiments; alias: demo)
+                    [--planner dwa|dwb]   (the maze experiment's planner)
     appld benchmark barn --barn-path barn.npz [--worlds test|all|0,6,12] [--trials N]
-                         [--params default|model.json|params.yaml] [--planner dwa|eband]
+                         [--params default|model.json|params.yaml] [--planner dwa|eband|dwb]
                          [--workers N] -o DIR
 
 Adding a subcommand is two functions: ``_add_<name>(subparsers)`` that builds its
@@ -733,6 +734,12 @@ def _add_reproduce(subparsers) -> None:
     p.add_argument("--max-evals", type=int, default=200, help="CMA-ES evaluations per context")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=None)
+    p.add_argument(
+        "--planner",
+        choices=("dwa", "dwb"),
+        default="dwa",
+        help="the maze experiment's planner: dwa (the paper's, default) or dwb (Nav2's DWB)",
+    )
     _add_validate_flags(p)
     p.set_defaults(func=_cmd_reproduce)
 
@@ -747,6 +754,7 @@ def _cmd_reproduce(args) -> int:
         seed=args.seed,
         workers=args.workers,
         validate=_validation(args),
+        maze_planner=args.planner,
     )
     return EXIT_OK
 

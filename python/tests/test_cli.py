@@ -209,6 +209,7 @@ def test_reproduce_and_its_alias_demo_parse_the_same():
     b = parser.parse_args(["demo", "-o", "x", "--trials", "2"])
     assert a.func is b.func
     assert (a.output, a.trials, a.max_evals) == (b.output, b.trials, b.max_evals) == ("x", 2, 200)
+    assert a.planner == "dwa" and parser.parse_args(["reproduce", "--planner", "dwb"]).planner == "dwb"
 
 
 @pytest.mark.slow
@@ -220,6 +221,17 @@ def test_reproduce_runs_both_experiments(tmp_path, capsys):
     assert "Table II" in tables and "Table III" in tables and "bwi_hallway" in tables
     assert tables.count("Closed-loop validation") == 2 and "APPLD (not validated)" in tables
     assert (out / "jackal_maze_model.json").exists() and (out / "bwi_hallway_model.json").exists()
+
+
+@pytest.mark.slow
+def test_reproduce_runs_the_dwb_variant(tmp_path, capsys):
+    out = tmp_path / "out"
+    argv = ["reproduce", "-o", str(out), "--trials", "1", "--max-evals", "2", "--workers", "2"]
+    assert main([*argv, "--planner", "dwb", "--no-validate"]) == EXIT_OK
+    assert "tuning DWB" in (out / "tables.txt").read_text()
+    from appld.model import load_model
+
+    assert load_model(out / "jackal_maze_model.json").planner == "dwb"
 
 
 def test_map_writes_map_server_files_and_a_figure(bwi_npz, tmp_path, capsys):

@@ -4,6 +4,7 @@
    CMA-ES per context → classifier), evaluate DEFAULT / no context / APPLD (online
    switching in the C++ adaptive planner) / the demonstrator in closed loop per region
    and over the whole course, print Tables II and III, write figures and the model.
+   `maze_planner="dwb"` runs the same with Nav2's DWB in place of the DWA.
 2. bwi_hallway (§IV-B): the same with the e-band planner; print DEFAULT / EXPERT /
    APPLD (Table IV).
 
@@ -38,18 +39,23 @@ def run_experiment(
     workers: int | None = None,
     figures: bool = True,
     validate=True,
+    maze_planner: str = "dwa",
 ) -> dict:
     """Runs both experiments; returns a summary dict (also written as summary.json).
+    `maze_planner` is the planner the maze experiment tunes: "dwa" (the paper's) or "dwb"
+    (Nav2's DWB, the variant for ROS 2 users).
     `validate` goes to `appld.tune`; with validation the maze's Table III also drives the
     model as the search left it ("APPLD (not validated)"), so the table shows what the
     closed-loop check changed."""
+    if maze_planner not in ("dwa", "dwb"):
+        raise ValueError(f"maze_planner must be 'dwa' or 'dwb', got {maze_planner!r}")
     os.makedirs(output_dir, exist_ok=True)
     started = time.perf_counter()
     summary = {}
     with open(os.path.join(output_dir, "tables.txt"), "w") as out:
-        # --- Jackal maze, DWA -------------------------------------------------------
+        # --- Jackal maze, DWA (or DWB) ----------------------------------------------
         spec, demo, model, model_path = _demonstrate_and_tune(
-            out, output_dir, "jackal_maze", "dwa", seed, workers, max_evals, "== ", validate
+            out, output_dir, "jackal_maze", maze_planner, seed, workers, max_evals, "== ", validate
         )
         _say(
             out,
@@ -177,7 +183,7 @@ def _demonstrate_and_tune(out, output_dir, world, planner, seed, workers, max_ev
     spec = make_world(world, seed)
     demo = human(spec, seed=seed)
     demo.save(os.path.join(output_dir, f"{world}_demo.npz"))
-    label = {"dwa": "DWA", "eband": "e-band"}[planner]
+    label = {"dwa": "DWA", "eband": "e-band", "dwb": "DWB"}[planner]
     _say(out, f"{lead}{world}: human demonstration of {demo.duration:.1f} s; tuning {label} ==")
     model = tune(demo, planner, seed=seed, workers=workers, max_evals=max_evals, validate=validate)
     model_path = os.path.join(output_dir, f"{world}_model.json")

@@ -97,6 +97,38 @@ constexpr IntKey<EbandFixedConfig> kEbandIntKeys[] = {
      &EbandFixedConfig::eband_equilibrium_approx_max_recursion_depth, 4},
 };
 
+// FollowPath's fixed values by the names Nav2's parameter files use (the critics' with
+// their plugin prefix); unset, DwbFixedConfig's (nav2_params.yaml's).
+using dwb::DwbFixedConfig;
+constexpr std::pair<const char*, double DwbFixedConfig::*> kDwbKeys[] = {
+    {"min_vel_x", &DwbFixedConfig::min_vel_x},
+    {"min_speed_xy", &DwbFixedConfig::min_speed_xy},
+    {"min_speed_theta", &DwbFixedConfig::min_speed_theta},
+    {"acc_lim_x", &DwbFixedConfig::acc_lim_x},
+    {"acc_lim_theta", &DwbFixedConfig::acc_lim_theta},
+    {"decel_lim_x", &DwbFixedConfig::decel_lim_x},
+    {"decel_lim_theta", &DwbFixedConfig::decel_lim_theta},
+    {"linear_granularity", &DwbFixedConfig::linear_granularity},
+    {"angular_granularity", &DwbFixedConfig::angular_granularity},
+    {"time_granularity", &DwbFixedConfig::time_granularity},
+    {"xy_goal_tolerance", &DwbFixedConfig::xy_goal_tolerance},
+    {"trans_stopped_velocity", &DwbFixedConfig::trans_stopped_velocity},
+    {"PathAlign.forward_point_distance", &DwbFixedConfig::path_align_forward_point_distance},
+    {"GoalAlign.forward_point_distance", &DwbFixedConfig::goal_align_forward_point_distance},
+    {"RotateToGoal.scale", &DwbFixedConfig::rotate_to_goal_scale},
+    {"RotateToGoal.slowing_factor", &DwbFixedConfig::rotate_to_goal_slowing_factor},
+    {"Oscillation.scale", &DwbFixedConfig::oscillation_scale},
+    {"Oscillation.oscillation_reset_dist", &DwbFixedConfig::oscillation_reset_dist},
+    {"Oscillation.oscillation_reset_angle", &DwbFixedConfig::oscillation_reset_angle},
+    {"Oscillation.x_only_threshold", &DwbFixedConfig::x_only_threshold},
+    {"cost_scaling_factor", &DwbFixedConfig::cost_scaling_factor},
+};
+constexpr std::pair<const char*, bool DwbFixedConfig::*> kDwbFlags[] = {
+    {"short_circuit_trajectory_evaluation", &DwbFixedConfig::short_circuit_trajectory_evaluation},
+    {"include_last_point", &DwbFixedConfig::include_last_point},
+    {"discretize_by_time", &DwbFixedConfig::discretize_by_time},
+};
+
 // costmap_2d's defaults.
 constexpr double kRosRobotRadius = 0.46;
 constexpr double kRosFootprintPadding = 0.01;
@@ -266,6 +298,40 @@ void readEband(const json& sec, RobotProfile& p, json& explicit_speeds) {
   }
 }
 
+void readDwb(const json& sec, RobotProfile& p, json& explicit_speeds) {
+  const std::string ns = "FollowPath";
+  Reader::object(sec, ns);
+  std::map<std::string, double>& tuned = p.tuned_defaults["dwb"];
+  for (const auto& item : sec.items()) {
+    const std::string& key = item.key();
+    const std::string name = ns + "." + key;
+    const json& v = item.value();
+    bool known = false;
+    for (const auto& [k, member] : kDwbKeys) {
+      if (key == k) {
+        p.dwb.*member = Reader::number(v, name);
+        known = true;
+      }
+    }
+    for (const auto& [k, member] : kDwbFlags) {
+      if (key == k) {
+        p.dwb.*member = Reader::flag(v, name);
+        known = true;
+      }
+    }
+    if (known) continue;
+    if (tuned.count(key) != 0) {
+      const bool whole = key == "vx_samples" || key == "vtheta_samples";
+      tuned[key] = whole ? Reader::integer(v, name) : Reader::number(v, name);
+      if (isLinearSpeed(key) || isAngularSpeed(key)) {
+        explicit_speeds[key] = std::max(tuned[key], explicit_speeds.value(key, 0.0));
+      }
+    } else {
+      p.ignored.push_back(name);
+    }
+  }
+}
+
 void readBase(const json& sec, RobotLimits& limits) {
   Reader::object(sec, "base");
   Reader::onlyKeys(sec, {"max_vel_x", "max_vel_theta", "acc_lim_x", "acc_lim_theta"}, "base");
@@ -325,6 +391,15 @@ void validate(const RobotProfile& p) {
   }
   if (d.sim_time / std::min(d.sim_granularity, d.angular_sim_granularity) > 1e6)
     Reader::fail("TrajectoryPlannerROS.sim_time / sim_granularity exceeds 10^6 steps");
+  for (const auto& [v, n] : {std::pair{p.dwb.linear_granularity, "linear_granularity"},
+                             {p.dwb.angular_granularity, "angular_granularity"},
+                             {p.dwb.time_granularity, "time_granularity"},
+                             {p.dwb.acc_lim_x, "acc_lim_x"},
+                             {p.dwb.acc_lim_theta, "acc_lim_theta"}}) {
+    if (!(v > 0.0)) Reader::fail(std::string("FollowPath.") + n + " must be positive");
+  }
+  if (!(p.dwb.decel_lim_x < 0.0 && p.dwb.decel_lim_theta < 0.0))
+    Reader::fail("FollowPath.decel_lim_x and decel_lim_theta must be negative (Nav2's sign)");
   if (p.eband.num_iterations_eband_optimization < 0 ||
       p.eband.eband_equilibrium_approx_max_recursion_depth < 0)
     Reader::fail("EBandPlannerROS iteration counts must not be negative");
@@ -363,6 +438,7 @@ RobotProfile RobotProfile::builtin(const std::string& name) {
   p.eband.inflation_radius = p.inflation_radius;
   for (const ParamSpec& s : plannerSpec("eband"))
     p.tuned_defaults["eband"][s.name] = s.default_value;
+  for (const ParamSpec& s : plannerSpec("dwb")) p.tuned_defaults["dwb"][s.name] = s.default_value;
   return p;
 }
 
@@ -390,7 +466,7 @@ RobotProfile RobotProfile::fromJson(const std::string& json_text) {
       d,
       {"format", "version", "name", "footprint", "robot_radius", "footprint_padding",
        "inflation_radius", "cost_scaling_factor", "controller_frequency", "bias_scaling", "base",
-       "laser", "TrajectoryPlannerROS", "EBandPlannerROS", "bounds", "ignored"},
+       "laser", "TrajectoryPlannerROS", "EBandPlannerROS", "FollowPath", "bounds", "ignored"},
       "the profile");
   if (d.contains("format") && d["format"] != kFormat)
     Reader::fail(std::string("format must be '") + kFormat + "'");
@@ -407,6 +483,7 @@ RobotProfile RobotProfile::fromJson(const std::string& json_text) {
   p.tuned_defaults["dwa"] = dwaTunedRosDefaults();
   for (const ParamSpec& s : plannerSpec("eband"))
     p.tuned_defaults["eband"][s.name] = s.default_value;
+  for (const ParamSpec& s : plannerSpec("dwb")) p.tuned_defaults["dwb"][s.name] = s.default_value;
 
   p.name = "custom";
   if (d.contains("name")) {
@@ -444,6 +521,9 @@ RobotProfile RobotProfile::fromJson(const std::string& json_text) {
   }
   if (d.contains("TrajectoryPlannerROS")) readDwa(d["TrajectoryPlannerROS"], p, frequency, speeds);
   if (d.contains("EBandPlannerROS")) readEband(d["EBandPlannerROS"], p, speeds);
+  // DWB's inflation radius: the costmap's unless FollowPath names its own.
+  p.tuned_defaults["dwb"]["inflation_radius"] = p.inflation_radius;
+  if (d.contains("FollowPath")) readDwb(d["FollowPath"], p, speeds);
   p.dwa.controller_frequency = frequency;
   p.dwa.cost_scaling_factor = scaling;
   p.eband.cost_scaling_factor = scaling;
@@ -519,6 +599,16 @@ std::string RobotProfile::toJson() const {
   e["disallow_hysteresis"] = eband.disallow_hysteresis;
   for (const ParamSpec& s : space("eband")) e[s.name] = s.default_value;
   d["EBandPlannerROS"] = e;
+  json f;
+  for (const auto& [k, member] : kDwbKeys) f[k] = dwb.*member;
+  for (const auto& [k, member] : kDwbFlags) f[k] = dwb.*member;
+  for (const ParamSpec& s : space("dwb")) {
+    if (s.integer)
+      f[s.name] = static_cast<int>(s.default_value);
+    else
+      f[s.name] = s.default_value;
+  }
+  d["FollowPath"] = f;
   json b = json::object();
   for (const auto& [n, lohi] : bounds) b[n] = {lohi.first, lohi.second};
   d["bounds"] = b;

@@ -33,6 +33,36 @@ TEST(RobotProfile, JackalSpaceIsThePlannerTable) {
   }
 }
 
+TEST(RobotProfile, JackalDwbSpaceIsTheDwbTable) {
+  const std::vector<ParamSpec> mine = RobotProfile::builtin("jackal").spec("dwb");
+  const std::vector<ParamSpec>& table = plannerSpec("dwb");
+  ASSERT_EQ(mine.size(), table.size());
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    EXPECT_EQ(mine[i].default_value, table[i].default_value) << mine[i].name;
+    EXPECT_EQ(mine[i].upper, table[i].upper) << mine[i].name;
+  }
+}
+
+TEST(RobotProfile, FollowPathHoldsNav2Keys) {
+  const RobotProfile p = RobotProfile::fromJson(R"({"robot_radius": 0.22,
+      "inflation_radius": 0.4,
+      "FollowPath": {"max_vel_x": 0.3, "acc_lim_x": 1.5, "PathDist.scale": 20.0,
+                     "RotateToGoal.slowing_factor": 3.0, "short_circuit_trajectory_evaluation": false,
+                     "plugin": "dwb_core::DWBLocalPlanner"}})");
+  EXPECT_EQ(p.dwb.acc_lim_x, 1.5);
+  EXPECT_EQ(p.dwb.rotate_to_goal_slowing_factor, 3.0);
+  EXPECT_FALSE(p.dwb.short_circuit_trajectory_evaluation);
+  const std::vector<ParamSpec> s = p.spec("dwb");
+  EXPECT_EQ(find(s, "max_vel_x").upper, 0.3);
+  EXPECT_EQ(find(s, "PathDist.scale").default_value, 20.0);
+  EXPECT_EQ(find(s, "inflation_radius").default_value, 0.4);
+  EXPECT_EQ(p.ignored, std::vector<std::string>{"FollowPath.plugin"});
+  EXPECT_EQ(RobotProfile::fromJson(p.toJson()).toJson(), p.toJson());
+  EXPECT_NEAR(makePlanner("dwb", p)->footprint().circumscribedRadius(),
+              p.planningFootprint().circumscribedRadius(), 0.0);
+  EXPECT_THROW(RobotProfile::fromJson(R"({"FollowPath": {"decel_lim_x": 2.5}})"), Error);
+}
+
 TEST(RobotProfile, JackalPlansWithItsPaddedOutline) {
   const Footprint fp = RobotProfile::builtin("jackal").planningFootprint();
   // 0.21 x 0.165 half-extents padded by 0.1 m.

@@ -3,19 +3,20 @@
 Subcommands::
 
     appld simulate --world jackal_maze --demonstrator human|planted [--seed S] [-o demo.npz]
-    appld simulate --run --world W --planner dwa|eband [--params P.yaml] [--seed S] [--time-limit T]
+    appld simulate --run --world W --planner dwa|eband|dwb [--params P.yaml] [--seed S] [--time-limit T]
     appld import-bag BAG -o demo.npz [--scan /scan --odom /odom --cmd /cmd_vel --goal T|x,y[,yaw]
                                       --map T --joy T --header-stamps --laser-pose x,y,yaw
                                       --cmd-hold S --start T --end T --keep-idle]
     appld tune demo.npz [more.npz ...] --planner dwa -o model.json [--workers N] [--seed S]
                [--max-evals N] [--validate trials=3,candidates=8 | --no-validate]
     appld map demo.npz -o DIR [--resolution R] [--margin M]   (occupancy map of the scans)
-    appld export model.json --format rosparam -o DIR
+    appld export model.json --format rosparam|nav2 -o DIR
     appld evaluate model.json --world jackal_maze [--demo demo.npz] [--trials N] [-o DIR]
     appld plot demo.npz model.json -o DIR [--world jackal_maze]
     appld reproduce [-o DIR] [--trials N] [--max-evals N]   (the main job: both experiments; alias: demo)
+                    [--planner dwa|dwb]   (the maze experiment's planner)
     appld benchmark barn --barn-path barn.npz [--worlds test|all|0,6,12] [--trials N]
-                         [--params default|model.json|params.yaml] [--planner dwa|eband]
+                         [--params default|model.json|params.yaml] [--planner dwa|eband|dwb]
                          [--workers N] -o DIR
 
 Adding a subcommand is two functions: ``_add_<name>(subparsers)`` that builds its
@@ -153,7 +154,7 @@ def _add_simulate(subparsers) -> None:
     )
     p.add_argument(
         "--planner",
-        choices=("dwa", "eband"),
+        choices=("dwa", "eband", "dwb"),
         default=None,
         help="planner for --run and --demonstrator planted "
         "(default: eband for the BWIBot worlds, dwa otherwise)",
@@ -411,14 +412,14 @@ def _add_tune(subparsers) -> None:
         nargs="+",
         help="demonstration .npz (appld simulate / appld import-bag); several tune into one model",
     )
-    p.add_argument("--planner", default="dwa", help="dwa or eband (default dwa)")
+    p.add_argument("--planner", default="dwa", help="dwa, eband or dwb (default dwa)")
     robot = p.add_mutually_exclusive_group()
     robot.add_argument(
         "--robot",
         default=None,
         metavar="NAME|FILE",
         help="the robot that drove the demonstration: jackal, bwibot, or a profile file (YAML or "
-        "JSON of the ROS keys; see the README). Default: the planner's robot (dwa: jackal, "
+        "JSON of the ROS keys; see the README). Default: the planner's robot (dwa, dwb: jackal, "
         "eband: bwibot)",
     )
     robot.add_argument(
@@ -597,7 +598,7 @@ def _cmd_tune(args) -> int:
 # export
 # --------------------------------------------------------------------------------------------
 
-EXPORT_FORMATS = ("rosparam",)
+EXPORT_FORMATS = ("rosparam", "nav2")
 
 
 def _add_export(subparsers) -> None:
@@ -606,7 +607,8 @@ def _add_export(subparsers) -> None:
         help="write a model's parameters per context for the robot",
         description="Export a tuned model: --format rosparam writes one YAML per context plus "
         "default.yaml, no_context.yaml and index.yaml into DIR, each loadable with "
-        "`rosparam load FILE /move_base`.",
+        "`rosparam load FILE /move_base`; --format nav2 (DWB models) writes ROS 2 parameter "
+        "files for Nav2's controller_server and local costmap, controllers.yaml and index.yaml.",
     )
     p.add_argument("model", help="model file (appld tune -o model.json)")
     p.add_argument(
@@ -619,7 +621,7 @@ def _add_export(subparsers) -> None:
         default=None,
         metavar="NAME",
         help="costmap InflationLayer plugin name(s) to write inflation_radius under "
-        "(repeatable; default: inflation_layer and inflater_layer)",
+        "(repeatable; default: inflation_layer and inflater_layer; nav2: one, default inflation_layer)",
     )
     p.add_argument("--force", action="store_true", help="export a model tuned on a flat loss")
     p.set_defaults(func=_cmd_export)
@@ -644,6 +646,8 @@ def _cmd_export(args) -> int:
             f"{args.model!r} was tuned on a loss that did not change with θ: its parameters mean "
             "nothing (give --force to export them anyway)"
         )
+    if args.format == "nav2":
+        return _export_nav2(args)
     index = export_rosparam(
         args.model, args.output, inflation_layers=tuple(args.inflation_layer or DEFAULT_INFLATION_LAYERS)
     )
@@ -655,6 +659,25 @@ def _cmd_export(args) -> int:
     print(f"  {'no context':<14s} {out / index['no_context']['file']}")
     print(f"index      {out / 'index.yaml'}  (mode filter window {index['window']} scans)")
     print(f"load with  rosparam load FILE {index['node']}")
+    return EXIT_OK
+
+
+def _export_nav2(args) -> int:
+    from appld.io.nav2 import INFLATION_LAYER, export_nav2
+
+    layers = args.inflation_layer or [INFLATION_LAYER]
+    if len(layers) != 1:
+        raise CliError("--format nav2 takes one --inflation-layer (the local costmap's plugin name)")
+    index = export_nav2(args.model, args.output, layer=layers[0])
+    out = Path(args.output)
+    print(f"model      {args.model} (dwb, sha256 {index['model']['sha256'][:16]})")
+    for c in index["contexts"]:
+        print(f"  {c['name']:<14s} {out / c['file']}  (loss {c['loss']:.4f})")
+    print(f"  {'default':<14s} {out / index['default']['file']}")
+    print(f"  {'no context':<14s} {out / index['no_context']['file']}")
+    print(f"  {'controllers':<14s} {out / index['controllers_file']}  (one plugin per context)")
+    print(f"index      {out / 'index.yaml'}  (mode filter window {index['window']} scans)")
+    print("load with  controller_server --ros-args --params-file FILE")
     return EXIT_OK
 
 
@@ -751,6 +774,12 @@ def _add_reproduce(subparsers) -> None:
     p.add_argument("--max-evals", type=int, default=200, help="CMA-ES evaluations per context")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=None)
+    p.add_argument(
+        "--planner",
+        choices=("dwa", "dwb"),
+        default="dwa",
+        help="the maze experiment's planner: dwa (the paper's, default) or dwb (Nav2's DWB)",
+    )
     _add_validate_flags(p)
     p.set_defaults(func=_cmd_reproduce)
 
@@ -765,6 +794,7 @@ def _cmd_reproduce(args) -> int:
         seed=args.seed,
         workers=args.workers,
         validate=_validation(args),
+        maze_planner=args.planner,
     )
     return EXIT_OK
 
@@ -791,7 +821,7 @@ def _add_benchmark(subparsers) -> None:
         default="default",
         help="default, a tuned model (.json, run by the adaptive planner) or a parameter file (.yaml)",
     )
-    b.add_argument("--planner", choices=("dwa", "eband"), default="dwa")
+    b.add_argument("--planner", choices=("dwa", "eband", "dwb"), default="dwa")
     b.add_argument("--workers", type=int, default=None)
     b.add_argument("-o", "--output", required=True)
     b.set_defaults(func=_cmd_benchmark)

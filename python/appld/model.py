@@ -4,7 +4,7 @@ and read back by Python here and by the C++ deployment.
 
 File layout (``format`` "appld.model", ``version`` 1)::
 
-    planner          "dwa" | "eband"
+    planner          "dwa" | "eband" | "dwb"
     robot            the robot profile (`appld.robot`): footprint, limits, fixed planner values,
                      tuned bounds; optional (a file without one is the planner's built-in robot)
     param_names      the planner's tunable parameters, in spec order

@@ -34,7 +34,7 @@ from appld.native.planning import ParamSpec, planner_spec
 BUILTIN_ROBOTS = ("jackal", "bwibot")
 """The paper's robots: the Jackal (DWA) and the BWIBot (e-band)."""
 
-ROBOT_FOR_PLANNER = {"dwa": "jackal", "eband": "bwibot"}
+ROBOT_FOR_PLANNER = {"dwa": "jackal", "eband": "bwibot", "dwb": "jackal"}
 """The built-in robot a planner kind runs on when none is given (the C library's rule)."""
 
 _COSTMAP_KEYS = ("footprint", "robot_radius", "footprint_padding", "inflation_radius", "cost_scaling_factor")

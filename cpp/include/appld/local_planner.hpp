@@ -52,7 +52,7 @@ class APPLD_API LocalPlanner {
 
 struct RobotProfile;
 
-// "dwa" or "eband" on the kind's built-in robot (RobotProfile::forPlanner), or on
+// "dwa", "eband" or "dwb" on the kind's built-in robot (RobotProfile::forPlanner), or on
 // `robot`: its planning footprint, fixed values and tuned space. Throws appld::Error
 // for another name.
 APPLD_API std::unique_ptr<LocalPlanner> makePlanner(const std::string& kind);

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "appld/dwa/dwa_config.hpp"
+#include "appld/dwb/dwb_config.hpp"
 #include "appld/eband/eband_config.hpp"
 #include "appld/footprint.hpp"
 #include "appld/laser_scan.hpp"
@@ -51,9 +52,13 @@ struct APPLD_API RobotProfile {
   LidarConfig lidar;
   dwa::DwaFixedConfig dwa;
   eband::EbandFixedConfig eband;
+  // Nav2's DWB (the profile's "FollowPath" section, the controller plugin's keys; unset:
+  // nav2_params.yaml's values).
+  dwb::DwbFixedConfig dwb;
   // The robot's own values of tuned parameters, by planner kind and spec name
   // (tuned_defaults["dwa"]["max_vel_x"]): the "default" theta of this robot. Absent: the
-  // planner's table. The DWA's inflation_radius is the one above.
+  // planner's table. The DWA's inflation_radius is the one above; DWB's is its own
+  // (Nav2's local costmap), the one above unless FollowPath sets it.
   std::map<std::string, std::map<std::string, double>> tuned_defaults;
   // Search bounds set by the user, by spec name; they replace the derived ones.
   std::map<std::string, std::pair<double, double>> bounds;
@@ -63,8 +68,8 @@ struct APPLD_API RobotProfile {
 
   // "jackal" or "bwibot"; throws appld::Error naming the known ones.
   static RobotProfile builtin(const std::string& name);
-  // The robot a planner kind runs on when none is given: the Jackal for "dwa", the
-  // BWIBot for "eband" (the paper's pairs).
+  // The robot a planner kind runs on when none is given: the Jackal for "dwa" and "dwb",
+  // the BWIBot for "eband" (the paper's pairs).
   static RobotProfile forPlanner(const std::string& kind);
   // `text` is a JSON object (see toJson; any key may be left out) or a built-in's name;
   // empty: forPlanner(kind). Throws appld::Error naming the bad key.

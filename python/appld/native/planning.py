@@ -33,7 +33,7 @@ def planner_kinds() -> list[str]:
 
 
 def planner_spec(kind: str, robot=None) -> list[ParamSpec]:
-    """The parameter space of planner `kind` ("dwa", "eband"), in the planner's order, on
+    """The parameter space of planner `kind` ("dwa", "eband", "dwb"), in the planner's order, on
     `robot` (None: the kind's built-in robot; a name, a profile or its JSON): the robot's
     defaults, and search bounds that stop at its own speed limits."""
     if not isinstance(kind, str):
@@ -194,7 +194,7 @@ class World:
 
 
 class LocalPlanner:
-    """A local planner of the C++ core ("dwa" or "eband") with parameters θ.
+    """A local planner of the C++ core ("dwa", "eband" or "dwb") with parameters θ.
 
     `params` is a mapping name → value (missing names keep their defaults) or a full
     vector in spec order; values outside their bounds are a ValueError.
@@ -302,6 +302,14 @@ class DwaPlanner(LocalPlanner):
     says otherwise."""
 
     kind = "dwa"
+
+
+class DwbPlanner(LocalPlanner):
+    """Nav2's DWB controller (dwb_core::DWBLocalPlanner) with nav2_params.yaml's FollowPath
+    settings, on the Jackal unless `robot` says otherwise. Its critics keep state between cycles (oscillation
+    flags, RotateToGoal's latches) until :meth:`reset` or a new goal."""
+
+    kind = "dwb"
 
 
 class EbandPlanner(LocalPlanner):

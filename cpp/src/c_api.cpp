@@ -153,7 +153,8 @@ int appld_world_create(const uint8_t* cells, int32_t width, int32_t height, doub
   return guarded([&] {
     requireNonNull(cells, "cells");
     requireNonNull(out, "out");
-    if (width <= 0 || height <= 0) throw appld::Error("world: width and height must be positive");
+    // Before the copy: its size is width * height.
+    appld::checkGridGeometry("world", width, height, resolution, {origin_x, origin_y});
     std::vector<std::uint8_t> v(cells, cells + static_cast<std::size_t>(width) * height);
     *out = new appld_world{
         appld::World(std::move(v), width, height, resolution, {origin_x, origin_y})};
@@ -253,11 +254,8 @@ int appld_planner_plan_costmap(appld_planner* planner, const uint8_t* lethal, in
     requireNonNull(velocity2, "velocity");
     requireNonNull(path, "path");
     requireNonNull(out, "out");
-    if (width <= 0 || height <= 0) throw appld::Error("costmap: width and height must be positive");
-    if (!std::isfinite(resolution) || !(resolution > 0.0))
-      throw appld::Error("costmap: resolution must be positive and finite");
-    if (!std::isfinite(origin_x) || !std::isfinite(origin_y))
-      throw appld::Error("costmap: origin is not finite");
+    // Before the copy: its size is width * height.
+    appld::checkGridGeometry("costmap", width, height, resolution, {origin_x, origin_y});
     if (path_cols != 2 && path_cols != 3)
       throw appld::Error("path must have 2 (x, y) or 3 (x, y, yaw) columns, got " +
                          std::to_string(path_cols));

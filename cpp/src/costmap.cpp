@@ -1,5 +1,7 @@
 #include "appld/costmap.hpp"
 
+#include <string>
+
 #include "appld/distance_field.hpp"
 
 namespace appld {
@@ -7,7 +9,10 @@ namespace appld {
 Costmap::Costmap(std::vector<std::uint8_t> lethal, int width, int height, double resolution,
                  Point2 origin)
     : width_(width), height_(height), resolution_(resolution), origin_(origin) {
-  if (!(resolution > 0.0)) throw Error("costmap: resolution must be positive");
+  checkGridGeometry("costmap", width, height, resolution, origin);
+  if (lethal.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw Error("costmap: the lethal mask has " + std::to_string(lethal.size()) +
+                " cells, expected " + std::to_string(static_cast<long long>(width) * height));
   distance_ =
       std::make_shared<const std::vector<float>>(distanceField(lethal, width, height, resolution));
 }

@@ -1,8 +1,13 @@
 #include "appld/inflation.hpp"
 
 #include <cmath>
+#include <string>
 
 namespace appld {
+
+namespace {
+constexpr double kMaxRadiusCells = 65536.0;
+}  // namespace
 
 InflationModel::InflationModel(const InflationParams& params, double resolution)
     : params_(params), resolution_(resolution) {
@@ -11,6 +16,12 @@ InflationModel::InflationModel(const InflationParams& params, double resolution)
   }
   if (!(params.inflation_radius >= 0.0) || !std::isfinite(params.inflation_radius)) {
     throw Error("inflation: inflation_radius must be a finite number >= 0");
+  }
+  // The radius in cells becomes an int and the blocked-cell search walks its square: past
+  // 2^16 cells the cast overflows or the walk takes for ever (a resolution of 1e-300).
+  if (params.inflation_radius / resolution > kMaxRadiusCells) {
+    throw Error("inflation: inflation_radius " + std::to_string(params.inflation_radius) +
+                " m spans more than 65536 cells at resolution " + std::to_string(resolution));
   }
   inv_resolution_ = 1.0 / resolution;
   // Costmap2D::cellDistance: ceil of the radius in cells, no tolerance (0.30 / 0.05 is

@@ -12,12 +12,7 @@ World::World(std::vector<std::uint8_t> occupied, int width, int height, double r
       height_(height),
       resolution_(resolution),
       origin_(origin) {
-  if (width <= 0 || height <= 0) throw Error("world: width and height must be positive");
-  if (!(resolution > 0.0) || !std::isfinite(resolution)) {
-    throw Error("world: resolution must be a positive finite number of metres per cell");
-  }
-  if (!std::isfinite(origin.x) || !std::isfinite(origin.y))
-    throw Error("world: origin is not finite");
+  checkGridGeometry("world", width, height, resolution, origin);
   if (cells_.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
     throw Error("world: occupancy has " + std::to_string(cells_.size()) + " cells, expected " +
                 std::to_string(static_cast<long long>(width) * height));

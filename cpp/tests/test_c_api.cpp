@@ -165,3 +165,36 @@ TEST(CApi, RunConfigIsReadFieldByField) {
   appld_sim_destroy(sim);
   appld_world_destroy(world);
 }
+
+TEST(CApi, GridsOutsideTheResolutionBoundsAreInvalidNotAHang) {
+  // A 4 x 4 costmap at 1e-300 m per cell made plan_costmap run for ever (the inflation
+  // radius in cells overflowed int); a world at that resolution was accepted.
+  appld_planner* p = nullptr;
+  ASSERT_EQ(appld_planner_create("dwa", &p), APPLD_OK);
+  const std::vector<uint8_t> cells(16, 0);
+  const double pose[3] = {0, 0, 0}, vel[2] = {0, 0}, path[4] = {0, 0, 1, 1};
+  appld_plan_result r;
+  for (const double res : {1e-300, 1e-5, 1e300, double(NAN), -0.05}) {
+    EXPECT_EQ(
+        appld_planner_plan_costmap(p, cells.data(), 4, 4, res, 0, 0, pose, vel, path, 2, 2, &r),
+        APPLD_ERR_INVALID)
+        << res;
+    EXPECT_NE(std::string(appld_last_error()).find("resolution"), std::string::npos);
+    appld_world* world = nullptr;
+    EXPECT_EQ(appld_world_create(cells.data(), 4, 4, res, 0, 0, &world), APPLD_ERR_INVALID);
+    EXPECT_NE(std::string(appld_last_error()).find("resolution"), std::string::npos);
+  }
+  // The bounds themselves are usable grids.
+  for (const double res : {1e-4, 1e3}) {
+    EXPECT_EQ(
+        appld_planner_plan_costmap(p, cells.data(), 4, 4, res, 0, 0, pose, vel, path, 2, 2, &r),
+        APPLD_OK)
+        << appld_last_error();
+  }
+  // More than 2^28 cells is refused before the mask is read (it is not that long).
+  EXPECT_EQ(appld_planner_plan_costmap(p, cells.data(), 65536, 65536, 0.05, 0, 0, pose, vel, path,
+                                       2, 2, &r),
+            APPLD_ERR_INVALID);
+  EXPECT_NE(std::string(appld_last_error()).find("2^28"), std::string::npos);
+  appld_planner_destroy(p);
+}

@@ -73,6 +73,10 @@ TEST(Inflation, MonotoneInDistance) {
 TEST(Inflation, RejectsBadRadius) {
   EXPECT_THROW(InflationModel({0.2, -1.0, 10.0}, 0.05), appld::Error);
   EXPECT_THROW(InflationModel({0.2, 0.3, 10.0}, 0.0), appld::Error);
+  // 0.3 m at 1e-300 m per cell: the radius in cells overflowed int and the blocked-cell
+  // search that follows never ended.
+  EXPECT_THROW(InflationModel({0.2, 0.3, 10.0}, 1e-300), appld::Error);
+  EXPECT_EQ(InflationModel({0.2, 0.3, 10.0}, 1e-4).cellRadius(), 3000);
 }
 
 TEST(Inflation, RingAtTheRadiusIsInflatedLikeCostmap2d) {

@@ -46,3 +46,16 @@ def test_a_world_origin_that_is_not_two_finite_numbers_is_a_value_error(origin):
     # fuzz_planner_arrays: World((...), origin=()) raised IndexError.
     with pytest.raises(ValueError, match="origin"):
         World(np.zeros((3, 3), np.uint8), 0.05, origin)
+
+
+@pytest.mark.parametrize("resolution", [1e-300, 1e-5, 1e300, np.nan])
+def test_a_grid_resolution_outside_the_bounds_is_a_value_error_not_a_hang(resolution):
+    # A 4 x 4 costmap at 1e-300 m per cell: plan_costmap never returned (the inflation
+    # radius in cells overflowed int and the blocked-cell search ran on for ever).
+    path = np.array([[0.0, 0.0], [1.0, 1.0]])
+    grid = np.zeros((4, 4))
+    for kind in ("dwa", "eband"):
+        with pytest.raises(ValueError, match="resolution"):
+            LocalPlanner(kind=kind).plan_costmap(grid, resolution, (0, 0), (0, 0, 0), (0, 0), path)
+    with pytest.raises(ValueError, match="resolution"):
+        World(np.zeros((4, 4), np.uint8), resolution)

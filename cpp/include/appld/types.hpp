@@ -48,4 +48,16 @@ class APPLD_API Error : public std::runtime_error {
 // Wraps an angle to (-pi, pi].
 APPLD_API double normalizeAngle(double a);
 
+// The bounds every grid in metres (World, Costmap) is held to. Per-cell work (inflation
+// kernels, plan interpolation, ray steps) grows with 1 / resolution, so a resolution far
+// finer than any costmap_2d map (0.1 mm; they use 1-10 cm) would make a cycle run for
+// ever, and the cell count bounds the memory a grid and its distance field take.
+inline constexpr double kMinGridResolution = 1e-4;    // metres per cell
+inline constexpr double kMaxGridResolution = 1e3;     // metres per cell
+inline constexpr double kMaxGridCells = 268435456.0;  // 2^28
+// Throws Error naming `what` and the bound a grid's geometry breaks: width and height
+// positive, at most kMaxGridCells cells, resolution within the bounds above, a finite origin.
+APPLD_API void checkGridGeometry(const char* what, int width, int height, double resolution,
+                                 Point2 origin);
+
 }  // namespace appld

@@ -67,7 +67,12 @@ void DemonstrationData::validate() const {
   require(beams > 0, "scans have no beams");
   require(ranges.size() == scan_times.size() * static_cast<std::size_t>(beams),
           "ranges do not hold scan_times x beams values");
-  require(angle_increment > 0.0 && std::isfinite(angle_min), "scan angles are invalid");
+  require(std::isfinite(angle_min), "angle_min is not finite");
+  // A scan with a negative increment (a LiDAR mounted upside down) is a valid
+  // Demonstration in Python, but the replay's costmap marking reads beams counter-clockwise.
+  require(angle_increment > 0.0 && std::isfinite(angle_increment),
+          "angle_increment must be positive (beams counter-clockwise), got " +
+              std::to_string(angle_increment));
   require(range_max > range_min && range_min >= 0.0, "need 0 <= range_min < range_max");
   require(poses.size() == odom_times.size() * 3, "poses do not hold odom_times x 3 values");
   require(velocities.size() == odom_times.size() * 2,

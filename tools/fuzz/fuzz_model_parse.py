@@ -9,32 +9,22 @@ import atheris
 import numpy as np
 
 with atheris.instrument_imports(include=["appld"]):
-    import appld
     from appld.model import Model
     from appld.native.binding import NativeError
     from appld.native.deploy import DeployedModel
 
 sys.path.insert(0, __import__("os").path.dirname(__file__))
 from harness import main
-from seeds import short_demo
+from seeds import tiny_model
 
 
 def seeds():
-    demo = short_demo()
-    t0, t1 = float(demo.scan_times[0]), float(demo.cmd_times[-1]) + 0.01
-    for segments in ([(t0, t1)], [(t0, 0.5 * (t0 + t1)), (0.5 * (t0 + t1), t1)]):
-        model = appld.tune(
-            demo,
-            "dwa",
-            max_evals=2,
-            no_context_evals=2,
-            segmenter=lambda _d, s=segments: s,
-            merge_threshold=None,
-            seed=0,
-            validate=False,
-        )
-        yield json.dumps(model.to_dict(), allow_nan=True).encode()
-        yield json.dumps(model.to_dict(), indent=1, allow_nan=True).encode()
+    two = tiny_model().to_dict()
+    # A single context: the file without a classifier.
+    one = dict(two, contexts=two["contexts"][:1], classifier=None)
+    for d in (two, one):
+        yield json.dumps(d, allow_nan=True).encode()
+        yield json.dumps(d, indent=1, allow_nan=True).encode()
 
 
 def target(data: bytes) -> None:

@@ -23,8 +23,10 @@ _FILE = os.path.join(_DIR, "demo.bag")
 
 
 def seeds():
+    # Short bags: opening one costs rosbags ~60 ms of message-definition parsing whatever
+    # its length, and every message read adds to that, so a few messages keep a run fast.
     demo = short_demo(beams=8)
-    for i, d in enumerate((demo.slice(0.0, 0.6), demo)):
+    for i, d in enumerate((demo.slice(0.0, 0.25), demo.slice(0.0, 0.6))):
         path = os.path.join(_DIR, f"seed-{i}.bag")
         write_bag(d, path, laser_pose=(0.1, 0.0, 0.0))
         with open(path, "rb") as f:

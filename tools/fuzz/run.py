@@ -24,7 +24,7 @@ def _cov(line: str) -> int | None:
     return int(found.group(1)) if found else None
 
 
-def run(target: str, seconds: int, seed: int, work: pathlib.Path) -> dict:
+def run(target: str, seconds: int, seed: int, work: pathlib.Path, runs: int | None = None) -> dict:
     script = str(HERE / f"fuzz_{target}.py")
     corpus, artifacts = work / target / "corpus", work / target / "crashes"
     artifacts.mkdir(parents=True, exist_ok=True)
@@ -34,6 +34,7 @@ def run(target: str, seconds: int, seed: int, work: pathlib.Path) -> dict:
             sys.executable,
             script,
             f"-max_total_time={seconds}",
+            *([f"-runs={runs}"] if runs else []),
             f"-seed={seed}",
             "-timeout=20",
             "-rss_limit_mb=4096",
@@ -71,12 +72,16 @@ def main(argv=None) -> int:
     parser.add_argument("--target", default="all", choices=["all", *TARGETS])
     parser.add_argument("--seed", type=int, default=1, help="libFuzzer's random seed")
     parser.add_argument(
+        "--runs", type=int, help="stop a target after this many executions (or --seconds, if sooner)"
+    )
+    parser.add_argument(
         "--workdir", type=pathlib.Path, help="corpora and crashes (default: a temporary folder)"
     )
     args = parser.parse_args(argv)
     work = args.workdir or pathlib.Path(tempfile.mkdtemp(prefix="appld-fuzz-"))
     results = [
-        run(t, args.seconds, args.seed, work) for t in (TARGETS if args.target == "all" else [args.target])
+        run(t, args.seconds, args.seed, work, args.runs)
+        for t in (TARGETS if args.target == "all" else [args.target])
     ]
     print(f"{'target':<16} {'executions':>11} {'crashes':>8} {'cov':>6} {'new cov':>8}")
     for r in results:

@@ -30,3 +30,38 @@ def short_demo(beams: int = 720):
         goal=demo.goal,
         meta={"source": "appld.sim.human seed 0"},
     )
+
+
+def tiny_model():
+    """A two-context DWA model built without tuning (a tune costs seconds per seed): θs at
+    the defaults and at the bounds' midpoints, and a 4-unit classifier fitted on 20 random
+    feature rows. Its file has every section the parser reads."""
+    from appld.learn.classifier import ContextClassifier
+    from appld.learn.features import FeatureSpec
+    from appld.model import Context, Model
+    from appld.native.planning import planner_spec
+
+    spec = planner_spec("dwa")
+    defaults = {p.name: p.default for p in spec}
+    middle = {p.name: (round if p.integer else float)((p.lower + p.upper) / 2) for p in spec}
+    features = FeatureSpec()
+    rng = np.random.default_rng(0)
+    classifier = ContextClassifier((4,), max_iter=20, spec=features).fit(
+        rng.random((20, features.bins)), np.arange(20) % 2
+    )
+    contexts = [
+        Context(f"context {k}", params, [(2.0 * k, 2.0 * k + 2.0)], 0.1, 0.2, 0.3)
+        for k, params in enumerate([defaults, middle])
+    ]
+    scan = {"beams": 72, "angle_min": -2.35, "angle_increment": 0.066, "range_min": 0.1, "range_max": 30.0}
+    return Model(
+        "dwa",
+        [p.name for p in spec],
+        defaults,
+        {"params": defaults, "loss": 0.3},
+        contexts,
+        classifier,
+        features,
+        3,
+        scan,
+    )

@@ -34,6 +34,17 @@ std::vector<T> copyArray(const T* p, std::int64_t n, const char* name) {
 namespace appld::capi {
 
 DemonstrationData readDemo(const appld_demo& d) {
+  // The sizes are bounded before the copies they decide (validate() repeats the checks
+  // with the counts of what was copied).
+  using L = appld::DemonstrationLimits;
+  for (const std::int64_t n : {d.n_scans, d.n_odom, d.n_cmds}) {
+    if (n > L::kMaxSamples)
+      throw appld::Error("demonstration: a stream has " + std::to_string(n) +
+                         " samples, more than the limit of " + std::to_string(L::kMaxSamples));
+  }
+  if (d.beams > L::kMaxBeams)
+    throw appld::Error("demonstration: scans have " + std::to_string(d.beams) +
+                       " beams, more than the limit of " + std::to_string(L::kMaxBeams));
   DemonstrationData out;
   out.scan_times = copyArray(d.scan_times, d.n_scans, "scan_times");
   out.beams = d.beams;
@@ -50,8 +61,8 @@ DemonstrationData readDemo(const appld_demo& d) {
   out.commands = copyArray(d.commands, d.n_cmds * 2, "commands");
   out.goal = readPose(d.goal3, "goal");
   if (d.map != nullptr) {
-    if (d.map_width <= 0 || d.map_height <= 0)
-      throw appld::Error("demonstration: static map is empty");
+    appld::checkGridGeometry("demonstration: static map", d.map_width, d.map_height,
+                             d.map_resolution, {d.map_origin_x, d.map_origin_y});
     out.map.assign(d.map, d.map + static_cast<std::size_t>(d.map_width) * d.map_height);
     out.map_width = d.map_width;
     out.map_height = d.map_height;
@@ -111,6 +122,29 @@ int appld_replay_cache_create(const appld_demo* demo, const char* planner_kind,
 }
 
 void appld_replay_cache_destroy(appld_replay_cache* cache) { delete cache; }
+
+int appld_replay_cache_estimate(const appld_demo* demo, int64_t* bytes_out) {
+  return guarded([&] {
+    requireNonNull(demo, "demo");
+    requireNonNull(bytes_out, "bytes_out");
+    *bytes_out =
+        static_cast<int64_t>(appld::ReplayCache::estimateBytes(appld::capi::readDemo(*demo)));
+  });
+}
+
+void appld_demo_limits(double* max_duration_out, int32_t* max_beams_out, int64_t* max_samples_out) {
+  using L = appld::DemonstrationLimits;
+  if (max_duration_out) *max_duration_out = L::kMaxDuration;
+  if (max_beams_out) *max_beams_out = L::kMaxBeams;
+  if (max_samples_out) *max_samples_out = L::kMaxSamples;
+}
+
+void appld_grid_limits(double* min_resolution_out, double* max_resolution_out,
+                       int64_t* max_cells_out) {
+  if (min_resolution_out) *min_resolution_out = appld::kMinGridResolution;
+  if (max_resolution_out) *max_resolution_out = appld::kMaxGridResolution;
+  if (max_cells_out) *max_cells_out = static_cast<int64_t>(appld::kMaxGridCells);
+}
 
 int appld_replay_cache_memory(const appld_replay_cache* cache, int64_t* bytes_out) {
   return guarded([&] {

@@ -62,6 +62,15 @@ OccupancyGrid::OccupancyGrid(int width, int height, Point2 origin, const Occupan
 
 OccupancyGrid OccupancyGrid::covering(const std::vector<Pose2D>& poses, Point2 goal,
                                       const OccupancyOptions& options) {
+  int w = 0, h = 0;
+  coveringSize(poses, goal, options, w, h);
+  double x0 = goal.x, y0 = goal.y;
+  for (const Pose2D& p : poses) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y);
+  return OccupancyGrid(w, h, {x0 - options.margin, y0 - options.margin}, options);
+}
+
+void OccupancyGrid::coveringSize(const std::vector<Pose2D>& poses, Point2 goal,
+                                 const OccupancyOptions& options, int& width, int& height) {
   options.validate();
   double x0 = goal.x, x1 = goal.x, y0 = goal.y, y1 = goal.y;
   for (const Pose2D& p : poses) {
@@ -72,7 +81,8 @@ OccupancyGrid OccupancyGrid::covering(const std::vector<Pose2D>& poses, Point2 g
   const double h = std::ceil((y1 - y0) / options.resolution);
   require(std::isfinite(w) && std::isfinite(h) && w * h <= kMaxCells,
           "the poses span a grid too large at resolution " + std::to_string(options.resolution));
-  return OccupancyGrid(static_cast<int>(w), static_cast<int>(h), {x0, y0}, options);
+  width = static_cast<int>(w);
+  height = static_cast<int>(h);
 }
 
 void OccupancyGrid::integrate(const LaserScan& scan, const Pose2D& pose) {

@@ -61,10 +61,25 @@ std::vector<Pose2D> scanPoses(const DemonstrationData& data) {
 }
 
 void DemonstrationData::validate() const {
-  requireIncreasing(scan_times, "scan_times");
-  requireIncreasing(odom_times, "odom_times");
-  requireIncreasing(cmd_times, "cmd_times");
+  using L = DemonstrationLimits;
+  for (const auto& [times, name] :
+       {std::pair{&scan_times, "scan_times"}, std::pair{&odom_times, "odom_times"},
+        std::pair{&cmd_times, "cmd_times"}}) {
+    require(times->size() <= static_cast<std::size_t>(L::kMaxSamples),
+            std::string(name) + " has " + std::to_string(times->size()) +
+                " samples, more than the limit of " + std::to_string(L::kMaxSamples));
+    requireIncreasing(*times, name);
+  }
+  const double first = std::min({scan_times.front(), odom_times.front(), cmd_times.front()});
+  const double last = std::max({scan_times.back(), odom_times.back(), cmd_times.back()});
+  require(last - first <= L::kMaxDuration,
+          "the streams span " + std::to_string(last - first) + " s, more than the limit of " +
+              std::to_string(static_cast<int>(L::kMaxDuration)) +
+              " s (a wrong clock or a stamp from another recording?)");
   require(beams > 0, "scans have no beams");
+  require(beams <= L::kMaxBeams, "scans have " + std::to_string(beams) +
+                                     " beams, more than the limit of " +
+                                     std::to_string(L::kMaxBeams));
   require(ranges.size() == scan_times.size() * static_cast<std::size_t>(beams),
           "ranges do not hold scan_times x beams values");
   require(std::isfinite(angle_min), "angle_min is not finite");
@@ -87,8 +102,33 @@ void DemonstrationData::validate() const {
     require(map_width > 0 && map_height > 0 &&
                 map.size() == static_cast<std::size_t>(map_width) * map_height,
             "static map size does not match its width x height");
-    require(map_resolution > 0.0, "static map resolution must be positive");
+    checkGridGeometry("demonstration: static map", map_width, map_height, map_resolution,
+                      map_origin);
   }
+}
+
+std::size_t ReplayCache::estimateBytes(const DemonstrationData& data,
+                                       const CostmapConfig& costmap) {
+  data.validate();
+  const RollingCostmap window(costmap);
+  const double window_cells = static_cast<double>(window.snapshot().distance().size());
+  double global_w = data.map_width, global_h = data.map_height;
+  if (data.map.empty()) {
+    int w = 0, h = 0;
+    OccupancyGrid::coveringSize(scanPoses(data), {data.goal.x, data.goal.y}, OccupancyOptions(), w,
+                                h);
+    global_w = w, global_h = h;
+  }
+  // Per global cell while the cache is built: the occupancy grid's log-odds and counters
+  // (12 bytes), the lethal mask, distance field and navigation function (9).
+  const double global = global_w * global_h * 21.0;
+  const double per_frame =
+      window_cells * sizeof(float) + (global_w + global_h) * sizeof(Point2) + sizeof(ReplayFrame);
+  const double arrays =
+      sizeof(double) * (data.ranges.size() + data.scan_times.size() + 6.0 * data.odom_times.size() +
+                        3.0 * data.cmd_times.size());
+  return static_cast<std::size_t>(global + per_frame * data.scan_times.size() + arrays +
+                                  data.map.size());
 }
 
 ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius,

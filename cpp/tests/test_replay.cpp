@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <thread>
 
+#include "appld/appld.h"
 #include "appld/closed_loop.hpp"
 #include "appld/dwa/dwa_planner.hpp"
 #include "appld/replay.hpp"
@@ -195,4 +197,69 @@ TEST(Replay, BadInput) {
   empty.t0 = 1000.0;
   empty.t1 = 1001.0;
   EXPECT_THROW(appld::replay(cache, dwa, empty), appld::Error);
+}
+
+namespace {
+
+// The message of the Error `f` throws ("" when it throws none).
+template <typename F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const appld::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Replay, DemonstrationsPastTheLimitsAreRefusedByName) {
+  const RoomRun& run = roomRun();
+  using L = appld::DemonstrationLimits;
+  auto late = fromRun(run.result, run.world, run.goal);
+  // A wrong clock: the last command a day and a second after the first scan.
+  late.cmd_times.back() = late.scan_times.front() + L::kMaxDuration + 1.0;
+  EXPECT_NE(errorOf([&] { late.validate(); }).find("more than the limit of 86400 s"),
+            std::string::npos);
+  auto wide = fromRun(run.result, run.world, run.goal);
+  wide.beams = L::kMaxBeams + 1;
+  wide.ranges.assign(wide.scan_times.size() * static_cast<std::size_t>(wide.beams), 1.0);
+  wide.angle_increment = 1e-5;
+  EXPECT_NE(errorOf([&] { wide.validate(); }).find("65537 beams"), std::string::npos);
+  auto fine = fromRun(run.result, run.world, run.goal);
+  fine.map_resolution = 1e-300;
+  EXPECT_NE(errorOf([&] { fine.validate(); }).find("static map: resolution"), std::string::npos);
+
+  // Through the C ABI a count past the limit is refused before the arrays are read (they
+  // are one element long here).
+  const double one[3] = {0.0, 0.0, 0.0};
+  appld_demo c{};
+  c.scan_times = c.ranges = c.odom_times = c.poses = c.velocities = c.cmd_times = c.commands =
+      c.goal3 = one;
+  c.n_scans = c.n_odom = c.n_cmds = 1;
+  c.beams = 1;
+  c.angle_increment = 0.01;
+  c.range_max = 30.0;
+  int64_t bytes = 0;
+  ASSERT_EQ(appld_replay_cache_estimate(&c, &bytes), APPLD_OK) << appld_last_error();
+  c.n_odom = L::kMaxSamples + 1;
+  EXPECT_EQ(appld_replay_cache_estimate(&c, &bytes), APPLD_ERR_INVALID);
+  EXPECT_NE(std::string(appld_last_error()).find("samples, more than the limit"),
+            std::string::npos);
+  c.n_odom = 1;
+  c.beams = L::kMaxBeams + 1;
+  appld_replay_cache* cache = nullptr;
+  EXPECT_EQ(appld_replay_cache_create(&c, "dwa", &cache), APPLD_ERR_INVALID);
+  EXPECT_NE(std::string(appld_last_error()).find("beams, more than the limit"), std::string::npos);
+}
+
+TEST(Replay, TheMemoryEstimateBoundsWhatTheBuiltCacheHolds) {
+  const RoomRun& run = roomRun();
+  const auto data = fromRun(run.result, run.world, run.goal);
+  const std::size_t estimate = appld::ReplayCache::estimateBytes(data);
+  const appld::ReplayCache cache(data, 0.265);
+  EXPECT_GE(estimate, cache.memoryBytes());
+  // An estimate, not a multiple: within 3x of the build (every frame's field counted once).
+  EXPECT_LE(estimate, 3 * cache.memoryBytes() + (std::size_t{1} << 24));
 }

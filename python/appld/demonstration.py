@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from appld.native.demo import demo_limits, grid_limits
+
 FORMAT_VERSION = 1
 
 ARRAYS = ("scan_times", "ranges", "odom_times", "poses", "velocities", "cmd_times", "commands", "goal")
@@ -70,8 +72,17 @@ class StaticMap:
         object.__setattr__(self, "occupancy", _frozen(wide.astype(np.uint8)))
 
         resolution = _finite_float(self.map_resolution, "static_map.map_resolution")
-        if resolution <= 0:
-            raise ValueError(f"static_map.map_resolution must be positive, got {resolution}")
+        finest, coarsest, max_cells = grid_limits()
+        if not finest <= resolution <= coarsest:
+            raise ValueError(
+                f"static_map.map_resolution must be within [{finest:g}, {coarsest:g}] m per cell, "
+                f"got {resolution}"
+            )
+        if grid.size > max_cells:
+            raise ValueError(
+                f"static_map.occupancy has {grid.shape[1]} x {grid.shape[0]} cells, "
+                f"more than the limit of {max_cells}"
+            )
         object.__setattr__(self, "map_resolution", resolution)
 
         origin = _float_array(self.map_origin, "static_map.map_origin")
@@ -146,6 +157,7 @@ class Demonstration:
 
         self.cmd_times = _time_stamps(cmd_times, "cmd_times")
         self.commands = _samples(commands, "commands", len(self.cmd_times), 2, "cmd_times")
+        _check_limits(self)
 
         goal = _float_array(goal, "goal")
         if goal.shape != (3,):
@@ -452,6 +464,23 @@ def _ranges(value, count):
         index = tuple(int(i) for i in np.argwhere(negative)[0])
         raise ValueError(f"ranges must be non-negative; ranges{list(index)} = {ranges[index]}")
     return _frozen(ranges)
+
+
+def _check_limits(demo):
+    """The C library's bounds (a wrong clock would otherwise size the replay by a stamp)."""
+    max_duration, max_beams, max_samples = demo_limits()
+    for name in ("scan_times", "odom_times", "cmd_times"):
+        if len(getattr(demo, name)) > max_samples:
+            raise ValueError(
+                f"{name} has {len(getattr(demo, name))} samples, more than the limit of {max_samples}"
+            )
+    if demo.ranges.shape[1] > max_beams:
+        raise ValueError(f"scans have {demo.ranges.shape[1]} beams, more than the limit of {max_beams}")
+    if demo.duration > max_duration:
+        raise ValueError(
+            f"the streams span {demo.duration:.1f} s, more than the limit of {max_duration:g} s "
+            "(a wrong clock, or a stamp from another recording?)"
+        )
 
 
 def _check_scan_geometry(demo):

@@ -177,6 +177,16 @@ void appld_replay_options_default(appld_replay_options* out);
 int appld_replay_cache_create(const appld_demo* demo, const char* planner_kind,
                               appld_replay_cache** out);
 void appld_replay_cache_destroy(appld_replay_cache* cache);
+/* The bytes appld_replay_cache_create would hold for `demo`, estimated from its sizes
+ * without building anything (ReplayCache::estimateBytes): call it first to refuse a cache
+ * too large for the machine. Invalid when the demonstration is. */
+int appld_replay_cache_estimate(const appld_demo* demo, int64_t* bytes_out);
+/* The bounds every demonstration is held to (DemonstrationLimits): seconds from the first
+ * to the last stamp, beams per scan, samples per stream. */
+void appld_demo_limits(double* max_duration_out, int32_t* max_beams_out, int64_t* max_samples_out);
+/* The bounds every grid (world, costmap, static map) is held to: metres per cell and cells. */
+void appld_grid_limits(double* min_resolution_out, double* max_resolution_out,
+                       int64_t* max_cells_out);
 int appld_replay_cache_memory(const appld_replay_cache* cache, int64_t* bytes_out);
 /* Thread-safe for different planners on the same cache. */
 int appld_bc_loss(const appld_replay_cache* cache, appld_planner* planner,

@@ -48,6 +48,10 @@ class APPLD_API OccupancyGrid {
   // An unobserved grid covering every pose and `goal` plus options.margin.
   static OccupancyGrid covering(const std::vector<Pose2D>& poses, Point2 goal,
                                 const OccupancyOptions& options);
+  // The width and height (cells) covering() would give, without allocating the grid;
+  // throws the same errors.
+  static void coveringSize(const std::vector<Pose2D>& poses, Point2 goal,
+                           const OccupancyOptions& options, int& width, int& height);
 
   // One scan from the sensor at `pose`. Every cell changes at most once per scan, as in
   // octomap's scan insertion: by l_occ if a return of this scan ends in it (the end cell

@@ -20,6 +20,16 @@
 
 namespace appld {
 
+// The largest demonstration validate() accepts. A wrong clock (a stamp years off) or a
+// corrupt header would otherwise size arrays by a timestamp: a day of recording, a beam
+// count no planar LiDAR has, and ten million samples per stream (a day at 100 Hz) are far
+// beyond any real demonstration and small enough to allocate.
+struct DemonstrationLimits {
+  static constexpr double kMaxDuration = 86400.0;        // seconds, first to last stamp
+  static constexpr int kMaxBeams = 65536;                // per scan
+  static constexpr std::int64_t kMaxSamples = 10000000;  // per stream (scans, odom, cmds)
+};
+
 // A demonstration's arrays (row-major, float64), as recorded.
 struct APPLD_API DemonstrationData {
   std::vector<double> scan_times;  // n
@@ -64,6 +74,15 @@ class APPLD_API ReplayCache {
   // maps block); the global planner inflates the static or accumulated map with it.
   ReplayCache(DemonstrationData data, double inscribed_radius,
               const CostmapConfig& costmap = CostmapConfig());
+
+  // The bytes a cache of `data` would hold once built, from the demonstration's sizes
+  // alone (nothing is built; validates `data` first), so that a caller can refuse a cache
+  // too large for the machine before allocating it. An upper estimate of what
+  // memoryBytes() reports after the build (every frame its own distance field, every global
+  // path as long as the global map's width plus height) plus the demonstration's arrays and
+  // the global map's build; the DWA's MapGrid grids, added per evaluation, are not in it.
+  static std::size_t estimateBytes(const DemonstrationData& data,
+                                   const CostmapConfig& costmap = CostmapConfig());
 
   const DemonstrationData& data() const { return data_; }
   const std::vector<ReplayFrame>& frames() const { return frames_; }

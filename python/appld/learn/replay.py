@@ -11,6 +11,8 @@ it as evaluations need them.
 
 from __future__ import annotations
 
+import math
+import os
 import threading
 import weakref
 from dataclasses import dataclass
@@ -22,13 +24,51 @@ from appld.native.demo import c_demo
 from appld.native.planning import LocalPlanner
 
 
-class ReplayCache:
-    """The θ-independent replay inputs of one demonstration for one planner kind."""
+DEFAULT_MAX_CACHE_MB = 4096
+"""The replay cache's memory limit when neither ``max_cache_mb`` nor ``APPLD_MAX_CACHE_MB``
+sets one: well past a long demonstration's (a 57 s one takes ~100 MB) and within a laptop."""
 
-    def __init__(self, demo, planner_kind: str):
+
+def cache_limit_mb(max_cache_mb=None) -> float:
+    """The replay cache's memory limit in MB: `max_cache_mb` when given, else the
+    ``APPLD_MAX_CACHE_MB`` environment variable, else DEFAULT_MAX_CACHE_MB."""
+    source = "max_cache_mb"
+    if max_cache_mb is None:
+        max_cache_mb = os.environ.get("APPLD_MAX_CACHE_MB")
+        source = "APPLD_MAX_CACHE_MB"
+        if max_cache_mb is None:
+            return float(DEFAULT_MAX_CACHE_MB)
+    try:
+        limit = float(max_cache_mb)
+    except (TypeError, ValueError):
+        raise ValueError(f"{source} must be a number of MB, got {max_cache_mb!r}") from None
+    if not (math.isfinite(limit) and limit > 0):
+        raise ValueError(f"{source} must be a positive number of MB, got {max_cache_mb!r}")
+    return limit
+
+
+class ReplayCache:
+    """The θ-independent replay inputs of one demonstration for one planner kind.
+
+    Its memory is estimated before it is built (``appld_replay_cache_estimate``) and a
+    cache past `max_cache_mb` (see :func:`cache_limit_mb`) is a ValueError, not an
+    allocation the machine cannot hold."""
+
+    def __init__(self, demo, planner_kind: str, max_cache_mb=None):
         self.demo = demo
         self.planner_kind = planner_kind
+        limit = cache_limit_mb(max_cache_mb)
         c, _keep = c_demo(demo)
+        estimate = ffi.new("int64_t *")
+        check(lib().appld_replay_cache_estimate(c, estimate))
+        self.estimated_bytes = int(estimate[0])
+        if self.estimated_bytes > limit * 2**20:
+            raise ValueError(
+                f"the replay cache of this {demo.duration:.0f} s demonstration ({len(demo.scan_times)} "
+                f"scans) would take about {self.estimated_bytes / 2**20:.0f} MB, more than the limit of "
+                f"{limit:g} MB: raise it with APPLD_MAX_CACHE_MB (or max_cache_mb), or slice the "
+                "demonstration"
+            )
         out = ffi.new("appld_replay_cache **")
         check(lib().appld_replay_cache_create(c, planner_kind.encode(), out))
         self._handle = ffi.gc(out[0], lib().appld_replay_cache_destroy)
@@ -44,13 +84,14 @@ _caches: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 _caches_lock = threading.Lock()
 
 
-def replay_cache(demo, planner_kind: str) -> ReplayCache:
-    """The shared cache of `demo` for `planner_kind` (built on first use)."""
+def replay_cache(demo, planner_kind: str, max_cache_mb=None) -> ReplayCache:
+    """The shared cache of `demo` for `planner_kind` (built on first use, refused past
+    `max_cache_mb`: see :class:`ReplayCache`)."""
     with _caches_lock:
         per_demo = _caches.setdefault(demo, {})
         cache = per_demo.get(planner_kind)
         if cache is None:
-            cache = per_demo[planner_kind] = ReplayCache(demo, planner_kind)
+            cache = per_demo[planner_kind] = ReplayCache(demo, planner_kind, max_cache_mb)
         return cache
 
 

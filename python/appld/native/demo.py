@@ -3,9 +3,29 @@ the occupancy grid both read; its pointers view the demonstration's own arrays."
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
-from appld.native.binding import array_ptr, ffi
+from appld.native.binding import array_ptr, ffi, lib
+
+
+@functools.cache
+def demo_limits() -> tuple[float, int, int]:
+    """The C library's bounds on a demonstration (``appld_demo_limits``): seconds from the
+    first to the last stamp, beams per scan, samples per stream."""
+    duration, beams, samples = ffi.new("double *"), ffi.new("int32_t *"), ffi.new("int64_t *")
+    lib().appld_demo_limits(duration, beams, samples)
+    return float(duration[0]), int(beams[0]), int(samples[0])
+
+
+@functools.cache
+def grid_limits() -> tuple[float, float, int]:
+    """The C library's bounds on a grid (``appld_grid_limits``): the finest and the coarsest
+    resolution in metres per cell, and the most cells."""
+    finest, coarsest, cells = ffi.new("double *"), ffi.new("double *"), ffi.new("int64_t *")
+    lib().appld_grid_limits(finest, coarsest, cells)
+    return float(finest[0]), float(coarsest[0]), int(cells[0])
 
 
 def c_demo(demo):

@@ -23,7 +23,6 @@ from appld.native.binding import array_ptr, check, ffi, lib, struct_defaults
 from appld.native.demo import c_demo
 from appld.native.planning import LocalPlanner
 
-
 DEFAULT_MAX_CACHE_MB = 4096
 """The replay cache's memory limit when neither ``max_cache_mb`` nor ``APPLD_MAX_CACHE_MB``
 sets one: well past a long demonstration's (a 57 s one takes ~100 MB) and within a laptop."""

@@ -36,13 +36,13 @@ def test_more_samples_than_the_limit_are_refused(curve_demo, monkeypatch):
     # side's own check of the real one is in test_replay.cpp).
     monkeypatch.setattr(appld.demonstration, "demo_limits", lambda: (86400.0, 65536, 10))
     assert len(curve_demo.scan_times) == 141
-    with pytest.raises(ValueError, match="scan_times has 141 samples, more than the limit of 10"):
+    with pytest.raises(ValueError, match=r"scan_times has 141 samples, more than the limit of 10$"):
         with_fields(curve_demo)
 
 
 @pytest.mark.parametrize(("resolution", "shape"), [(1e-5, (2, 2)), (2e3, (2, 2)), (0.05, (1, 2**28 + 1))])
 def test_a_static_map_outside_the_grid_limits_is_refused(resolution, shape):
-    with pytest.raises(ValueError, match="map_resolution must be within|more than the limit"):
+    with pytest.raises(ValueError, match=r"map_resolution must be within|more than the limit"):
         StaticMap(np.zeros(shape, np.uint8), resolution, (0.0, 0.0))
 
 
@@ -51,7 +51,7 @@ def test_the_cache_is_refused_past_its_limit_before_it_is_built(curve_demo):
     # The estimate is an upper one: at least what the built cache holds.
     assert cache.estimated_bytes >= cache.memory_bytes > 0
     too_small = 0.5 * cache.estimated_bytes / 2**20
-    with pytest.raises(ValueError, match="more than the limit of .* MB: raise it with APPLD_MAX_CACHE_MB"):
+    with pytest.raises(ValueError, match=r"more than the limit of .* MB: raise it with APPLD_MAX_CACHE_MB"):
         ReplayCache(curve_demo, "dwa", max_cache_mb=too_small)
     assert ReplayCache(curve_demo, "dwa", max_cache_mb=2 * cache.estimated_bytes / 2**20).memory_bytes > 0
 

@@ -31,7 +31,10 @@ exit code 1.  Heavy modules are imported inside the ``_cmd_`` functions so that 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import functools
 import math
+import signal
 import sys
 from pathlib import Path
 
@@ -502,6 +505,91 @@ def _validation(args):
     return False if args.no_validate else ValidationConfig.parse(f"seed={args.seed},{args.validate}")
 
 
+class _Terminated(BaseException):
+    """SIGTERM, raised in the main thread like Ctrl-C's KeyboardInterrupt, so that the same
+    clean-up runs (a BaseException: nothing that catches Exception swallows it)."""
+
+
+class _TuneProgress:
+    """Where a tune is: the search running (its progress-bar label, e.g. "context 2/3")
+    and the BC-loss evaluations done, counted through the bars `optimize` opens."""
+
+    def __init__(self):
+        self.stage = "before the first search"
+        self.evaluations = 0
+
+    def wrap(self, progress_bar):
+        def counting_bar(total, desc, enabled, unit="eval"):
+            self.stage = desc
+            return _CountingBar(self, progress_bar(total, desc, enabled, unit), unit == "eval")
+
+        return counting_bar
+
+
+class _CountingBar:
+    def __init__(self, progress, inner, counts):
+        self.progress, self.inner, self.counts = progress, inner, counts
+
+    def update(self, n):
+        if self.counts:
+            self.progress.evaluations += n
+        if self.inner is not None:
+            self.inner.update(n)
+
+    def set_postfix(self, **kwargs):
+        if self.inner is not None:
+            self.inner.set_postfix(**kwargs)
+
+    def close(self):
+        if self.inner is not None:
+            self.inner.close()
+
+
+@contextlib.contextmanager
+def _tune_progress():
+    """Counts the tune's progress (see _TuneProgress) and turns SIGTERM into _Terminated
+    while it runs. The count hooks appld.learn.optimize.progress_bar, the one place every
+    search reports its evaluations, so that tune() itself needs no interface for it."""
+    from appld.learn import optimize
+
+    progress = _TuneProgress()
+
+    def terminate(signum, frame):
+        raise _Terminated()
+
+    previous = signal.signal(signal.SIGTERM, terminate)
+    real = optimize.progress_bar
+    optimize.progress_bar = progress.wrap(real)
+    try:
+        yield progress
+    finally:
+        optimize.progress_bar = real
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _reports_interrupts(command):
+    """Ctrl-C or SIGTERM during `appld tune`: the model is written only once the tune is
+    done (atomically, by Model.save), so an interrupted one leaves no model file; says
+    where it stopped and exits 128 + the signal's number (130, 143) as a shell does."""
+
+    @functools.wraps(command)
+    def run(args) -> int:
+        with _tune_progress() as progress:
+            try:
+                return command(args)
+            except (KeyboardInterrupt, _Terminated) as e:
+                sig = signal.SIGTERM if isinstance(e, _Terminated) else signal.SIGINT
+                print(
+                    f"appld: tune interrupted ({sig.name}) in {progress.stage}, after "
+                    f"{progress.evaluations} evaluations; no model written to {args.output}",
+                    file=sys.stderr,
+                )
+                return 128 + sig.value
+
+    return run
+
+
+@_reports_interrupts
 def _cmd_tune(args) -> int:
     from appld.demonstration import Demonstration
     from appld.paper.report import loss_table, parameter_table, preset_rows, validation_summary

@@ -110,8 +110,9 @@ void DemonstrationData::validate() const {
 std::size_t ReplayCache::estimateBytes(const DemonstrationData& data,
                                        const CostmapConfig& costmap) {
   data.validate();
-  const RollingCostmap window(costmap);
-  const double window_cells = static_cast<double>(window.snapshot().distance().size());
+  // The window's cells: the rolling costmap's own lethal grid (its distance field is not
+  // computed).
+  const double window_cells = static_cast<double>(RollingCostmap(costmap).lethal().size());
   double global_w = data.map_width, global_h = data.map_height;
   if (data.map.empty()) {
     int w = 0, h = 0;

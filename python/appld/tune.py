@@ -24,6 +24,7 @@ from appld.learn.segment import segment as champ_segment
 from appld.learn.validate import ValidationConfig, validate_contexts, validate_course
 from appld.model import Context, Model
 from appld.native.planning import planner_preset, planner_spec
+from appld.robot import robot_profile
 
 _NO_CONTEXT_SEED_OFFSET = 1000
 """The no-context search runs under seed + 1000, away from the contexts' seed + k."""
@@ -42,13 +43,36 @@ def _check_segments(segments, demo):
             raise ValueError(f"segment {k} = ({a}, {b}) is empty or not finite")
         if out and a < out[-1][1] - 1e-9:
             raise ValueError(f"segment {k} starts before segment {k - 1} ends")
-        if not demo.command_count(a, b):
-            raise ValueError(f"segment {k} = ({a:.2f}, {b:.2f}) holds no demonstrated command")
         out.append((a, b))
+    return _join_empty(out, demo)
+
+
+def _join_empty(segments, demo):
+    """Segments without a demonstrated command (the robot parked, a gap in the commands)
+    join the segment before them, or the one after when they come first: there is nothing
+    to imitate in them, but their time stays inside the context that surrounds it."""
+    if not any(demo.command_count(a, b) for a, b in segments):
+        spans = ", ".join(f"({a:.2f}, {b:.2f})" for a, b in segments)
+        raise ValueError(f"the segments {spans} hold no demonstrated command")
+    out, pending = [], None
+    for a, b in segments:
+        if not demo.command_count(a, b):
+            if out:
+                out[-1] = (out[-1][0], b)
+            else:
+                pending = a if pending is None else pending
+            continue
+        out.append((a if pending is None else pending, b))
+        pending = None
+    if len(out) < len(segments):
+        warnings.warn(
+            f"{len(segments) - len(out)} segment(s) without a demonstrated command joined a neighbour",
+            stacklevel=3,
+        )
     return out
 
 
-def _pieces_loss(demos, planner, pieces, epsilon, weights) -> float:
+def _pieces_loss(demos, planner, pieces, epsilon, weights, robot=None) -> float:
     """BC loss over stretches of several demonstrations, each with its own θ: `pieces`
     lists (θ, demonstration index, (t0, t1)); the mean over all their demonstrated
     commands (stretches without commands count for nothing)."""
@@ -56,7 +80,7 @@ def _pieces_loss(demos, planner, pieces, epsilon, weights) -> float:
     for params, i, seg in pieces:
         n = demos[i].command_count(*seg)
         if n:
-            losses.append(bc_loss(demos[i], planner, params, seg, epsilon, weights))
+            losses.append(bc_loss(demos[i], planner, params, seg, epsilon, weights, robot=robot))
             counts.append(n)
     if not counts:
         raise ValueError("the segments hold no demonstrated command")
@@ -103,6 +127,7 @@ def tune(
     sigma0: float = 0.3,
     validate: ValidationConfig | bool = True,
     progress: bool | None = None,
+    robot=None,
 ) -> Model:
     """Tunes `planner` ("dwa", "eband") to the demonstration `demo`, or to a list of
     demonstrations of the same robot.
@@ -127,8 +152,15 @@ def tune(
     every trial (when none does, the most successful); then the adaptive model drives
     every demonstrated route. The report's "validation" holds every trial. The same
     inputs and seed give the same model for any number of `workers`.
+
+    `robot` is the robot the demonstration was driven with (`appld.robot.robot_profile`:
+    a built-in's name, a profile file, a mapping or a RobotProfile; None: the planner's
+    built-in robot, the Jackal for "dwa" and the BWIBot for "eband"). Its footprint plans,
+    its fixed planner values hold, its speed limits bound the search, its body drives the
+    closed-loop check, and it goes into the model.
     """
-    spec = planner_spec(planner)
+    robot = robot_profile(robot, planner)
+    spec = planner_spec(planner, robot)
     several = isinstance(demo, (list, tuple))
     demos = list(demo) if several else [demo]
     if not demos:
@@ -156,11 +188,12 @@ def tune(
     k_total = max(labels) + 1
     members = [[p for p, label in zip(pieces, labels) if label == k] for k in range(k_total)]
 
-    defaults = planner_preset(planner, "default")
+    defaults = planner_preset(planner, "default", robot)
     search = functools.partial(
         optimize,
         demos if several else demo,
         planner,
+        robot=robot,
         workers=workers,
         restarts=restarts,
         sigma0=sigma0,
@@ -219,13 +252,16 @@ def tune(
             validate,
             workers=workers,
             progress=progress,
+            robot=robot,
         )
         chosen = [(p, c["chosen_loss"]) for p, c in zip(params, validation["contexts"])]
         if k_total == 1:
             whole = dataclasses.replace(whole, params=chosen[0][0], loss=chosen[0][1])
 
     def loss_of(params, k):
-        return _pieces_loss(demos, planner, [(params, i, (a, b)) for i, a, b in members[k]], epsilon, weights)
+        return _pieces_loss(
+            demos, planner, [(params, i, (a, b)) for i, a, b in members[k]], epsilon, weights, robot
+        )
 
     contexts = [
         Context(
@@ -262,7 +298,7 @@ def tune(
         + ([[list(p) for p in whole.curve]] if k_total > 1 else []),
         "whole_demo_loss": {
             "default": _pieces_loss(
-                demos, planner, [(defaults, i, (a, b)) for i, a, b in pieces], epsilon, weights
+                demos, planner, [(defaults, i, (a, b)) for i, a, b in pieces], epsilon, weights, robot
             ),
             "no_context": whole.loss,
             "appld": float(np.average([c.loss for c in contexts], weights=counts)),
@@ -290,6 +326,7 @@ def tune(
         int(window),
         scan,
         report,
+        robot.to_dict(),
     )
     if validate and validate.course:
         validation["course"] = validate_course(validators, model)

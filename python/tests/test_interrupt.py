@@ -40,7 +40,8 @@ def test_an_interrupted_tune_writes_no_model_and_says_where_it_stopped(curve_dem
         text=True,
         env=env,
     )
-    assert tune.stdout.readline() == "searching\n", tune.communicate()
+    # Lines before it (the robot profile) are the CLI's own output.
+    assert "searching\n" in iter(tune.stdout.readline, ""), tune.communicate()
     time.sleep(2.0)  # a few evaluations
     tune.send_signal(sig)
     _out, err = tune.communicate(timeout=120)

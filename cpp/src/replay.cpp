@@ -125,11 +125,12 @@ std::size_t ReplayCache::estimateBytes(const DemonstrationData& data,
   const double global = global_w * global_h * 21.0;
   const double per_frame =
       window_cells * sizeof(float) + (global_w + global_h) * sizeof(Point2) + sizeof(ReplayFrame);
+  const auto count = [](std::size_t n) { return static_cast<double>(n); };
   const double arrays =
-      sizeof(double) * (data.ranges.size() + data.scan_times.size() + 6.0 * data.odom_times.size() +
-                        3.0 * data.cmd_times.size());
-  return static_cast<std::size_t>(global + per_frame * data.scan_times.size() + arrays +
-                                  data.map.size());
+      sizeof(double) * (count(data.ranges.size()) + count(data.scan_times.size()) +
+                        6.0 * count(data.odom_times.size()) + 3.0 * count(data.cmd_times.size()));
+  return static_cast<std::size_t>(global + per_frame * count(data.scan_times.size()) + arrays +
+                                  count(data.map.size()));
 }
 
 ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius,

@@ -10,11 +10,13 @@ has and hands them over::
                                           "costmap_common_params.yaml"])
     model = appld.tune(demo, "dwa", robot=robot)
 
-Read from the files: the ``TrajectoryPlannerROS`` and ``EBandPlannerROS`` namespaces
-(wherever they sit, e.g. under ``move_base``), and costmap_2d's ``footprint`` or
+Read from the files: the ``TrajectoryPlannerROS`` and ``EBandPlannerROS`` namespaces and
+Nav2's ``FollowPath`` (wherever they sit, e.g. under ``move_base`` or
+``controller_server: ros__parameters``), and the costmap's ``footprint`` or
 ``robot_radius``, ``footprint_padding``, ``inflation_radius`` and ``cost_scaling_factor``
-(at the top, under ``local_costmap``, or in an inflation layer's namespace), and
-move_base's ``controller_frequency``. A profile file of APPLD's own is a YAML (or JSON)
+(at the top, under ``local_costmap`` (Nav2: ``local_costmap: local_costmap:
+ros__parameters``), or in an inflation layer's namespace), and move_base's
+``controller_frequency``. A profile file of APPLD's own is a YAML (or JSON)
 mapping of the same keys plus ``name``, ``base`` (the base's own limits: ``max_vel_x``,
 ``max_vel_theta``, ``acc_lim_x``, ``acc_lim_theta``), ``laser`` (the simulated LiDAR)
 and ``bounds`` (``{parameter: [lower, upper]}`` for the search); see the README.
@@ -38,7 +40,7 @@ ROBOT_FOR_PLANNER = {"dwa": "jackal", "eband": "bwibot", "dwb": "jackal"}
 """The built-in robot a planner kind runs on when none is given (the C library's rule)."""
 
 _COSTMAP_KEYS = ("footprint", "robot_radius", "footprint_padding", "inflation_radius", "cost_scaling_factor")
-_PLANNER_NAMESPACES = ("TrajectoryPlannerROS", "EBandPlannerROS")
+_PLANNER_NAMESPACES = ("TrajectoryPlannerROS", "EBandPlannerROS", "FollowPath")
 _PROFILE_KEYS = ("name", "base", "laser", "bounds")
 
 
@@ -204,8 +206,13 @@ def _profile_keys(doc: dict, source: str) -> dict:
     if isinstance(move_base, dict) and "controller_frequency" in move_base:
         out.setdefault("controller_frequency", move_base["controller_frequency"])
     # costmap_2d's keys: at the top (costmap_common_params.yaml is loaded into both
-    # costmaps' namespaces), or under local_costmap, which the local planner plans on.
-    for scope in (doc, doc.get("local_costmap")):
+    # costmaps' namespaces), or under local_costmap, which the local planner plans on
+    # (Nav2: local_costmap: local_costmap: ros__parameters:).
+    scopes, node = [doc], doc.get("local_costmap")
+    while isinstance(node, dict):
+        scopes.append(node)
+        node = node.get("local_costmap", node.get("ros__parameters"))
+    for scope in scopes:
         if not isinstance(scope, dict):
             continue
         for key in _COSTMAP_KEYS:

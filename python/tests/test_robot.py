@@ -99,6 +99,24 @@ def test_footprint_given_as_a_string_and_under_local_costmap(tmp_path):
     assert np.abs(planner.footprint).max(axis=0) == pytest.approx([0.25, 0.2])
 
 
+def test_nav2_parameter_file(tmp_path):
+    f = tmp_path / "nav2_params.yaml"
+    f.write_text(
+        "controller_server:\n  ros__parameters:\n    FollowPath:\n"
+        '      plugin: "dwb_core::DWBLocalPlanner"\n      max_vel_x: 0.3\n      acc_lim_x: 1.5\n'
+        "      PathDist.scale: 20.0\n"
+        "local_costmap:\n  local_costmap:\n    ros__parameters:\n      robot_radius: 0.22\n"
+        "      inflation_layer:\n        inflation_radius: 0.4\n"
+    )
+    robot = RobotProfile.from_ros_params([f])
+    spec = {p.name: p for p in planner_spec("dwb", robot)}
+    assert spec["max_vel_x"].default == 0.3 and spec["max_vel_x"].upper == 0.3
+    assert spec["PathDist.scale"].default == 20.0 and spec["inflation_radius"].default == 0.4
+    assert robot.to_dict()["FollowPath"]["acc_lim_x"] == 1.5
+    assert np.hypot(*np.array(robot.footprint).T).max() == pytest.approx(0.22)
+    assert robot.ignored == ["FollowPath.plugin"]
+
+
 def test_trajectory_rollout_defaults_are_refused_for_the_dwa(tmp_path):
     f = tmp_path / "costmap.yaml"
     f.write_text("robot_radius: 0.2\n")

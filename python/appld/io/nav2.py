@@ -60,14 +60,12 @@ import os
 import re
 from pathlib import Path
 
-import yaml
-
-from appld.io.rosparam import _RESERVED, _dump, _file_stem, _write_atomic
+from appld.io.export_folder import dump, previous_files, read_index, write_export
+from appld.io.rosparam import _RESERVED, _file_stem
 from appld.model import Model, load_model
 
 INDEX_FORMAT = "appld.nav2"
 INDEX_VERSION = 1
-INDEX_FILE = "index.yaml"
 CONTROLLERS_FILE = "controllers.yaml"
 HEADER = "# Written by appld export (APPLD Nav2 export)."
 PLUGIN = "dwb_core::DWBLocalPlanner"
@@ -199,7 +197,7 @@ def export_nav2(
 
     files, contexts, plugins = {}, [], {}
     for stem, what, params, ctx in runs:
-        files[f"{stem}.yaml"] = header(what) + _dump(nav2_params(params, controller=controller, layer=layer))
+        files[f"{stem}.yaml"] = header(what) + dump(nav2_params(params, controller=controller, layer=layer))
         plugin_name = f"{controller}_{stem}"
         plugins[plugin_name] = nav2_params(params, controller=controller, layer=layer)["controller_server"][
             "ros__parameters"
@@ -227,7 +225,7 @@ def export_nav2(
             no_context_entry = dict(entry, loss=float(model.no_context["loss"]))
     files[CONTROLLERS_FILE] = header(
         "Every context as its own controller plugin (select by controller_id)"
-    ) + _dump({"controller_server": {"ros__parameters": {"controller_plugins": list(plugins), **plugins}}})
+    ) + dump({"controller_server": {"ros__parameters": {"controller_plugins": list(plugins), **plugins}}})
     index = {
         "format": INDEX_FORMAT,
         "version": INDEX_VERSION,
@@ -248,40 +246,14 @@ def export_nav2(
         "no_context": no_context_entry,
         "contexts": contexts,
     }
-    for name in list(files) + [INDEX_FILE]:
-        path = out_dir / name
-        if (path.exists() or path.is_symlink()) and not (
-            path.is_file() and not path.is_symlink() and _is_ours(path)
-        ):
-            raise ValueError(
-                f"{str(path)!r} exists and was not written by appld export; refusing to overwrite it "
-                "(choose another directory)"
-            )
-    previous = _previous_files(out_dir)
-    for name, text in files.items():
-        _write_atomic(out_dir / name, text)
-    _write_atomic(out_dir / INDEX_FILE, header("Index of a Nav2 export") + _dump(index))
-    for name in previous - set(files) - {INDEX_FILE}:
-        path = out_dir / name
-        if path.is_file() and _is_ours(path):
-            path.unlink()
+    previous = previous_files(out_dir, HEADER, INDEX_FORMAT, always=[CONTROLLERS_FILE])
+    write_export(out_dir, files, header("Index of a Nav2 export") + dump(index), HEADER, previous)
     return index
 
 
 def load_index(out_dir) -> dict:
     """Reads a Nav2 export's ``index.yaml``; a missing or foreign index is a ValueError."""
-    path = Path(out_dir) / INDEX_FILE
-    try:
-        data = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise ValueError(f"{str(path)!r} does not exist") from None
-    except yaml.YAMLError as e:
-        raise ValueError(f"{str(path)!r} is not valid YAML: {e}") from None
-    if not isinstance(data, dict) or data.get("format") != INDEX_FORMAT:
-        raise ValueError(f"{str(path)!r} is not an APPLD Nav2 index")
-    if data.get("version") != INDEX_VERSION:
-        raise ValueError(f"{str(path)!r}: unsupported index version {data.get('version')!r}")
-    return data
+    return read_index(out_dir, INDEX_FORMAT, INDEX_VERSION, "Nav2")
 
 
 def _entries(index: dict) -> list:
@@ -299,32 +271,6 @@ def _checked(params: dict) -> dict:
     vector = param_vector("dwb", params)
     LocalPlanner(vector, kind="dwb")  # the library's bounds check, with its message
     return {p.name: (int(v) if p.integer else float(v)) for p, v in zip(spec, vector)}
-
-
-def _is_ours(path: Path) -> bool:
-    try:
-        with open(path, encoding="utf-8", errors="replace") as f:
-            return f.readline().rstrip("\n") == HEADER
-    except OSError:
-        return False
-
-
-def _previous_files(out_dir: Path) -> set:
-    """Files of an earlier Nav2 export into `out_dir` (per its index), or the empty set."""
-    path = out_dir / INDEX_FILE
-    if not path.is_file() or not _is_ours(path):
-        return set()
-    try:
-        data = yaml.safe_load(path.read_text())
-    except (yaml.YAMLError, OSError, UnicodeDecodeError):
-        return {INDEX_FILE}
-    names = {INDEX_FILE, CONTROLLERS_FILE}
-    if isinstance(data, dict) and data.get("format") == INDEX_FORMAT:
-        for e in [data.get("default"), data.get("no_context")] + list(data.get("contexts") or []):
-            f = e.get("file") if isinstance(e, dict) else None
-            if isinstance(f, str) and f == Path(f).name and f.endswith(".yaml"):
-                names.add(f)
-    return names
 
 
 __all__ = ["export_nav2", "load_index", "nav2_params", "params_from_nav2", "switch_actions"]

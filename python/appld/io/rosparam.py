@@ -87,21 +87,17 @@ a file that is in the way but was not written by APPLD is an error.
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import json
 import os
 import re
-import tempfile
 from pathlib import Path
 
-import yaml
-
+from appld.io.export_folder import dump, previous_files, read_index, write_export
 from appld.model import Model, load_model
 
 INDEX_FORMAT = "appld.rosparam"
 INDEX_VERSION = 1
-INDEX_FILE = "index.yaml"
 HEADER = "# Written by appld export (APPLD rosparam export)."
 DEFAULT_INFLATION_LAYERS = ("inflation_layer", "inflater_layer")
 COSTMAPS = ("local_costmap", "global_costmap")
@@ -259,7 +255,7 @@ def export_rosparam(model, out_dir, *, model_path=None, inflation_layers=DEFAULT
         tree = ros_params(kind, params, inflation_layers=layers)
         return (
             f"{HEADER}\n# {what}; planner {kind}, model {source} (sha256 {digest[:16]}…)\n"
-            f"# Load with: rosparam load FILE {NODE}\n" + _dump(tree)
+            f"# Load with: rosparam load FILE {NODE}\n" + dump(tree)
         )
 
     files["default.yaml"] = param_file("Default parameters", model.default_params)
@@ -302,43 +298,17 @@ def export_rosparam(model, out_dir, *, model_path=None, inflation_layers=DEFAULT
     }
     index_text = (
         f"{HEADER}\n# Index of a parameter export; the contexts are the model's "
-        f"classes 0..{len(contexts) - 1}, in order.\n" + _dump(index)
+        f"classes 0..{len(contexts) - 1}, in order.\n" + dump(index)
     )
 
-    previous = _previous_files(out_dir)
-    for name in list(files) + [INDEX_FILE]:
-        path = out_dir / name
-        if (path.exists() or path.is_symlink()) and not (
-            path.is_file() and not path.is_symlink() and _is_ours(path)
-        ):
-            raise ValueError(
-                f"{str(path)!r} exists and was not written by appld export; "
-                f"refusing to overwrite it (choose another directory)"
-            )
-    for name, text in files.items():
-        _write_atomic(out_dir / name, text)
-    _write_atomic(out_dir / INDEX_FILE, index_text)
-    for name in previous - set(files) - {INDEX_FILE}:  # the previous export's leftovers
-        path = out_dir / name
-        if path.is_file() and _is_ours(path):
-            path.unlink()
+    previous = previous_files(out_dir, HEADER, INDEX_FORMAT)
+    write_export(out_dir, files, index_text, HEADER, previous)
     return index
 
 
 def load_index(out_dir) -> dict:
     """Reads an export's ``index.yaml``; a missing or foreign index is a ValueError."""
-    path = Path(out_dir) / INDEX_FILE
-    try:
-        data = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise ValueError(f"{str(path)!r} does not exist") from None
-    except yaml.YAMLError as e:
-        raise ValueError(f"{str(path)!r} is not valid YAML: {e}") from None
-    if not isinstance(data, dict) or data.get("format") != INDEX_FORMAT:
-        raise ValueError(f"{str(path)!r} is not an APPLD rosparam index")
-    if data.get("version") != INDEX_VERSION:
-        raise ValueError(f"{str(path)!r}: unsupported index version {data.get('version')!r}")
-    return data
+    return read_index(out_dir, INDEX_FORMAT, INDEX_VERSION, "rosparam")
 
 
 # --------------------------------------------------------------------------------------------
@@ -366,52 +336,6 @@ def _file_stem(name: str, taken: set) -> str:
     while stem.lower() in {t.lower() for t in taken}:
         stem, n = f"{base}_{n}", n + 1
     return stem
-
-
-def _dump(data) -> str:
-    return yaml.safe_dump(data, sort_keys=False, default_flow_style=False, allow_unicode=True, width=100)
-
-
-def _is_ours(path: Path) -> bool:
-    try:
-        with open(path, encoding="utf-8", errors="replace") as f:
-            return f.readline().rstrip("\n") == HEADER
-    except OSError:
-        return False
-
-
-def _previous_files(out_dir: Path) -> set:
-    """Files of an earlier export into `out_dir` (per its index), or the empty set."""
-    path = out_dir / INDEX_FILE
-    if not path.is_file() or not _is_ours(path):
-        return set()
-    try:
-        data = yaml.safe_load(path.read_text())
-    except (yaml.YAMLError, OSError, UnicodeDecodeError):
-        return {INDEX_FILE}
-    names = {INDEX_FILE}
-    if isinstance(data, dict) and data.get("format") == INDEX_FORMAT:
-        entries = [data.get("default"), data.get("no_context")] + list(data.get("contexts") or [])
-        for e in entries:
-            f = e.get("file") if isinstance(e, dict) else None
-            if isinstance(f, str) and f == Path(f).name and f.endswith(".yaml"):
-                names.add(f)
-    return names
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
 
 
 __all__ = [

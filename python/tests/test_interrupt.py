@@ -2,6 +2,7 @@
 message saying where the tune stopped, and the shell's exit status for the signal."""
 
 import os
+import pathlib
 import re
 import signal
 import subprocess
@@ -9,14 +10,17 @@ import sys
 import time
 
 import pytest
-from conftest import ROOT
+
+import appld
 
 
 @pytest.mark.parametrize(("sig", "status"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_an_interrupted_tune_writes_no_model_and_says_where_it_stopped(curve_demo, tmp_path, sig, status):
     demo, model = tmp_path / "demo.npz", tmp_path / "model.json"
     curve_demo.save(demo)
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "python")}
+    # The child imports the appld this test runs (the installed package in CI, a source
+    # tree with APPLD_LIBRARY here and there), not necessarily the checkout's.
+    env = {**os.environ, "PYTHONPATH": str(pathlib.Path(appld.__file__).resolve().parents[1])}
     # The CLI's own main(), in a process that prints "searching" when the first search
     # opens its progress bar: the signal then lands mid-search, not during the imports
     # (whose KeyboardInterrupt no handler of the package can catch). The budget is one the

@@ -431,8 +431,9 @@ def _add_tune(subparsers) -> None:
         default=None,
         metavar="YAML",
         help="the robot's own ROS parameter files (base_local_planner_params.yaml, "
-        "costmap_common_params.yaml, ...): TrajectoryPlannerROS / EBandPlannerROS, footprint or "
-        "robot_radius, footprint_padding, inflation_radius; unset keys take ROS's defaults",
+        "costmap_common_params.yaml, nav2_params.yaml, ...): TrajectoryPlannerROS / EBandPlannerROS / "
+        "FollowPath, footprint or robot_radius, footprint_padding, inflation_radius; unset keys take "
+        "ROS's defaults",
     )
     p.add_argument("-o", "--output", default="model.json", help="model file to write")
     p.add_argument("--workers", type=int, default=None, help="threads (default: all cores)")

@@ -25,8 +25,12 @@ def test_an_interrupted_tune_writes_no_model_and_says_where_it_stopped(curve_dem
     # opens its progress bar: the signal then lands mid-search, not during the imports
     # (whose KeyboardInterrupt no handler of the package can catch). The budget is one the
     # tune cannot spend before the signal.
+    # A process started in the background by a non-interactive shell inherits SIGINT as
+    # ignored, and Python then installs no KeyboardInterrupt handler; the child restores
+    # the interactive default, which is what Ctrl-C in a terminal meets.
     child = (
-        "import sys\n"
+        "import signal, sys\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "from appld import cli\n"
         "from appld.learn import optimize\n"
         "real = optimize.progress_bar\n"

@@ -4,12 +4,18 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 namespace appld {
 
 RollingCostmap::RollingCostmap(const CostmapConfig& config) : config_(config) {
   if (!(config.resolution > 0.0) || !(config.width > 0.0) || !(config.height > 0.0)) {
     throw Error("costmap: width, height and resolution must be positive");
+  }
+  const double reach = std::ldexp(config.resolution, 40);
+  if (!config.rolling_window &&
+      !(std::fabs(config.origin_x) <= reach && std::fabs(config.origin_y) <= reach)) {
+    throw Error("costmap: the origin is not finite or more than 2^40 cells from (0, 0)");
   }
   cells_x_ = static_cast<int>(std::lround(config.width / config.resolution));
   cells_y_ = static_cast<int>(std::lround(config.height / config.resolution));
@@ -129,6 +135,13 @@ void RollingCostmap::clearRay(double x0, double y0, double x1, double y1) {
 void RollingCostmap::update(const LaserScan& scan, const Pose2D& pose) {
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) {
     throw Error("costmap: pose is not finite");
+  }
+  // The window's cell indices are longs: a pose beyond 2^40 cells from the origin (5.5e10 m
+  // at 0.05 m) would overflow them while the window rolls.
+  const double far = std::ldexp(config_.resolution, 40);
+  if (std::fabs(pose.x) > far || std::fabs(pose.y) > far) {
+    throw Error("costmap: pose (" + std::to_string(pose.x) + ", " + std::to_string(pose.y) +
+                ") is more than 2^40 cells from the origin");
   }
   rollTo(pose);
   const double res = config_.resolution;

@@ -59,3 +59,12 @@ def test_a_grid_resolution_outside_the_bounds_is_a_value_error_not_a_hang(resolu
             LocalPlanner(kind=kind).plan_costmap(grid, resolution, (0, 0), (0, 0, 0), (0, 0), path)
     with pytest.raises(ValueError, match="resolution"):
         World(np.zeros((4, 4), np.uint8), resolution)
+
+
+@pytest.mark.parametrize("kind", ["dwa", "eband", "dwb"])
+def test_a_pose_too_far_from_the_origin_is_a_value_error_not_an_overflow(kind):
+    # test_properties under UBSan: the rolling window's cell index of x = 1e300 overflowed
+    # a long (signed overflow, undefined) while the window rolled.
+    scan = LaserScan(np.full(30, 2.0), -1.5, 0.1, 0.1, 30.0)
+    with pytest.raises(ValueError, match="2\\^40 cells"):
+        LocalPlanner(kind=kind).plan(scan, (1e300, 0.0, 0.0), (0.0, 0.0), (1e300 + 1.0, 0.0, 0.0))

@@ -5,6 +5,7 @@
 #include <deque>
 #include <limits>
 #include <memory>
+#include <utility>
 
 #include "appld/dwa/dwa_planner.hpp"
 #include "appld/global_planner.hpp"
@@ -62,7 +63,8 @@ struct KeptPlan {
 };
 
 // The global planner's map: the world's, fixed, or the sensed costmap, whose navigation
-// function is rebuilt only when its cells have changed since the last one.
+// function moves onto each new snapshot when its cells have changed since the last one
+// (NavigationFunction::update keeps the search where the change is out of its reach).
 class GlobalPlanSource {
  public:
   GlobalPlanSource(const World& world, const Pose2D& goal, double inscribed_radius,
@@ -94,9 +96,14 @@ class GlobalPlanSource {
   // Throws appld::Error when no path exists.
   std::vector<Point2> pathFrom(const Point2& from) {
     if (sensed_ && (!nav_ || sensed_->lethal() != map_->lethal())) {
-      nav_.reset();
-      map_ = std::make_unique<Costmap>(sensed_->snapshot());
-      nav_ = std::make_unique<NavigationFunction>(*map_, Point2{goal_.x, goal_.y}, planner_);
+      // The new map is in place before the navigation function moves onto it, so that
+      // a throw leaves nothing pointing at a freed map.
+      auto previous = std::exchange(map_, std::make_unique<Costmap>(sensed_->snapshot()));
+      if (nav_) {
+        nav_->update(*map_);
+      } else {
+        nav_ = std::make_unique<NavigationFunction>(*map_, Point2{goal_.x, goal_.y}, planner_);
+      }
     }
     return nav_->pathFrom(from);
   }

@@ -8,9 +8,11 @@ namespace appld {
 
 namespace {
 
-// Nearest cell (by BFS over the grid) that is not blocked, within max_cells steps.
+// Nearest cell (by BFS over the grid) that is not blocked, within max_cells steps;
+// every cell whose flag it reads is marked in `read` when given.
 bool snapToFree(const Costmap& map, const std::vector<std::uint8_t>& blocked, int& cx, int& cy,
-                int max_cells) {
+                int max_cells, std::vector<std::uint8_t>* read = nullptr) {
+  if (read != nullptr) (*read)[map.index(cx, cy)] = 1;
   if (!blocked[map.index(cx, cy)]) return true;
   std::vector<int> seen(blocked.size(), -1);
   std::queue<std::pair<int, int>> q;
@@ -21,6 +23,7 @@ bool snapToFree(const Costmap& map, const std::vector<std::uint8_t>& blocked, in
     auto [x, y] = q.front();
     q.pop();
     const int d = seen[map.index(x, y)];
+    if (read != nullptr) (*read)[map.index(x, y)] = 1;
     if (!blocked[map.index(x, y)]) {
       cx = x;
       cy = y;
@@ -37,6 +40,12 @@ bool snapToFree(const Costmap& map, const std::vector<std::uint8_t>& blocked, in
   return false;
 }
 
+bool sameGeometry(const Costmap& a, const Costmap& b) {
+  return a.width() == b.width() && a.height() == b.height() &&
+         a.resolution() == b.resolution() && a.origin().x == b.origin().x &&
+         a.origin().y == b.origin().y;
+}
+
 }  // namespace
 
 NavigationFunction::NavigationFunction(const Costmap& map, const Point2& goal,
@@ -44,59 +53,98 @@ NavigationFunction::NavigationFunction(const Costmap& map, const Point2& goal,
     : map_(&map), config_(config), goal_(goal) {
   if (!std::isfinite(goal.x) || !std::isfinite(goal.y))
     throw Error("global planner: goal is not finite");
-  int gx, gy;
-  if (!map.worldToCell(goal.x, goal.y, gx, gy))
-    throw Error("global planner: goal lies outside the map");
+  price(map, blocked_, cell_cost_);
+  start();
+}
 
-  const InflationModel inflation(config.inflation, map.resolution());
+void NavigationFunction::price(const Costmap& map, std::vector<std::uint8_t>& blocked,
+                               std::vector<float>& cell_cost) const {
+  const InflationModel inflation(config_.inflation, map.resolution());
   const std::size_t n = static_cast<std::size_t>(map.width()) * map.height();
-  blocked_.resize(n);
-  std::vector<float> cell_cost(n);
+  blocked.resize(n);
+  cell_cost.resize(n);
+  const float* distance = map.distance().data();
   for (std::size_t i = 0; i < n; ++i) {
-    const double d = map.distance()[i];
-    blocked_[i] = d <= config.inflation.inscribed_radius + kDistanceTolerance;
-    cell_cost[i] = static_cast<float>(config.neutral_cost + config.cost_factor * inflation.cost(d));
+    const double d = distance[i];
+    blocked[i] = d <= config_.inflation.inscribed_radius + kDistanceTolerance;
+    cell_cost[i] =
+        static_cast<float>(config_.neutral_cost + config_.cost_factor * inflation.cost(d));
   }
-  const int snap = static_cast<int>(std::ceil(config.snap_radius / map.resolution()));
-  if (!snapToFree(map, blocked_, gx, gy, snap))
-    throw Error("global planner: the goal is inside an obstacle");
+}
 
-  const float inf = std::numeric_limits<float>::infinity();
-  potential_.assign(n, inf);
+void NavigationFunction::start() {
+  const Costmap& map = *map_;
+  // Cleared first: when the goal cannot be placed, nothing is reachable.
+  const std::size_t n = blocked_.size();
+  read_.assign(n, 0);
+  settled_.assign(n, 0);
+  potential_.assign(n, std::numeric_limits<float>::infinity());
   next_.assign(n, -1);
-  using Item = std::pair<float, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  open_ = {};
+  int gx, gy;
+  if (!map.worldToCell(goal_.x, goal_.y, gx, gy))
+    throw Error("global planner: goal lies outside the map");
+  const int snap = static_cast<int>(std::ceil(config_.snap_radius / map.resolution()));
+  if (!snapToFree(map, blocked_, gx, gy, snap, &read_))
+    throw Error("global planner: the goal is inside an obstacle");
   goal_index_ = static_cast<int>(map.index(gx, gy));
   potential_[goal_index_] = 0.0f;
-  open.push({0.0f, goal_index_});
+  open_.push({0.0f, goal_index_});
+}
+
+void NavigationFunction::settle(int cell) {
+  const Costmap& map = *map_;
   const int w = map.width();
   const int ddx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   const int ddy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   const float diag = static_cast<float>(M_SQRT2);
   const float step[8] = {1, 1, 1, 1, diag, diag, diag, diag};
-  while (!open.empty()) {
-    auto [d, i] = open.top();
-    open.pop();
+  while (!settled_[cell] && !open_.empty()) {
+    auto [d, i] = open_.top();
+    open_.pop();
     if (d > potential_[i]) continue;
+    settled_[i] = 1;
+    read_[i] = 1;
     const int x = i % w, y = i / w;
     for (int k = 0; k < 8; ++k) {
       const int nx = x + ddx[k], ny = y + ddy[k];
       if (!map.inBounds(nx, ny)) continue;
       const int j = static_cast<int>(map.index(nx, ny));
+      // The corner cells of a diagonal move are this cell's straight neighbours, so
+      // marking every neighbour covers all the search reads.
+      read_[j] = 1;
       if (blocked_[j]) continue;
       // Diagonal moves may not cut the corner of a blocked cell.
       if (k >= 4 && (blocked_[map.index(nx, y)] || blocked_[map.index(x, ny)])) continue;
-      const float nd = d + step[k] * 0.5f * (cell_cost[i] + cell_cost[j]);
+      const float nd = d + step[k] * 0.5f * (cell_cost_[i] + cell_cost_[j]);
       if (nd < potential_[j]) {
         potential_[j] = nd;
         next_[j] = i;
-        open.push({nd, j});
+        open_.push({nd, j});
       }
     }
   }
 }
 
-std::vector<Point2> NavigationFunction::pathFrom(const Point2& start) const {
+bool NavigationFunction::update(const Costmap& map) {
+  if (!sameGeometry(map, *map_))
+    throw Error("global planner: update() needs a costmap of the same geometry");
+  std::vector<std::uint8_t> blocked;
+  std::vector<float> cell_cost;
+  price(map, blocked, cell_cost);
+  bool same = true;
+  for (std::size_t i = 0; i < blocked.size() && same; ++i) {
+    if (read_[i] && (blocked[i] != blocked_[i] || (!blocked[i] && cell_cost[i] != cell_cost_[i])))
+      same = false;
+  }
+  map_ = &map;
+  blocked_.swap(blocked);
+  cell_cost_.swap(cell_cost);
+  if (!same) start();
+  return same;
+}
+
+std::vector<Point2> NavigationFunction::pathFrom(const Point2& start) {
   if (!std::isfinite(start.x) || !std::isfinite(start.y))
     throw Error("global planner: start is not finite");
   const Costmap& map = *map_;
@@ -107,7 +155,8 @@ std::vector<Point2> NavigationFunction::pathFrom(const Point2& start) const {
   if (!snapToFree(map, blocked_, sx, sy, snap))
     throw Error("global planner: the robot is inside an obstacle");
   int i = static_cast<int>(map.index(sx, sy));
-  if (!std::isfinite(potential_[i])) throw Error("global planner: the goal is unreachable");
+  settle(i);
+  if (!settled_[i]) throw Error("global planner: the goal is unreachable");
   std::vector<Point2> path{start};
   const int w = map.width();
   for (; i != goal_index_; i = next_[i]) path.push_back(map.cellCenter(i % w, i / w));

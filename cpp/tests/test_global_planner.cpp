@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "appld/global_planner.hpp"
@@ -86,7 +87,7 @@ TEST(GlobalPlanner, NavigationFunctionIsTheStraightforwardDijkstra) {
     if (map.distanceAt(gx, gy) <= config.inflation.inscribed_radius + appld::kDistanceTolerance)
       continue;
     const appld::Point2 goal = map.cellCenter(gx, gy);
-    const appld::NavigationFunction nav(map, goal, config);
+    appld::NavigationFunction nav(map, goal, config);
     const int goal_cell = static_cast<int>(map.index(gx, gy));
     const appld_reference::Navigation ref = appld_reference::navigation(map, goal_cell, config);
     int compared = 0;
@@ -112,4 +113,152 @@ TEST(GlobalPlanner, NavigationFunctionIsTheStraightforwardDijkstra) {
     ++maps;
   }
   EXPECT_GE(maps, 20);
+}
+
+namespace {
+
+// A random map of posts on w x h cells at 0.05 m, with the goal cell kept free.
+std::vector<std::uint8_t> randomPosts(std::mt19937& rng, int w, int h, int posts) {
+  std::vector<std::uint8_t> lethal(static_cast<std::size_t>(w) * h, 0);
+  for (int k = 0; k < posts; ++k) lethal[rng() % lethal.size()] = 1;
+  return lethal;
+}
+
+void expectSamePath(const std::vector<appld::Point2>& a, const std::vector<appld::Point2>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].x, b[k].x);
+    ASSERT_EQ(a[k].y, b[k].y);
+  }
+}
+
+}  // namespace
+
+TEST(GlobalPlanner, StartsInAnyOrderGetTheWholeSearchsPaths) {
+  // The search stops once a start is settled and resumes for the next: queried in a
+  // random order, with a fresh function per first query, every path is the reference's.
+  std::mt19937 rng(5);
+  const appld::GlobalPlannerConfig config = appld::globalPlannerFor(0.2);
+  int compared = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const int w = 30 + static_cast<int>(rng() % 20), h = 30 + static_cast<int>(rng() % 20);
+    std::vector<std::uint8_t> lethal = randomPosts(rng, w, h, 8);
+    lethal[static_cast<std::size_t>(h / 2) * w + w / 2] = 0;
+    const appld::Costmap map(lethal, w, h, 0.05, {0.0, 0.0});
+    if (map.distanceAt(w / 2, h / 2) <= config.inflation.inscribed_radius + 1e-6) continue;
+    const appld::Point2 goal = map.cellCenter(w / 2, h / 2);
+    const int goal_cell = static_cast<int>(map.index(w / 2, h / 2));
+    const appld_reference::Navigation ref = appld_reference::navigation(map, goal_cell, config);
+    appld::NavigationFunction shared(map, goal, config);
+    for (int q = 0; q < 40; ++q) {
+      const int x = static_cast<int>(rng() % w), y = static_cast<int>(rng() % h);
+      const std::size_t i = map.index(x, y);
+      if (!std::isfinite(ref.potential[i]) || static_cast<int>(i) == goal_cell) continue;
+      const appld::Point2 start = map.cellCenter(x, y);
+      std::vector<appld::Point2> expected{start};
+      for (int c = static_cast<int>(i); c != goal_cell; c = ref.next[c])
+        expected.push_back(map.cellCenter(c % w, c / w));
+      expected.push_back(goal);
+      expectSamePath(shared.pathFrom(start), expected);
+      appld::NavigationFunction fresh(map, goal, config);
+      expectSamePath(fresh.pathFrom(start), expected);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 300);
+}
+
+TEST(GlobalPlanner, UpdateKeepsTheSearchOnlyWhenItsCellsAreUnchanged) {
+  // 4 m x 4 m, goal near the left edge, the robot 1 m to its right: the search settles
+  // the cells up to about 1 m from the goal. A post at the far right is out of its
+  // reach (kept); one between robot and goal is not (started over). Either way every
+  // path equals a fresh function's on the new map.
+  const appld::GlobalPlannerConfig config = appld::globalPlannerFor(0.2);
+  const int n = 80;
+  const std::vector<std::uint8_t> empty(n * n, 0);
+  const appld::Costmap before(empty, n, n, 0.05, {0.0, 0.0});
+  const appld::Point2 goal{0.5, 2.0}, robot{1.5, 2.0};
+  appld::NavigationFunction nav(before, goal, config);
+  ASSERT_EQ(nav.pathFrom(robot).size(), 22u);  // the start, 20 cells, the goal
+
+  std::vector<std::uint8_t> far = empty;
+  far[40 * n + 75] = 1;  // (3.775, 2.025)
+  const appld::Costmap far_map(far, n, n, 0.05, {0.0, 0.0});
+  EXPECT_TRUE(nav.update(far_map));
+  appld::NavigationFunction fresh_far(far_map, goal, config);
+  for (const appld::Point2 start : {robot, appld::Point2{3.0, 1.0}, appld::Point2{3.0, 3.5}})
+    expectSamePath(nav.pathFrom(start), fresh_far.pathFrom(start));
+
+  std::vector<std::uint8_t> near = far;
+  near[40 * n + 20] = 1;  // (1.025, 2.025), on the straight path
+  const appld::Costmap near_map(near, n, n, 0.05, {0.0, 0.0});
+  EXPECT_FALSE(nav.update(near_map));
+  appld::NavigationFunction fresh_near(near_map, goal, config);
+  for (const appld::Point2 start : {robot, appld::Point2{3.0, 1.0}, appld::Point2{3.0, 3.5}})
+    expectSamePath(nav.pathFrom(start), fresh_near.pathFrom(start));
+  EXPECT_NE(nav.pathFrom(robot).size(), 22u);
+
+  const appld::Costmap other(std::vector<std::uint8_t>(n * (n + 1), 0), n, n + 1, 0.05, {0.0, 0.0});
+  EXPECT_THROW(nav.update(other), appld::Error);
+}
+
+TEST(GlobalPlanner, UpdatedSearchesEqualFreshOnes) {
+  // Random sequences of maps that differ by a few flipped cells, as a sensed costmap's
+  // snapshots do: after each update the paths from random starts are a fresh search's,
+  // and both outcomes of update() occur.
+  std::mt19937 rng(23);
+  const appld::GlobalPlannerConfig config = appld::globalPlannerFor(0.2);
+  int kept = 0, restarted = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int w = 60, h = 40;
+    std::vector<std::uint8_t> lethal = randomPosts(rng, w, h, 10);
+    const int gx = 5, gy = h / 2;
+    const appld::Point2 goal{(gx + 0.5) * 0.05, (gy + 0.5) * 0.05};
+    auto map = std::make_unique<appld::Costmap>(lethal, w, h, 0.05, appld::Point2{0.0, 0.0});
+    if (map->distanceAt(gx, gy) <= config.inflation.inscribed_radius + 1e-6) continue;
+    appld::NavigationFunction nav(*map, goal, config);
+    for (int step = 0; step < 8; ++step) {
+      // Mostly near the goal, so that the search often stops short of the flips.
+      const int reach = step % 2 == 0 ? 12 : w - 5;
+      const appld::Point2 start{0.05 * (5 + rng() % reach), 0.05 * (rng() % h)};
+      try {
+        nav.pathFrom(start);
+      } catch (const appld::Error&) {
+      }
+      for (int k = 0; k < 2; ++k) {
+        std::size_t c = rng() % lethal.size();
+        if (c == static_cast<std::size_t>(gy) * w + gx) continue;
+        lethal[c] ^= 1;
+      }
+      auto next = std::make_unique<appld::Costmap>(lethal, w, h, 0.05, appld::Point2{0.0, 0.0});
+      bool same = false;
+      try {
+        same = nav.update(*next);
+      } catch (const appld::Error&) {
+        break;  // the goal got walled in: nothing to compare
+      }
+      map = std::move(next);
+      (same ? kept : restarted) += 1;
+      appld::NavigationFunction fresh(*map, goal, config);
+      for (int q = 0; q < 6; ++q) {
+        const appld::Point2 s{0.05 * (rng() % w) + 0.01, 0.05 * (rng() % h) + 0.01};
+        std::vector<appld::Point2> a, b;
+        bool a_ok = true, b_ok = true;
+        try {
+          a = nav.pathFrom(s);
+        } catch (const appld::Error&) {
+          a_ok = false;
+        }
+        try {
+          b = fresh.pathFrom(s);
+        } catch (const appld::Error&) {
+          b_ok = false;
+        }
+        ASSERT_EQ(a_ok, b_ok);
+        if (a_ok) expectSamePath(a, b);
+      }
+    }
+  }
+  EXPECT_GT(kept, 5);
+  EXPECT_GT(restarted, 5);
 }

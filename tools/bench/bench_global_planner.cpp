@@ -35,7 +35,7 @@ int main() {
   std::size_t length = 0;
   const double build_us = bench::microsPerCall(
       [&] {
-        const appld::NavigationFunction nav(map, goal, config);
+        appld::NavigationFunction nav(map, goal, config);
         length = nav.pathFrom(start).size();
       },
       200);
@@ -44,7 +44,7 @@ int main() {
   const int goal_cell = static_cast<int>(map.index(gx, gy));
   const double reference_us = bench::microsPerCall(
       [&] { length += appld_reference::navigation(map, goal_cell, config).next.size() > 0; }, 200);
-  const appld::NavigationFunction nav(map, goal, config);
+  appld::NavigationFunction nav(map, goal, config);
   const double trace_us = bench::microsPerCall([&] { length = nav.pathFrom(start).size(); }, 2000);
   std::printf(
       "navigation function on %d x %d cells: %8.1f us per build (with one path), the "

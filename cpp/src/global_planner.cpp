@@ -41,9 +41,8 @@ bool snapToFree(const Costmap& map, const std::vector<std::uint8_t>& blocked, in
 }
 
 bool sameGeometry(const Costmap& a, const Costmap& b) {
-  return a.width() == b.width() && a.height() == b.height() &&
-         a.resolution() == b.resolution() && a.origin().x == b.origin().x &&
-         a.origin().y == b.origin().y;
+  return a.width() == b.width() && a.height() == b.height() && a.resolution() == b.resolution() &&
+         a.origin().x == b.origin().x && a.origin().y == b.origin().y;
 }
 
 }  // namespace

@@ -140,8 +140,7 @@ ReplayCache::ReplayCache(DemonstrationData data, double inscribed_radius,
   const std::size_t n = data_.scan_times.size();
   const std::vector<Pose2D> scan_poses = scanPoses(data_);
   const Costmap global = globalMap(data_);
-  NavigationFunction nav(global, {data_.goal.x, data_.goal.y},
-                               globalPlannerFor(inscribed_radius));
+  NavigationFunction nav(global, {data_.goal.x, data_.goal.y}, globalPlannerFor(inscribed_radius));
 
   RollingCostmap rolling(config);
   LaserScan scan;

@@ -172,7 +172,7 @@ def test_small_circular_robot_tunes_exports_and_deploys_with_its_own_footprint(s
     assert run.outcome in ("success", "timeout")
     demo = run.to_demonstration()
 
-    def thirds(d):
+    def halves(d):
         t0, t1 = d.scan_times[0], d.cmd_times[-1] + 0.01
         return [(t0, t0 + (t1 - t0) / 2), (t0 + (t1 - t0) / 2, t1)]
 
@@ -181,7 +181,7 @@ def test_small_circular_robot_tunes_exports_and_deploys_with_its_own_footprint(s
         "dwa",
         robot=small,
         max_evals=6,
-        segmenter=thirds,
+        segmenter=halves,
         merge_threshold=None,
         workers=2,
         validate=appld.learn.validate.ValidationConfig(trials=1, candidates=1, course=True),

@@ -8,6 +8,8 @@ does not write again; reading checks the index's format and version.
 from __future__ import annotations
 
 import contextlib
+import hashlib
+import json
 import os
 import tempfile
 from pathlib import Path
@@ -15,6 +17,38 @@ from pathlib import Path
 import yaml
 
 INDEX_FILE = "index.yaml"
+
+
+def open_model(model, model_path=None):
+    """(Model, resolved model file path or None, sha256 hex digest) of what an export
+    writes out: `model` is a `Model` (with `model_path` naming its file, if any) or a
+    model file path. The digest is the file's, or that of the JSON `Model.save` would
+    write when there is no file."""
+    from appld.model import Model, load_model
+
+    if isinstance(model, (str, os.PathLike)):
+        model_path = model
+        model = load_model(model)
+    elif not isinstance(model, Model):
+        raise TypeError(f"model must be an appld Model or a model file path, got {type(model).__name__}")
+    if model_path is None:
+        digest = hashlib.sha256(json.dumps(model.to_dict(), indent=1, allow_nan=True).encode()).hexdigest()
+        return model, None, digest
+    model_path = Path(model_path).resolve()
+    try:
+        digest = hashlib.sha256(model_path.read_bytes()).hexdigest()
+    except FileNotFoundError:
+        raise ValueError(f"model file {str(model_path)!r} does not exist") from None
+    return model, model_path, digest
+
+
+def prepare_folder(out_dir) -> Path:
+    """`out_dir` as a Path, created if missing; a ValueError when it is something else."""
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ValueError(f"output {str(out_dir)!r} exists and is not a directory")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    return out_dir
 
 
 def dump(data) -> str:

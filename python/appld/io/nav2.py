@@ -54,15 +54,11 @@ index, what a node has to do to go from one context to another.
 
 from __future__ import annotations
 
-import hashlib
-import json
-import os
 import re
 from pathlib import Path
 
-from appld.io.export_folder import dump, previous_files, read_index, write_export
+from appld.io.export_folder import dump, open_model, prepare_folder, previous_files, read_index, write_export
 from appld.io.rosparam import _RESERVED, _file_stem
-from appld.model import Model, load_model
 
 INDEX_FORMAT = "appld.nav2"
 INDEX_VERSION = 1
@@ -160,28 +156,13 @@ def export_nav2(
 ) -> dict:
     """Writes DWB `model` (a `Model` or a model file path) into `out_dir` (created if
     missing) and returns the index written to ``index.yaml`` (see the module's doc)."""
-    if isinstance(model, (str, os.PathLike)):
-        model_path = model
-        model = load_model(model)
-    elif not isinstance(model, Model):
-        raise TypeError(f"model must be an appld Model or a model file path, got {type(model).__name__}")
+    model, model_path, digest = open_model(model, model_path)
     if model.planner != "dwb":
         raise ValueError(f"the Nav2 export is for DWB models; this one is {model.planner!r}")
     for name, what in ((controller, "controller"), (layer, "inflation layer")):
         if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name):
             raise ValueError(f"{what} name {name!r} is not a valid ROS name")
-    if model_path is not None:
-        model_path = Path(model_path).resolve()
-        try:
-            digest = hashlib.sha256(model_path.read_bytes()).hexdigest()
-        except FileNotFoundError:
-            raise ValueError(f"model file {str(model_path)!r} does not exist") from None
-    else:
-        digest = hashlib.sha256(json.dumps(model.to_dict(), indent=1, allow_nan=True).encode()).hexdigest()
-    out_dir = Path(out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise ValueError(f"output {str(out_dir)!r} exists and is not a directory")
-    out_dir.mkdir(parents=True, exist_ok=True)
+    out_dir = prepare_folder(out_dir)
     source = str(model_path) if model_path is not None else "(in-memory model)"
 
     def header(what: str) -> str:

@@ -87,14 +87,9 @@ a file that is in the way but was not written by APPLD is an error.
 
 from __future__ import annotations
 
-import hashlib
-import json
-import os
 import re
-from pathlib import Path
 
-from appld.io.export_folder import dump, previous_files, read_index, write_export
-from appld.model import Model, load_model
+from appld.io.export_folder import dump, open_model, prepare_folder, previous_files, read_index, write_export
 
 INDEX_FORMAT = "appld.rosparam"
 INDEX_VERSION = 1
@@ -224,27 +219,11 @@ def export_rosparam(model, out_dir, *, model_path=None, inflation_layers=DEFAULT
     With a Model, `model_path` names its file for the index (hashing that file); without
     one the index records no path and the sha256 of the JSON `Model.save` would write.
     """
-    if isinstance(model, (str, os.PathLike)):
-        model_path = model
-        model = load_model(model)
-    elif not isinstance(model, Model):
-        raise TypeError(f"model must be an appld Model or a model file path, got {type(model).__name__}")
+    model, model_path, digest = open_model(model, model_path)
     if model.planner not in PLANNER_NAMESPACE:
         raise ValueError(f"no ROS parameter mapping for planner {model.planner!r}")
     layers = _layer_names(inflation_layers)
-    if model_path is not None:
-        model_path = Path(model_path).resolve()
-        try:
-            digest = hashlib.sha256(model_path.read_bytes()).hexdigest()
-        except FileNotFoundError:
-            raise ValueError(f"model file {str(model_path)!r} does not exist") from None
-    else:
-        digest = hashlib.sha256(json.dumps(model.to_dict(), indent=1, allow_nan=True).encode()).hexdigest()
-
-    out_dir = Path(out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise ValueError(f"output {str(out_dir)!r} exists and is not a directory")
-    out_dir.mkdir(parents=True, exist_ok=True)
+    out_dir = prepare_folder(out_dir)
 
     # What to write: {file name: (text)}; the index last.
     files = {}

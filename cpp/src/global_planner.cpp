@@ -1,5 +1,6 @@
 #include "appld/global_planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -9,10 +10,10 @@ namespace appld {
 namespace {
 
 // Nearest cell (by BFS over the grid) that is not blocked, within max_cells steps;
-// every cell whose flag it reads is marked in `read` when given.
+// every cell whose flag it reads gets -1 in `read_at` when given.
 bool snapToFree(const Costmap& map, const std::vector<std::uint8_t>& blocked, int& cx, int& cy,
-                int max_cells, std::vector<std::uint8_t>* read = nullptr) {
-  if (read != nullptr) (*read)[map.index(cx, cy)] = 1;
+                int max_cells, std::vector<int>* read_at = nullptr) {
+  if (read_at != nullptr) (*read_at)[map.index(cx, cy)] = -1;
   if (!blocked[map.index(cx, cy)]) return true;
   std::vector<int> seen(blocked.size(), -1);
   std::queue<std::pair<int, int>> q;
@@ -23,7 +24,7 @@ bool snapToFree(const Costmap& map, const std::vector<std::uint8_t>& blocked, in
     auto [x, y] = q.front();
     q.pop();
     const int d = seen[map.index(x, y)];
-    if (read != nullptr) (*read)[map.index(x, y)] = 1;
+    if (read_at != nullptr) (*read_at)[map.index(x, y)] = -1;
     if (!blocked[map.index(x, y)]) {
       cx = x;
       cy = y;
@@ -40,6 +41,26 @@ bool snapToFree(const Costmap& map, const std::vector<std::uint8_t>& blocked, in
   return false;
 }
 
+// The 8 moves: straight ones first, then diagonals, which may not cut the corner of a
+// blocked cell.
+constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+const float kStep[8] = {1,
+                        1,
+                        1,
+                        1,
+                        static_cast<float>(M_SQRT2),
+                        static_cast<float>(M_SQRT2),
+                        static_cast<float>(M_SQRT2),
+                        static_cast<float>(M_SQRT2)};
+
+// navfn's view of a cell at distance d from the nearest obstacle.
+void price(const GlobalPlannerConfig& config, const InflationModel& inflation, double d,
+           std::uint8_t& blocked, float& cost) {
+  blocked = d <= config.inflation.inscribed_radius + kDistanceTolerance;
+  cost = static_cast<float>(config.neutral_cost + config.cost_factor * inflation.cost(d));
+}
+
 bool sameGeometry(const Costmap& a, const Costmap& b) {
   return a.width() == b.width() && a.height() == b.height() && a.resolution() == b.resolution() &&
          a.origin().x == b.origin().x && a.origin().y == b.origin().y;
@@ -52,95 +73,176 @@ NavigationFunction::NavigationFunction(const Costmap& map, const Point2& goal,
     : map_(&map), config_(config), goal_(goal) {
   if (!std::isfinite(goal.x) || !std::isfinite(goal.y))
     throw Error("global planner: goal is not finite");
-  price(map, blocked_, cell_cost_);
-  start();
-}
-
-void NavigationFunction::price(const Costmap& map, std::vector<std::uint8_t>& blocked,
-                               std::vector<float>& cell_cost) const {
   const InflationModel inflation(config_.inflation, map.resolution());
   const std::size_t n = static_cast<std::size_t>(map.width()) * map.height();
-  blocked.resize(n);
-  cell_cost.resize(n);
+  blocked_.resize(n);
+  cell_cost_.resize(n);
   const float* distance = map.distance().data();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d = distance[i];
-    blocked[i] = d <= config_.inflation.inscribed_radius + kDistanceTolerance;
-    cell_cost[i] =
-        static_cast<float>(config_.neutral_cost + config_.cost_factor * inflation.cost(d));
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    price(config_, inflation, distance[i], blocked_[i], cell_cost_[i]);
+  start();
 }
 
 void NavigationFunction::start() {
   const Costmap& map = *map_;
   // Cleared first: when the goal cannot be placed, nothing is reachable.
   const std::size_t n = blocked_.size();
-  read_.assign(n, 0);
-  settled_.assign(n, 0);
+  popped_at_.assign(n, kNever);
+  read_at_.assign(n, kNever);
+  order_.clear();
   potential_.assign(n, std::numeric_limits<float>::infinity());
   next_.assign(n, -1);
-  open_ = {};
+  open_.clear();
   int gx, gy;
   if (!map.worldToCell(goal_.x, goal_.y, gx, gy))
     throw Error("global planner: goal lies outside the map");
   const int snap = static_cast<int>(std::ceil(config_.snap_radius / map.resolution()));
-  if (!snapToFree(map, blocked_, gx, gy, snap, &read_))
+  if (!snapToFree(map, blocked_, gx, gy, snap, &read_at_))
     throw Error("global planner: the goal is inside an obstacle");
   goal_index_ = static_cast<int>(map.index(gx, gy));
   potential_[goal_index_] = 0.0f;
-  open_.push({0.0f, goal_index_});
+  open_.push_back({0.0f, goal_index_});
 }
 
 void NavigationFunction::settle(int cell) {
   const Costmap& map = *map_;
   const int w = map.width();
-  const int ddx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  const int ddy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  const float diag = static_cast<float>(M_SQRT2);
-  const float step[8] = {1, 1, 1, 1, diag, diag, diag, diag};
-  while (!settled_[cell] && !open_.empty()) {
-    auto [d, i] = open_.top();
-    open_.pop();
+  const std::greater<std::pair<float, int>> later;
+  while (popped_at_[cell] == kNever && !open_.empty()) {
+    std::pop_heap(open_.begin(), open_.end(), later);
+    const auto [d, i] = open_.back();
+    open_.pop_back();
     if (d > potential_[i]) continue;
-    settled_[i] = 1;
-    read_[i] = 1;
+    const int pop = static_cast<int>(order_.size());
+    order_.push_back(i);
+    popped_at_[i] = pop;
+    read_at_[i] = std::min(read_at_[i], pop);
     const int x = i % w, y = i / w;
     for (int k = 0; k < 8; ++k) {
-      const int nx = x + ddx[k], ny = y + ddy[k];
+      const int nx = x + kDx[k], ny = y + kDy[k];
       if (!map.inBounds(nx, ny)) continue;
       const int j = static_cast<int>(map.index(nx, ny));
       // The corner cells of a diagonal move are this cell's straight neighbours, so
       // marking every neighbour covers all the search reads.
-      read_[j] = 1;
+      read_at_[j] = std::min(read_at_[j], pop);
       if (blocked_[j]) continue;
-      // Diagonal moves may not cut the corner of a blocked cell.
       if (k >= 4 && (blocked_[map.index(nx, y)] || blocked_[map.index(x, ny)])) continue;
-      const float nd = d + step[k] * 0.5f * (cell_cost_[i] + cell_cost_[j]);
+      const float nd = d + kStep[k] * 0.5f * (cell_cost_[i] + cell_cost_[j]);
       if (nd < potential_[j]) {
         potential_[j] = nd;
         next_[j] = i;
-        open_.push({nd, j});
+        open_.push_back({nd, j});
+        std::push_heap(open_.begin(), open_.end(), later);
       }
     }
   }
 }
 
-bool NavigationFunction::update(const Costmap& map) {
+void NavigationFunction::rollBack(int keep) {
+  const Costmap& map = *map_;
+  const int w = map.width();
+  if (stamp_.size() != potential_.size()) stamp_.assign(potential_.size(), 0);
+  if (++stamp_value_ == std::numeric_limits<int>::max()) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    stamp_value_ = 1;
+  }
+  const int mark = stamp_value_;
+  // Cells the undone pops settled or relaxed (each once): forgotten, then re-relaxed
+  // from their kept neighbours in pop order (each kept pop relaxed them with the values
+  // it read, which are unchanged), which leaves potentials and parents as after pop
+  // keep - 1.
+  std::vector<int> touched;
+  for (std::size_t p = static_cast<std::size_t>(keep); p < order_.size(); ++p) {
+    const int i = order_[p];
+    popped_at_[i] = kNever;
+    const int x = i % w, y = i / w;
+    if (stamp_[i] != mark) {
+      stamp_[i] = mark;
+      touched.push_back(i);
+    }
+    for (int k = 0; k < 8; ++k) {
+      const int nx = x + kDx[k], ny = y + kDy[k];
+      if (!map.inBounds(nx, ny)) continue;
+      const int j = static_cast<int>(map.index(nx, ny));
+      if (stamp_[j] != mark) {
+        stamp_[j] = mark;
+        touched.push_back(j);
+      }
+    }
+  }
+  order_.resize(static_cast<std::size_t>(keep));
+  for (const int j : touched) {
+    if (read_at_[j] >= keep) read_at_[j] = kNever;
+    if (popped_at_[j] != kNever) continue;
+    potential_[j] = std::numeric_limits<float>::infinity();
+    next_[j] = -1;
+  }
+  std::pair<int, int> from[8];  // (pop, move) of the kept neighbours that relax j
+  for (const int j : touched) {
+    if (popped_at_[j] != kNever || blocked_[j]) continue;
+    const int jx = j % w, jy = j / w;
+    int count = 0;
+    for (int k = 0; k < 8; ++k) {
+      const int ix = jx - kDx[k], iy = jy - kDy[k];
+      if (!map.inBounds(ix, iy)) continue;
+      const int i = static_cast<int>(map.index(ix, iy));
+      if (popped_at_[i] == kNever) continue;
+      if (k >= 4 && (blocked_[map.index(jx, iy)] || blocked_[map.index(ix, jy)])) continue;
+      from[count++] = {popped_at_[i], k};
+    }
+    std::sort(from, from + count);
+    for (int c = 0; c < count; ++c) {
+      const int k = from[c].second;
+      const int i = static_cast<int>(map.index(jx - kDx[k], jy - kDy[k]));
+      const float nd = potential_[i] + kStep[k] * 0.5f * (cell_cost_[i] + cell_cost_[j]);
+      if (nd < potential_[j]) {
+        potential_[j] = nd;
+        next_[j] = i;
+      }
+    }
+  }
+  // One live entry per reached, unsettled cell, as the undone search's queue held
+  // besides stale ones: the untouched cells' own, and the touched cells' anew.
+  std::size_t live = 0;
+  for (const auto& e : open_) {
+    if (stamp_[e.second] != mark && popped_at_[e.second] == kNever &&
+        e.first == potential_[e.second])
+      open_[live++] = e;
+  }
+  open_.resize(live);
+  for (const int j : touched) {
+    if (popped_at_[j] == kNever && std::isfinite(potential_[j]))
+      open_.push_back({potential_[j], j});
+  }
+  std::make_heap(open_.begin(), open_.end(), std::greater<std::pair<float, int>>());
+}
+
+std::size_t NavigationFunction::update(const Costmap& map) {
   if (!sameGeometry(map, *map_))
     throw Error("global planner: update() needs a costmap of the same geometry");
-  std::vector<std::uint8_t> blocked;
-  std::vector<float> cell_cost;
-  price(map, blocked, cell_cost);
-  bool same = true;
-  for (std::size_t i = 0; i < blocked.size() && same; ++i) {
-    if (read_[i] && (blocked[i] != blocked_[i] || (!blocked[i] && cell_cost[i] != cell_cost_[i])))
-      same = false;
+  // A cell keeps its flag and cost where its distance is the same: only the others
+  // are priced again.
+  const InflationModel inflation(config_.inflation, map.resolution());
+  const float* now = map.distance().data();
+  const float* before = map_->distance().data();
+  int first = kNever;  // the first pop that read a changed cell
+  for (std::size_t i = 0; i < blocked_.size(); ++i) {
+    if (now[i] == before[i]) continue;
+    std::uint8_t blocked;
+    float cost;
+    price(config_, inflation, now[i], blocked, cost);
+    if (read_at_[i] < first && (blocked != blocked_[i] || (!blocked && cost != cell_cost_[i])))
+      first = read_at_[i];
+    blocked_[i] = blocked;
+    cell_cost_[i] = cost;
   }
   map_ = &map;
-  blocked_.swap(blocked);
-  cell_cost_.swap(cell_cost);
-  if (!same) start();
-  return same;
+  if (first <= 0) {
+    start();
+    return 0;
+  }
+  if (first < static_cast<int>(order_.size())) rollBack(first);
+  return order_.size();
 }
 
 std::vector<Point2> NavigationFunction::pathFrom(const Point2& start) {
@@ -155,7 +257,8 @@ std::vector<Point2> NavigationFunction::pathFrom(const Point2& start) {
     throw Error("global planner: the robot is inside an obstacle");
   int i = static_cast<int>(map.index(sx, sy));
   settle(i);
-  if (!settled_[i]) throw Error("global planner: the goal is unreachable");
+  if (popped_at_[i] == NavigationFunction::kNever)
+    throw Error("global planner: the goal is unreachable");
   std::vector<Point2> path{start};
   const int w = map.width();
   for (; i != goal_index_; i = next_[i]) path.push_back(map.cellCenter(i % w, i / w));

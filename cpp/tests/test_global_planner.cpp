@@ -168,11 +168,12 @@ TEST(GlobalPlanner, StartsInAnyOrderGetTheWholeSearchsPaths) {
   EXPECT_GT(compared, 300);
 }
 
-TEST(GlobalPlanner, UpdateKeepsTheSearchOnlyWhenItsCellsAreUnchanged) {
+TEST(GlobalPlanner, UpdateKeepsThePopsBeforeTheFirstChangedCell) {
   // 4 m x 4 m, goal near the left edge, the robot 1 m to its right: the search settles
   // the cells up to about 1 m from the goal. A post at the far right is out of its
-  // reach (kept); one between robot and goal is not (started over). Either way every
-  // path equals a fresh function's on the new map.
+  // reach (all kept); one between robot and goal is read half-way (the pops before
+  // kept); one next to the goal is read by its first pop (started over). Every path
+  // equals a fresh function's on the new map.
   const appld::GlobalPlannerConfig config = appld::globalPlannerFor(0.2);
   const int n = 80;
   const std::vector<std::uint8_t> empty(n * n, 0);
@@ -180,23 +181,38 @@ TEST(GlobalPlanner, UpdateKeepsTheSearchOnlyWhenItsCellsAreUnchanged) {
   const appld::Point2 goal{0.5, 2.0}, robot{1.5, 2.0};
   appld::NavigationFunction nav(before, goal, config);
   ASSERT_EQ(nav.pathFrom(robot).size(), 22u);  // the start, 20 cells, the goal
+  const std::size_t settled = nav.update(before);
+  EXPECT_GT(settled, 400u);  // at least the disc of radius 20 cells around the goal
+  const std::vector<appld::Point2> starts{robot, {3.0, 1.0}, {3.0, 3.5}, {0.6, 2.2}};
 
   std::vector<std::uint8_t> far = empty;
   far[40 * n + 75] = 1;  // (3.775, 2.025)
   const appld::Costmap far_map(far, n, n, 0.05, {0.0, 0.0});
-  EXPECT_TRUE(nav.update(far_map));
+  EXPECT_EQ(nav.update(far_map), settled);
   appld::NavigationFunction fresh_far(far_map, goal, config);
-  for (const appld::Point2 start : {robot, appld::Point2{3.0, 1.0}, appld::Point2{3.0, 3.5}})
+  for (const appld::Point2& start : starts)
     expectSamePath(nav.pathFrom(start), fresh_far.pathFrom(start));
 
   std::vector<std::uint8_t> near = far;
-  near[40 * n + 20] = 1;  // (1.025, 2.025), on the straight path
+  near[40 * n + 25] = 1;  // (1.275, 2.025), on the straight path
   const appld::Costmap near_map(near, n, n, 0.05, {0.0, 0.0});
-  EXPECT_FALSE(nav.update(near_map));
+  appld::NavigationFunction again(far_map, goal, config);
+  again.pathFrom(robot);
+  const std::size_t kept = again.update(near_map);
+  EXPECT_GT(kept, 0u);
+  EXPECT_LT(kept, settled);
   appld::NavigationFunction fresh_near(near_map, goal, config);
-  for (const appld::Point2 start : {robot, appld::Point2{3.0, 1.0}, appld::Point2{3.0, 3.5}})
-    expectSamePath(nav.pathFrom(start), fresh_near.pathFrom(start));
-  EXPECT_NE(nav.pathFrom(robot).size(), 22u);
+  for (const appld::Point2& start : starts)
+    expectSamePath(again.pathFrom(start), fresh_near.pathFrom(start));
+  EXPECT_NE(again.pathFrom(robot).size(), 22u);
+
+  std::vector<std::uint8_t> at_goal = empty;
+  at_goal[40 * n + 7] = 1;  // (0.375, 2.025), beside the goal's cell
+  const appld::Costmap goal_map(at_goal, n, n, 0.05, {0.0, 0.0});
+  EXPECT_EQ(nav.update(goal_map), 0u);
+  appld::NavigationFunction fresh_goal(goal_map, goal, config);
+  for (const appld::Point2& start : starts)
+    expectSamePath(nav.pathFrom(start), fresh_goal.pathFrom(start));
 
   const appld::Costmap other(std::vector<std::uint8_t>(n * (n + 1), 0), n, n + 1, 0.05, {0.0, 0.0});
   EXPECT_THROW(nav.update(other), appld::Error);
@@ -205,10 +221,10 @@ TEST(GlobalPlanner, UpdateKeepsTheSearchOnlyWhenItsCellsAreUnchanged) {
 TEST(GlobalPlanner, UpdatedSearchesEqualFreshOnes) {
   // Random sequences of maps that differ by a few flipped cells, as a sensed costmap's
   // snapshots do: after each update the paths from random starts are a fresh search's,
-  // and both outcomes of update() occur.
+  // and the search was kept whole, in part and not at all.
   std::mt19937 rng(23);
   const appld::GlobalPlannerConfig config = appld::globalPlannerFor(0.2);
-  int kept = 0, restarted = 0;
+  int kept = 0, partly = 0, restarted = 0;
   for (int trial = 0; trial < 20; ++trial) {
     const int w = 60, h = 40;
     std::vector<std::uint8_t> lethal = randomPosts(rng, w, h, 10);
@@ -231,14 +247,16 @@ TEST(GlobalPlanner, UpdatedSearchesEqualFreshOnes) {
         lethal[c] ^= 1;
       }
       auto next = std::make_unique<appld::Costmap>(lethal, w, h, 0.05, appld::Point2{0.0, 0.0});
-      bool same = false;
+      std::size_t settled = 0;
       try {
-        same = nav.update(*next);
+        nav.pathFrom(goal);  // everything settled so far, without moving the search on
+        settled = nav.update(*map);
+        const std::size_t left = nav.update(*next);
+        (left == settled ? kept : left == 0 ? restarted : partly) += 1;
       } catch (const appld::Error&) {
         break;  // the goal got walled in: nothing to compare
       }
       map = std::move(next);
-      (same ? kept : restarted) += 1;
       appld::NavigationFunction fresh(*map, goal, config);
       for (int q = 0; q < 6; ++q) {
         const appld::Point2 s{0.05 * (rng() % w) + 0.01, 0.05 * (rng() % h) + 0.01};
@@ -260,5 +278,6 @@ TEST(GlobalPlanner, UpdatedSearchesEqualFreshOnes) {
     }
   }
   EXPECT_GT(kept, 5);
-  EXPECT_GT(restarted, 5);
+  EXPECT_GT(partly, 5);
+  EXPECT_GT(restarted, 0);
 }

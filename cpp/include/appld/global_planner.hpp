@@ -9,7 +9,7 @@
 #pragma once
 
 #include <functional>
-#include <queue>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -28,7 +28,7 @@ struct GlobalPlannerConfig {
 class APPLD_API NavigationFunction {
  public:
   // Throws appld::Error when the goal lies outside the map or inside an obstacle.
-  // `map` must outlive this object (or the next update()).
+  // `map` must outlive this object, or the next update() to return.
   NavigationFunction(const Costmap& map, const Point2& goal, const GlobalPlannerConfig& config);
 
   // World-frame path from `start` to the goal, one point per cell centre, starting at
@@ -40,34 +40,41 @@ class APPLD_API NavigationFunction {
   std::vector<Point2> pathFrom(const Point2& start);
 
   // Moves onto `map`, a costmap of the same geometry (the next snapshot of a sensed
-  // costmap). When every cell the search has read so far is blocked alike and, where
-  // free, costs the same on `map`, the search so far is exactly what a fresh search on
-  // `map` would have done up to here, so it is kept; otherwise the search starts over.
-  // Either way the paths are a fresh NavigationFunction's on `map`. Returns whether the
-  // search was kept. Throws appld::Error when the geometry differs, or (having started
-  // over) as the constructor does.
-  bool update(const Costmap& map);
+  // costmap; the previous map must still be alive, as only cells whose distance
+  // differs between the two are priced again), keeping as much of the search as stays valid: the
+  // pops before the first one that read a cell whose blocked flag or (where free) cost differs on
+  // `map` are exactly what a fresh search on `map` would begin with, so the search rolls back to
+  // just before that pop and resumes from there. Every path is then a fresh
+  // NavigationFunction's on `map`. Returns how many settled cells were kept. Throws
+  // appld::Error when the geometry differs, or (having started over) as the
+  // constructor does.
+  std::size_t update(const Costmap& map);
 
  private:
-  void price(const Costmap& map, std::vector<std::uint8_t>& blocked,
-             std::vector<float>& cell_cost) const;
+  static constexpr int kNever = std::numeric_limits<int>::max();
+
   void start();
   // Pops until `cell` is settled or nothing is left to pop.
   void settle(int cell);
+  // Undoes every pop from the `keep`-th on (0 < keep <= pops so far).
+  void rollBack(int keep);
 
   const Costmap* map_;
   GlobalPlannerConfig config_;
   std::vector<std::uint8_t> blocked_;
   std::vector<float> cell_cost_;
-  // Cells whose blocked flag or cost the search has read (the goal's snap, every
-  // settled cell and its neighbours).
-  std::vector<std::uint8_t> read_;
-  std::vector<std::uint8_t> settled_;
-  std::vector<int> next_;  // toward the goal; -1 at the goal and where unreachable
+  // Per cell: the pop that settled it, and the first pop that read its blocked flag or
+  // cost (-1: the goal's snap), kNever for none.
+  std::vector<int> popped_at_;
+  std::vector<int> read_at_;
+  std::vector<int> order_;  // settled cells in pop order
+  std::vector<int> next_;   // toward the goal; -1 at the goal and where unreachable
   std::vector<float> potential_;
-  std::priority_queue<std::pair<float, int>, std::vector<std::pair<float, int>>,
-                      std::greater<std::pair<float, int>>>
-      open_;
+  // A binary min-heap of (potential, cell) (std::push_heap with std::greater), kept as
+  // a plain vector so that rollBack can filter it.
+  std::vector<std::pair<float, int>> open_;
+  std::vector<int> stamp_;  // rollBack's scratch marks
+  int stamp_value_ = 0;
   Point2 goal_;
   int goal_index_ = -1;
 };

@@ -95,7 +95,8 @@ class GlobalPlanSource {
 
   // Throws appld::Error when no path exists.
   std::vector<Point2> pathFrom(const Point2& from) {
-    if (sensed_ && (!nav_ || sensed_->lethal() != map_->lethal())) {
+    if (sensed_ && (!nav_ || sensed_->lethal() != planned_lethal_)) {
+      planned_lethal_ = sensed_->lethal();
       // The new map is in place before the navigation function moves onto it, so that
       // a throw leaves nothing pointing at a freed map.
       auto previous = std::exchange(map_, std::make_unique<Costmap>(sensed_->snapshot()));
@@ -112,6 +113,7 @@ class GlobalPlanSource {
   Pose2D goal_;
   GlobalPlannerConfig planner_;
   std::unique_ptr<RollingCostmap> sensed_;
+  std::vector<std::uint8_t> planned_lethal_;  // the sensed cells map_ was made of
   std::unique_ptr<Costmap> map_;
   std::unique_ptr<NavigationFunction> nav_;
 };

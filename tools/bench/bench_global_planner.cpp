@@ -3,7 +3,11 @@
 // start and goal), as the closed loop rebuilds it whenever the sensed global costmap
 // changes (up to planner_frequency, 20 Hz, in the BARN configuration). Prints
 // microseconds per construction (against the straightforward search of the tests'
-// reference, in the same run) and per traced path.
+// reference, in the same run) and per traced path; and a sensed map's replans: a
+// robot half-way, each new snapshot flipping a few cells at the edges of posts within
+// 1.5 m of it as scan noise does, planned by a fresh search from the robot (what the
+// closed loop did) and by NavigationFunction::update, whose paths must be the same.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -51,5 +55,62 @@ int main() {
       "straightforward search %8.1f us: %.2fx\n",
       w, h, build_us, reference_us, reference_us / build_us);
   std::printf("path of %zu points traced in %8.1f us\n", length, trace_us);
-  return 0;
+
+  const appld::Point2 robot{2.75, 7.0};
+  std::vector<std::size_t> edges;  // free cells beside a post, within 1.5 m of the robot
+  for (int y = 1; y + 1 < h; ++y) {
+    for (int x = 1; x + 1 < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      const double dx = (x + 0.5) * res - robot.x, dy = (y + 0.5) * res - robot.y;
+      if (cells[i] || std::hypot(dx, dy) > 1.5) continue;
+      if (cells[i - 1] || cells[i + 1] || cells[i - w] || cells[i + w]) edges.push_back(i);
+    }
+  }
+  std::vector<appld::Costmap> snapshots;
+  std::vector<std::uint8_t> noisy = cells;
+  for (int k = 0; k < 40; ++k) {
+    for (int f = 0; f < 3; ++f) noisy[edges[rng() % edges.size()]] ^= 1;
+    snapshots.emplace_back(noisy, w, h, res, appld::Point2{0.0, 0.0});
+  }
+  std::size_t fresh_length = 0;
+  const double fresh_us = bench::microsPerCall(
+      [&] {
+        for (const appld::Costmap& m : snapshots)
+          fresh_length += appld::NavigationFunction(m, goal, config).pathFrom(robot).size();
+      },
+      5);
+  bool same = true;
+  {
+    appld::NavigationFunction moving(map, goal, config);
+    moving.pathFrom(robot);
+    for (const appld::Costmap& m : snapshots) {
+      moving.update(m);
+      const std::vector<appld::Point2> path = moving.pathFrom(robot);
+      const std::vector<appld::Point2> check =
+          appld::NavigationFunction(m, goal, config).pathFrom(robot);
+      same = same && std::equal(path.begin(), path.end(), check.begin(), check.end(),
+                                [](const appld::Point2& a, const appld::Point2& b) {
+                                  return a.x == b.x && a.y == b.y;
+                                });
+    }
+  }
+  std::size_t updated_length = 0;
+  const double update_us = bench::microsPerCall(
+      [&] {
+        appld::NavigationFunction moving(map, goal, config);
+        moving.pathFrom(robot);
+        for (const appld::Costmap& m : snapshots) {
+          moving.update(m);
+          updated_length += moving.pathFrom(robot).size();
+        }
+      },
+      5);
+  const double per_fresh = fresh_us / snapshots.size();
+  const double per_update = update_us / snapshots.size();
+  std::printf(
+      "sensed-map replans (%zu snapshots, 3 cells flipped each): fresh search %8.1f us, "
+      "update %8.1f us (with the first search): %.2fx; paths %s\n",
+      snapshots.size(), per_fresh, per_update, per_fresh / per_update,
+      same ? "identical" : "DIFFER");
+  return same ? 0 : 1;
 }

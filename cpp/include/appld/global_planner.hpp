@@ -1,9 +1,11 @@
 // Dijkstra over a costmap with navfn's cell costs: 50 + 0.8 * inflation cost, lethal
 // and inscribed cells blocked, 8-connected moves (navfn interpolates a 4-connected
 // potential; diagonal steps weighted by sqrt(2) give a similar shortest path on a
-// grid). Like navfn, the search runs from the goal outward once, giving a navigation
+// grid). Like navfn, the search runs from the goal outward, giving a navigation
 // function from which the path from any start is traced cheaply, so a replay or a
-// closed-loop run can plan from every frame's pose against one computation. A start
+// closed-loop run can plan from every frame's pose against one computation; it runs
+// only as far as the starts asked for need, and follows a changing (sensed) map by
+// undoing only the part of the search the change could affect. A start
 // or goal standing inside a blocked cell is moved to the nearest free cell first, as a
 // robot whose footprint brushes an inflated wall still has to be able to plan.
 #pragma once

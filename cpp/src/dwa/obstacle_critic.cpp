@@ -133,11 +133,45 @@ ObstacleCritic::ClearZone ObstacleCritic::clearZone(const Costmap& map) const {
   // A vertex lies within reach of its centre cell's centre, so one cell more than reach
   // from the edges keeps every vertex on the map.
   const int margin = static_cast<int>(std::ceil(reach / map.resolution())) + 1;
-  return {reach, margin, map.width() - 1 - margin, map.height() - 1 - margin};
+  return {reach, margin, map.width() - 1 - margin, map.height() - 1 - margin,
+          1.0 / map.resolution()};
 }
 
-bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double c, double s,
-                                  float& probed, ClearOutline& last_clear) const {
+namespace {
+
+constexpr int kMemoBits = 14;
+
+struct MemoTable {
+  std::vector<ObstacleCritic::OutlineMemo::Slot> slots;
+  std::uint32_t epoch = 0;
+};
+
+MemoTable& memoTable() {
+  thread_local MemoTable table;
+  return table;
+}
+
+}  // namespace
+
+ObstacleCritic::OutlineMemo::OutlineMemo() {
+  MemoTable& t = memoTable();
+  if (t.slots.empty() || ++t.epoch == 0) {
+    // First use, or the epoch wrapped: no slot may match a new epoch by accident.
+    t.slots.assign(std::size_t{1} << kMemoBits, Slot{0, 0, 0.0f});
+    t.epoch = 1;
+  }
+  epoch_ = t.epoch;
+  slots_ = t.slots.data();
+}
+
+ObstacleCritic::OutlineMemo::Slot& ObstacleCritic::OutlineMemo::slot(std::uint64_t key) const {
+  return slots_[(key * 0x9E3779B97F4A7C15ull) >> (64 - kMemoBits)];
+}
+
+bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, const Pose2D& pose,
+                                  double c, double s, float& probed, ClearOutline& last_clear,
+                                  const OutlineMemo* memo) const {
+  const CellLocator locate(map, zone.inv_resolution);
   const std::vector<Point2>& poly = footprint_.polygon();
   constexpr std::size_t kMax = ClearOutline::kMaxVertices;
   int v[2 * kMax];
@@ -145,16 +179,42 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double
   for (std::size_t i = 0; i < n; ++i) {
     const double wx = pose.x + c * poly[i].x - s * poly[i].y;
     const double wy = pose.y + s * poly[i].x + c * poly[i].y;
-    if (!map.worldToCell(wx, wy, v[2 * i], v[2 * i + 1])) return false;
+    if (!locate.toCell(wx, wy, v[2 * i], v[2 * i + 1])) return false;
+  }
+  OutlineMemo::Slot* slot = nullptr;
+  std::uint64_t key = 0;
+  if (memo != nullptr && n <= 4 &&
+      static_cast<std::size_t>(map.width()) * static_cast<std::size_t>(map.height()) <= 65536) {
+    for (std::size_t i = 0; i < n; ++i)
+      key |= static_cast<std::uint64_t>(map.index(v[2 * i], v[2 * i + 1])) << (16 * i);
+    slot = &memo->slot(key);
+    if (slot->epoch == memo->epoch() && slot->key == key) {
+      if (slot->probed < 0.0f) return false;
+      probed = std::min(probed, slot->probed);
+      std::copy(v, v + 2 * n, last_clear.cells);
+      last_clear.count = n;
+      return true;
+    }
   }
   float vd[kMax];
+  float read = std::numeric_limits<float>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     vd[i] = map.distanceAt(v[2 * i], v[2 * i + 1]);
-    probed = std::min(probed, vd[i]);
-    if (vd[i] <= 0.0f) return false;
+    read = std::min(read, vd[i]);
   }
+  bool clear = read > 0.0f;
+  if (clear) clear = edgesClear(map, zone, v, vd, n, read, last_clear);
+  probed = std::min(probed, read);
+  if (slot != nullptr) *slot = {key, memo->epoch(), clear ? read : -1.0f};
+  return clear;
+}
+
+bool ObstacleCritic::edgesClear(const Costmap& map, const ClearZone& zone, const int* v,
+                                const float* vd, std::size_t n, float& probed,
+                                ClearOutline& last_clear) const {
   const float* field = map.distance().data();
   const double unit = map.resolution() * (1.0 + 1e-6);
+  const double inv_unit = zone.inv_resolution * (1.0 - 1e-6);
   const int* known = last_clear.count == n ? last_clear.cells : nullptr;
   for (std::size_t e = 0; e < n; ++e) {
     const std::size_t f = e + 1 == n ? 0 : e + 1;
@@ -170,10 +230,12 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const Pose2D& pose, double
     // the straight line between its end cells, so |p - a| + |p - b| is at most the
     // length plus twice that (the sum is convex: its maximum over that band is at a
     // corner); tighter than the Manhattan extent for slanted edges.
-    const double length = std::sqrt(static_cast<double>(line.den) * line.den +
-                                    static_cast<double>(line.numadd) * line.numadd) +
-                          1.0 + 1.0 / line.den;
-    if (sum > unit * length) continue;
+    // sum > unit * (sqrt(den^2 + numadd^2) + 1 + 1 / den), multiplied by den and squared
+    // (no square root or division; the rounding is far inside unit's margin).
+    const double den = line.den;
+    const double t = den * (sum * inv_unit - 1.0) - 1.0;
+    if (t > 0.0 && t * t > den * den * (den * den + static_cast<double>(line.numadd) * line.numadd))
+      continue;
     if (!spanClear(field, map.width(), line, unit, 0, 0, vd[e], line.den, line.numadd, vd[f],
                    probed)) {
       return false;

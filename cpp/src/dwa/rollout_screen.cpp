@@ -42,9 +42,11 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
   // centre farther than this (the heading's cosine and sine keep unit length).
   const double step_length = std::max(std::fabs(current.v), std::fabs(vx)) *
                              (generator_.config().sim_time / n) * (1.0 + 1e-9);
+  const double inv_step = step_length > 0.0 ? 1.0 / step_length : 0.0;
   int step = 0;
   int unchecked = 0;
   ObstacleCritic::ClearOutline last_clear;
+  const CellLocator locate(map_, zone_.inv_resolution);
   r.steps =
       generator_.rollout(start, current, vx, vtheta, [&](const Pose2D& p, double c, double s) {
         ++step;
@@ -54,14 +56,14 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
         }
         r.end = p;
         int cx, cy;
-        if (!map_.worldToCell(p.x, p.y, cx, cy)) return legal = false;
+        if (!locate.toCell(p.x, p.y, cx, cy)) return legal = false;
         const std::size_t cell = map_.index(cx, cy);
         const float d = field[cell];
         if (d <= 0.0f || path_.dist[cell] == DistanceGrid::kUnreachable ||
             goal_.dist[cell] == DistanceGrid::kUnreachable) {
           return legal = false;
         }
-        if (!critic_.legal(map_, zone_, p, c, s, cx, cy, d, probed, last_clear))
+        if (!critic_.legal(map_, zone_, p, c, s, cx, cy, d, probed, last_clear, &memo_))
           return legal = false;
         // The first step is always checked; a map without obstacles has infinite distances.
         if (d < closest || step == 1) {
@@ -77,7 +79,7 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
         const double free = std::min(d - free_margin_, (zone_cells - 1) * res);
         // The last step is always checked: its cell gives the grid distances.
         if (free > 0.0) {
-          const double room = step_length > 0.0 ? free / step_length : n;
+          const double room = step_length > 0.0 ? free * inv_step : n;
           unchecked = static_cast<int>(std::min(room, static_cast<double>(n - 1 - step)));
         }
         return true;

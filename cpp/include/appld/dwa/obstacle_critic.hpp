@@ -18,10 +18,12 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
 #include "appld/costmap.hpp"
+#include "appld/dwa/cell_locator.hpp"
 #include "appld/footprint.hpp"
 #include "appld/inflation.hpp"
 
@@ -49,6 +51,7 @@ class APPLD_API ObstacleCritic {
   struct ClearZone {
     double reach;
     int lo, hi_x, hi_y;
+    double inv_resolution;  // 1 / resolution, for CellLocator
   };
   ClearZone clearZone(const Costmap& costmap) const;
 
@@ -61,17 +64,42 @@ class APPLD_API ObstacleCritic {
     std::size_t count = 0;
   };
 
+  // Outline legality by vertex cells, for one map while this object lives (on one
+  // thread). Whether an outline is clear depends on its vertex cells alone (its edges
+  // are the lines of cells between them), and the rollouts of one cycle fan out from one
+  // pose: neighbouring samples meet the same vertex cells for many steps. A
+  // direct-mapped table of a thread's own (one slot per hash, the newest kept): a hit
+  // gives the answer and a distance of an outline cell, for `probed`. Only footprints of
+  // at most four vertices on maps of at most 65536 cells are memoised.
+  class APPLD_API OutlineMemo {
+   public:
+    // A fresh epoch: what earlier memos on this thread stored does not count.
+    OutlineMemo();
+    // The slot for `key`; holds the answer when its key and epoch match.
+    struct Slot {
+      std::uint64_t key;
+      std::uint32_t epoch;
+      float probed;  // < 0: not clear
+    };
+    Slot& slot(std::uint64_t key) const;
+    std::uint32_t epoch() const { return epoch_; }
+
+   private:
+    std::uint32_t epoch_;
+    Slot* slots_;
+  };
+
   // Whether the footprint at `pose`, whose centre lies in cell (cx, cy) at distance
   // d_center > 0, is legal (what visit decides). `probed` is lowered to every distance
   // read on the outline, so it stays >= the outline's smallest distance.
   bool legal(const Costmap& costmap, const ClearZone& zone, const Pose2D& pose, double cos_theta,
              double sin_theta, int cx, int cy, float d_center, float& probed,
-             ClearOutline& last_clear) const {
+             ClearOutline& last_clear, const OutlineMemo* memo = nullptr) const {
     if (d_center > zone.reach && cx >= zone.lo && cy >= zone.lo && cx <= zone.hi_x &&
         cy <= zone.hi_y) {
       return true;
     }
-    return outlineClear(costmap, pose, cos_theta, sin_theta, probed, last_clear);
+    return outlineClear(costmap, zone, pose, cos_theta, sin_theta, probed, last_clear, memo);
   }
 
   // min(bound, smallest distance on the outline), or -1 when a vertex leaves the map;
@@ -91,8 +119,12 @@ class APPLD_API ObstacleCritic {
     return footprint_.circumscribedRadius() + 1.5 * M_SQRT2 * resolution;
   }
   // Whether every vertex lies in the map and no outline cell is lethal.
-  bool outlineClear(const Costmap& costmap, const Pose2D& pose, double c, double s, float& probed,
-                    ClearOutline& last_clear) const;
+  bool outlineClear(const Costmap& costmap, const ClearZone& zone, const Pose2D& pose, double c,
+                    double s, float& probed, ClearOutline& last_clear,
+                    const OutlineMemo* memo) const;
+  // outlineClear past the vertex cells `v` (on the map) and their distances `vd`.
+  bool edgesClear(const Costmap& costmap, const ClearZone& zone, const int* v, const float* vd,
+                  std::size_t n, float& probed, ClearOutline& last_clear) const;
 
   Footprint footprint_;
   InflationModel inflation_;

@@ -57,6 +57,7 @@ class APPLD_API RolloutScreener {
   const DistanceGrid& goal_;
   double unit_;
   ObstacleCritic::ClearZone zone_;
+  ObstacleCritic::OutlineMemo memo_;
   // A centre cell at distance d lets the rollout's centre move d - free_margin_
   // unchecked: every cell it can enter is then farther than the reach and than any
   // blocked distance, and connected to this one through unblocked cells.

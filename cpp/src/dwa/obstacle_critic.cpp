@@ -144,6 +144,11 @@ constexpr int kMemoBits = 14;
 struct MemoTable {
   std::vector<ObstacleCritic::OutlineMemo::Slot> slots;
   std::uint32_t epoch = 0;
+  // The map and the footprint the epoch's slots describe (a key holds cell indices
+  // only). Holding a copy keeps the map's field alive, so a new map can never share its
+  // address.
+  Costmap map;
+  std::vector<Point2> footprint;
 };
 
 MemoTable& memoTable() {
@@ -153,12 +158,24 @@ MemoTable& memoTable() {
 
 }  // namespace
 
-ObstacleCritic::OutlineMemo::OutlineMemo() {
+ObstacleCritic::OutlineMemo::OutlineMemo(const Costmap& map, const ObstacleCritic& critic) {
   MemoTable& t = memoTable();
-  if (t.slots.empty() || ++t.epoch == 0) {
-    // First use, or the epoch wrapped: no slot may match a new epoch by accident.
-    t.slots.assign(std::size_t{1} << kMemoBits, Slot{0, 0, 0.0f});
-    t.epoch = 1;
+  const std::vector<Point2>& footprint = critic.footprint_.polygon();
+  const bool same =
+      !t.slots.empty() && t.map.sharesField(map) && t.map.width() == map.width() &&
+      t.map.height() == map.height() && t.map.resolution() == map.resolution() &&
+      t.map.origin().x == map.origin().x && t.map.origin().y == map.origin().y &&
+      t.footprint.size() == footprint.size() &&
+      std::equal(footprint.begin(), footprint.end(), t.footprint.begin(),
+                 [](const Point2& a, const Point2& b) { return a.x == b.x && a.y == b.y; });
+  if (!same) {
+    if (t.slots.empty() || ++t.epoch == 0) {
+      // First use, or the epoch wrapped: no slot may match a new epoch by accident.
+      t.slots.assign(std::size_t{1} << kMemoBits, Slot{0, 0, 0.0f});
+      t.epoch = 1;
+    }
+    t.map = map;
+    t.footprint = footprint;
   }
   epoch_ = t.epoch;
   slots_ = t.slots.data();

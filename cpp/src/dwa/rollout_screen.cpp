@@ -16,7 +16,8 @@ RolloutScreener::RolloutScreener(const TrajectoryGenerator& generator, const Obs
       path_(path),
       goal_(goal),
       unit_(unit),
-      zone_(critic.clearZone(map)) {
+      zone_(critic.clearZone(map)),
+      memo_(map, critic) {
   const double res = map.resolution();
   // A cell is blocked only at d <= res * sqrt(key + 0.5): beyond, the squared cell
   // distance rounds above key.

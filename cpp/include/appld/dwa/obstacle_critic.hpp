@@ -73,8 +73,9 @@ class APPLD_API ObstacleCritic {
   // at most four vertices on maps of at most 65536 cells are memoised.
   class APPLD_API OutlineMemo {
    public:
-    // A fresh epoch: what earlier memos on this thread stored does not count.
-    OutlineMemo();
+    // What earlier memos on this thread stored counts only when they were made for the
+    // same map (the very same field: a copy of it) and footprint; else a fresh epoch.
+    OutlineMemo(const Costmap& map, const ObstacleCritic& critic);
     // The slot for `key`; holds the answer when its key and epoch match.
     struct Slot {
       std::uint64_t key;

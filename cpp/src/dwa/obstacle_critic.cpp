@@ -139,7 +139,7 @@ ObstacleCritic::ClearZone ObstacleCritic::clearZone(const Costmap& map) const {
 
 namespace {
 
-constexpr int kMemoBits = 14;
+constexpr int kMemoBits = ObstacleCritic::OutlineMemo::kBits;
 
 struct MemoTable {
   std::vector<ObstacleCritic::OutlineMemo::Slot> slots;
@@ -179,10 +179,9 @@ ObstacleCritic::OutlineMemo::OutlineMemo(const Costmap& map, const ObstacleCriti
   }
   epoch_ = t.epoch;
   slots_ = t.slots.data();
-}
-
-ObstacleCritic::OutlineMemo::Slot& ObstacleCritic::OutlineMemo::slot(std::uint64_t key) const {
-  return slots_[(key * 0x9E3779B97F4A7C15ull) >> (64 - kMemoBits)];
+  enabled_ =
+      footprint.size() <= 4 &&
+      static_cast<std::size_t>(map.width()) * static_cast<std::size_t>(map.height()) <= 65536;
 }
 
 bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, const Pose2D& pose,
@@ -198,10 +197,17 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, con
     const double wy = pose.y + s * poly[i].x + c * poly[i].y;
     if (!locate.toCell(wx, wy, v[2 * i], v[2 * i + 1])) return false;
   }
+  // The outline of the last clear pose again (consecutive steps often keep their cells).
+  bool same = last_clear.count == n;
+  for (std::size_t i = 0; same && i < 2 * n; ++i) same = v[i] == last_clear.cells[i];
+  if (same) {
+    for (std::size_t i = 0; i < n; ++i)
+      probed = std::min(probed, map.distanceAt(v[2 * i], v[2 * i + 1]));
+    return true;
+  }
   OutlineMemo::Slot* slot = nullptr;
   std::uint64_t key = 0;
-  if (memo != nullptr && n <= 4 &&
-      static_cast<std::size_t>(map.width()) * static_cast<std::size_t>(map.height()) <= 65536) {
+  if (memo != nullptr && memo->enabled()) {
     for (std::size_t i = 0; i < n; ++i)
       key |= static_cast<std::uint64_t>(map.index(v[2 * i], v[2 * i + 1])) << (16 * i);
     slot = &memo->slot(key);

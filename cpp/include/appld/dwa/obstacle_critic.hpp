@@ -82,12 +82,18 @@ class APPLD_API ObstacleCritic {
       std::uint32_t epoch;
       float probed;  // < 0: not clear
     };
-    Slot& slot(std::uint64_t key) const;
+    static constexpr int kBits = 14;
+    Slot& slot(std::uint64_t key) const {
+      return slots_[(key * 0x9E3779B97F4A7C15ull) >> (64 - kBits)];
+    }
     std::uint32_t epoch() const { return epoch_; }
+    // Whether this map's cell indices fit a key's 16 bits.
+    bool enabled() const { return enabled_; }
 
    private:
     std::uint32_t epoch_;
     Slot* slots_;
+    bool enabled_;
   };
 
   // Whether the footprint at `pose`, whose centre lies in cell (cx, cy) at distance

@@ -1,0 +1,65 @@
+// CellLocator (the DWA's division-free worldToCell) against Costmap::worldToCell: the
+// same cell, or the same refusal, for random points, points on and next to cell
+// boundaries and the map's edges, and points far off the map.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "appld/dwa/cell_locator.hpp"
+
+namespace {
+
+void expectSame(const appld::Costmap& map, const appld::dwa::CellLocator& locate, double x,
+                double y) {
+  int ax = -7, ay = -7, bx = -7, by = -7;
+  const bool a = map.worldToCell(x, y, ax, ay);
+  const bool b = locate.toCell(x, y, bx, by);
+  ASSERT_EQ(a, b) << x << " " << y;
+  if (a) {
+    ASSERT_EQ(ax, bx) << x << " " << y;
+    ASSERT_EQ(ay, by) << x << " " << y;
+  }
+}
+
+TEST(DwaCellLocator, MatchesWorldToCell) {
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double resolutions[] = {0.05, 0.1, 0.025, 0.03, 1.0 / 3.0, 0.07};
+  for (double res : resolutions) {
+    for (int m = 0; m < 20; ++m) {
+      const int w = 1 + static_cast<int>(u(rng) * 300), h = 1 + static_cast<int>(u(rng) * 300);
+      const appld::Point2 origin{(u(rng) - 0.5) * 40.0, (u(rng) - 0.5) * 40.0};
+      const appld::Costmap map(std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h, 0), w, h,
+                               res, origin);
+      const appld::dwa::CellLocator locate(map, 1.0 / map.resolution());
+      for (int k = 0; k < 2000; ++k) {
+        // Anywhere around the map.
+        expectSame(map, locate, origin.x + (u(rng) * 1.4 - 0.2) * w * res,
+                   origin.y + (u(rng) * 1.4 - 0.2) * h * res);
+        // On a cell boundary (or the map's edge), and a few ulps either side.
+        const int i = static_cast<int>(u(rng) * (w + 1)), j = static_cast<int>(u(rng) * (h + 1));
+        const double bx = origin.x + i * res, by = origin.y + j * res;
+        for (int step = -3; step <= 3; ++step) {
+          double x = bx, y = by;
+          for (int s = 0; s < std::abs(step); ++s) {
+            x = std::nextafter(x, step > 0 ? 1e300 : -1e300);
+            y = std::nextafter(y, step > 0 ? 1e300 : -1e300);
+          }
+          expectSame(map, locate, x, y);
+          expectSame(map, locate, x, origin.y + (j + 0.5) * res);
+          expectSame(map, locate, origin.x + (i + 0.5) * res, y);
+        }
+      }
+      const double inf = std::numeric_limits<double>::infinity();
+      for (double far : {1e12, -1e12, 1e300, -1e300, inf, -inf, std::nan("")}) {
+        expectSame(map, locate, far, origin.y + 0.5 * res);
+        expectSame(map, locate, origin.x + 0.5 * res, far);
+      }
+    }
+  }
+}
+
+}  // namespace

@@ -7,7 +7,13 @@
 namespace appld::dwa {
 
 ObstacleCritic::ObstacleCritic(const Footprint& footprint, const InflationModel& inflation)
-    : footprint_(footprint), inflation_(inflation) {}
+    : footprint_(footprint), inflation_(inflation) {
+  const std::vector<Point2>& poly = footprint_.polygon();
+  for (std::size_t i = 0; i < 4 && i < poly.size(); ++i) {
+    quad_x_[i] = poly[i].x;
+    quad_y_[i] = poly[i].y;
+  }
+}
 
 namespace {
 
@@ -192,19 +198,18 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, con
   constexpr std::size_t kMax = ClearOutline::kMaxVertices;
   int v[2 * kMax];
   const std::size_t n = std::min(poly.size(), kMax);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double wx = pose.x + c * poly[i].x - s * poly[i].y;
-    const double wy = pose.y + s * poly[i].x + c * poly[i].y;
-    if (!locate.toCell(wx, wy, v[2 * i], v[2 * i + 1])) return false;
+  if (n != 4 || !locate.fourCells(pose.x, pose.y, c, s, quad_x_, quad_y_, v)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double wx = pose.x + c * poly[i].x - s * poly[i].y;
+      const double wy = pose.y + s * poly[i].x + c * poly[i].y;
+      if (!locate.toCell(wx, wy, v[2 * i], v[2 * i + 1])) return false;
+    }
   }
-  // The outline of the last clear pose again (consecutive steps often keep their cells).
+  // The outline of the last clear pose again (consecutive steps often keep their cells);
+  // `probed` already holds its vertices' distances.
   bool same = last_clear.count == n;
   for (std::size_t i = 0; same && i < 2 * n; ++i) same = v[i] == last_clear.cells[i];
-  if (same) {
-    for (std::size_t i = 0; i < n; ++i)
-      probed = std::min(probed, map.distanceAt(v[2 * i], v[2 * i + 1]));
-    return true;
-  }
+  if (same) return true;
   OutlineMemo::Slot* slot = nullptr;
   std::uint64_t key = 0;
   if (memo != nullptr && memo->enabled()) {

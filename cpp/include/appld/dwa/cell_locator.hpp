@@ -40,6 +40,31 @@ class CellLocator {
     return map_.worldToCell(x, y, cx, cy);
   }
 
+  // The cells (x0, y0, x1, y1, ...) of the four points (x, y) + R(c, s) (px[i], py[i]),
+  // computed as ObstacleCritic's outline does, when every one is decided by the product
+  // (the common case: one test for all, no branch per point); false leaves the caller to
+  // locate them one by one.
+  bool fourCells(double x, double y, double c, double s, const double* px, const double* py,
+                 int* v) const {
+    double f[8];
+    for (int i = 0; i < 4; ++i) {
+      f[2 * i] = (x + c * px[i] - s * py[i] - ox_) * inv_;
+      f[2 * i + 1] = (y + s * px[i] + c * py[i] - oy_) * inv_;
+    }
+    bool ok = true;
+    for (int i = 0; i < 8; ++i) {
+      const double limit = (i & 1) ? h_ - kMargin : w_ - kMargin;
+      ok &= f[i] > kMargin && f[i] < limit && f[i] < 1e4;
+    }
+    if (!ok) return false;
+    for (int i = 0; i < 8; ++i) {
+      v[i] = static_cast<int>(f[i]);
+      const double r = f[i] - v[i];
+      ok &= r > kMargin && r < 1.0 - kMargin;
+    }
+    return ok;
+  }
+
  private:
   static constexpr double kMargin = 1e-9;
   const Costmap& map_;

@@ -135,6 +135,8 @@ class APPLD_API ObstacleCritic {
 
   Footprint footprint_;
   InflationModel inflation_;
+  // The first four vertices, for CellLocator::fourCells.
+  double quad_x_[4] = {0, 0, 0, 0}, quad_y_[4] = {0, 0, 0, 0};
 };
 
 }  // namespace appld::dwa

@@ -7,6 +7,10 @@
 // rollout's cost. Far from obstacles and the map's edges, the steps a rollout takes
 // before its centre can come within the footprint's reach of an obstacle (or its
 // blocked cells) are legal and reach the plan, so they are generated but not checked.
+// The outlines checked are memoised by their vertex cells (ObstacleCritic::OutlineMemo)
+// for as long as the screens stay on one map: the rollouts of a cycle fan out from one
+// pose, so most outlines were met by a neighbouring sample already (about 4 in 5 in the
+// maze replay), and a cycle on the same costmap as the last one reuses them too.
 #pragma once
 
 #include "appld/costmap.hpp"

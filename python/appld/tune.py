@@ -8,7 +8,6 @@ result in closed loop. Several demonstrations tune into one model.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import time
 import warnings
@@ -18,7 +17,7 @@ import numpy as np
 from appld.learn.cluster import MERGE_THRESHOLD, cluster_segments
 from appld.learn.context import train_context_classifier
 from appld.learn.features import FeatureSpec
-from appld.learn.optimize import optimize
+from appld.learn.optimize import After, optimize_all
 from appld.learn.replay import bc_loss, matching
 from appld.learn.segment import segment as champ_segment
 from appld.learn.validate import ValidationConfig, validate_contexts, validate_course
@@ -189,12 +188,10 @@ def tune(
     members = [[p for p, label in zip(pieces, labels) if label == k] for k in range(k_total)]
 
     defaults = planner_preset(planner, "default", robot)
-    search = functools.partial(
-        optimize,
-        demos if several else demo,
-        planner,
+    common = dict(
+        demo=demos if several else demo,
+        planner=planner,
         robot=robot,
-        workers=workers,
         restarts=restarts,
         sigma0=sigma0,
         epsilon=epsilon,
@@ -208,29 +205,36 @@ def tune(
 
     if k_total == 1:
         # One context is the no-context problem: the paper reports them as one.
-        only = search(where(0), seed=seed, max_evals=max_evals, starts=[defaults], label="context 1/1")
+        job = dict(common, segments=where(0), seed=seed, max_evals=max_evals, starts=[defaults])
+        (only,) = optimize_all([dict(job, label="context 1/1")], workers=workers)
         results = [only]
         whole = only
     else:
-        # The whole demonstration's θ first: each context's search then starts from the
-        # better of it and the defaults.
-        whole = search(
-            None,
-            seed=seed + _NO_CONTEXT_SEED_OFFSET,
-            max_evals=no_context_evals,
-            starts=[defaults],
-            label="no context",
-        )
-        results = [
-            search(
-                where(k),
+        # The whole demonstration's θ (search 0) and the contexts' on one pool: each
+        # context's search evaluates the box's midpoint and the defaults while the first
+        # runs, then starts from the best of them and its answer.
+        jobs = [
+            dict(
+                common,
+                segments=None,
+                seed=seed + _NO_CONTEXT_SEED_OFFSET,
+                max_evals=no_context_evals,
+                starts=[defaults],
+                label="no context",
+            )
+        ]
+        jobs += [
+            dict(
+                common,
+                segments=where(k),
                 seed=seed + k,
                 max_evals=max_evals,
-                starts=[defaults, whole.params],
+                starts=[defaults, After(0)],
                 label=f"context {k + 1}/{k_total}",
             )
             for k in range(k_total)
         ]
+        whole, *results = optimize_all(jobs, workers=workers)
     searches = results + ([whole] if k_total > 1 else [])
     flat = all(r.evaluations > 1 and r.worst_loss == r.loss for r in searches)
     if flat:

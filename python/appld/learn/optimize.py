@@ -13,12 +13,14 @@ evaluated once.
 
 from __future__ import annotations
 
+import heapq
+import itertools
 import math
 import os
 import sys
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 
 import cma
@@ -93,8 +95,19 @@ class _Objective:
     def unit(self, theta) -> np.ndarray:
         return (np.asarray(theta, dtype=float) - self.lower) / (self.upper - self.lower)
 
+    def unknown(self, keys) -> list:
+        """The distinct keys (see `_key`) among `keys` not evaluated yet, in order."""
+        with self._memo_lock:
+            return list(dict.fromkeys(k for k in keys if k not in self._memo))
+
+    def known(self, keys) -> list:
+        with self._memo_lock:
+            return [self._memo[k] for k in keys]
+
     def loss_of_theta(self, theta) -> float:
-        key = tuple(float(v) for v in theta)
+        return self.loss_of_key(_key(theta))
+
+    def loss_of_key(self, key) -> float:
         with self._memo_lock:
             if key in self._memo:
                 return self._memo[key]
@@ -169,87 +182,216 @@ def _param_dict(spec, theta) -> dict:
     return {p.name: (int(v) if p.integer else float(v)) for p, v in zip(spec, theta)}
 
 
-def optimize(
-    demo,
-    planner: str = "dwa",
-    segments=None,
-    *,
-    seed: int = 0,
-    workers: int | None = None,
-    max_evals: int = 200,
-    popsize: int | None = None,
-    sigma0: float = 0.3,
-    tol: float = 1e-4,
-    patience: int = 8,
-    restarts: int | None = None,
-    starts=(),
-    epsilon: float | None = None,
-    weights=None,
-    progress: bool | None = None,
-    label: str = "",
-    archive_size: int = 32,
-    robot=None,
-) -> OptimizeResult:
+class After:
+    """A start that is another search's answer: the parameters found by search `index` of
+    the same `optimize_all` call. The search that needs it evaluates its other starts,
+    then waits for that search to end (which depends on nothing but that search's own
+    inputs, so the result does not depend on the scheduling)."""
+
+    def __init__(self, index: int):
+        if isinstance(index, bool) or not isinstance(index, (int, np.integer)) or index < 0:
+            raise ValueError(f"After needs a search index >= 0, got {index!r}")
+        self.index = int(index)
+
+    def __repr__(self):
+        return f"After({self.index})"
+
+
+def optimize(demo, planner: str = "dwa", segments=None, *, workers: int | None = None, **kwargs) -> OptimizeResult:
     """CMA-ES for the parameters of `planner` minimising the BC loss on `segments`
     (a list of (t0, t1); the whole demonstration when None), weighted by each
     segment's number of demonstrated commands. `demo` may be a list of demonstrations:
     `segments` then lists (demonstration index, t0, t1), or None for all of every one.
+    The other keywords are `_search`'s (seed, max_evals, popsize, sigma0, tol, patience,
+    restarts, starts, epsilon, weights, progress, label, archive_size, robot); see there.
+    Evaluations run on `workers` threads (None: one per core)."""
+    return optimize_all([dict(kwargs, demo=demo, planner=planner, segments=segments)], workers=workers)[0]
 
-    The box's midpoint (the paper's start) and every θ in `starts` (name → value mappings
-    or full vectors, e.g. the defaults and a solution found elsewhere) are evaluated
-    first, and each of these points, best first, centres one CMA-ES run over the
-    continuous parameters with the point's own integer sample counts: the sample counts
-    make the loss multimodal, and a search that may change them early leaves a good
-    start's neighbourhood before it has found its best (on the planted curve, 0.031
-    against 0.0096 in 150 evaluations from the defaults). A run ends when pycma stops it
-    or when its best loss has not fallen by more than `tol` for `patience` generations;
-    these runs share half of the budget. Then runs over every parameter restart from the
-    best θ so far with twice the population each time (IPOP). The search ends when
-    `max_evals` distinct evaluations are spent (a generation that would exceed it is not
-    run), after `restarts` restarts (None: no limit), when the loss reaches 0, or when two
-    IPOP runs in a row found nothing better (the loss is flat). The planner runs on
-    `robot` (None: the kind's built-in robot), whose space bounds the search."""
-    if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
-        raise ValueError(f"max_evals must be a positive integer, got {max_evals!r}")
-    if restarts is not None and (not isinstance(restarts, (int, np.integer)) or restarts < 0):
-        raise ValueError(f"restarts must be None or an integer >= 0, got {restarts!r}")
-    if not 0 < sigma0 <= 1:
-        raise ValueError(f"sigma0 is relative to the unit box and must lie in (0, 1], got {sigma0}")
-    if not isinstance(patience, (int, np.integer)) or patience < 1:
-        raise ValueError(f"patience must be a positive integer, got {patience!r}")
-    objective = _Objective(_pieces(demo, segments), planner, epsilon, weights, robot)
+
+def optimize_all(jobs, *, workers: int | None = None) -> list:
+    """Several independent searches on one pool of `workers` threads: `jobs` lists the
+    keyword arguments of `optimize` (demo, planner, segments, seed, max_evals, …) per
+    search; a start may be `After(i)`, the answer of search i. A worker takes the next
+    candidate of whichever search has one waiting (searches earlier in `jobs` first), so
+    a slow candidate of one search does not leave the other workers idle while the rest
+    of its generation is done. Each search sees only its own losses, in the order it
+    asked for them: the results do not depend on `workers` or on timing. Returns the
+    OptimizeResults in the order of `jobs`."""
     workers = default_workers() if workers is None else int(workers)
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
-    n = len(objective.spec)
-    initial = [objective.theta(np.full(n, 0.5))]
-    initial += [objective.snap(param_vector(planner, s, spec=objective.spec)) for s in starts]
-    started = time.perf_counter()
-    bar = progress_bar(max_evals, label or "tuning", progress)
-    best_theta, best_loss, curve, generations, runs = None, math.inf, [], 0, 0
+    searches = [_Search(**job) for job in jobs]
+    for i, s in enumerate(searches):
+        for start in s.starts:
+            if isinstance(start, After) and not (start.index < len(searches) and start.index != i):
+                raise ValueError(f"search {i}: {start!r} names no other search of the {len(searches)}")
+    return _drive(searches, workers)
 
-    def evaluate(pool, thetas):
-        nonlocal best_theta, best_loss
-        before = objective.evaluations
-        losses = list(pool.map(objective.loss_of_theta, thetas))
-        k = int(np.argmin(losses))
-        if losses[k] < best_loss:
-            best_loss, best_theta = losses[k], thetas[k]
-        curve.append((objective.evaluations, float(best_loss)))
-        if bar is not None:
-            bar.update(objective.evaluations - before)
-            bar.set_postfix(best=f"{best_loss:.4f}")
-        return losses
 
+def _drive(searches, workers) -> list:
+    """Runs the searches' generators to their ends, evaluating the candidates they ask
+    for on `workers` threads, at most `workers` evaluations in flight (so the lowest
+    index's candidates go first whenever a worker frees up)."""
+    results = [None] * len(searches)
+    gens = [s.run() for s in searches]
+    waiting = {}  # search → the search whose result it waits for
+    batches = {}  # search → (its keys in order, keys still to evaluate)
+    ready = []  # heap of (search, order, key) to evaluate
+    inflight = {}
+    order = itertools.count()
+
+    def advance(i, value):
+        while True:
+            try:
+                request = gens[i].send(value)
+            except StopIteration as stop:
+                results[i] = stop.value
+                for j in [j for j, k in waiting.items() if k == i]:
+                    del waiting[j]
+                    advance(j, results[i].params)
+                return
+            if isinstance(request, After):
+                if results[request.index] is None:
+                    waiting[i] = request.index
+                    return
+                value = results[request.index].params
+                continue
+            keys = [_key(t) for t in request]
+            todo = searches[i].objective.unknown(keys)
+            if not todo:
+                value = searches[i].objective.known(keys)
+                continue
+            batches[i] = (keys, set(todo))
+            for key in todo:
+                heapq.heappush(ready, (i, next(order), key))
+            return
+
+    pool = ThreadPoolExecutor(max_workers=workers)
     try:
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            first = initial[: max(1, max_evals)]
-            first_losses = evaluate(pool, first)
-            centres = []
-            for i in sorted(range(len(first)), key=lambda i: first_losses[i]):
-                if not any(np.array_equal(first[i], c) for c in centres):
-                    centres.append(first[i])
-            base_pop = popsize or 4 + int(3 * math.log(n))
+        for i in range(len(gens)):
+            advance(i, None)
+        while ready or inflight:
+            while ready and len(inflight) < workers:
+                i, _, key = heapq.heappop(ready)
+                inflight[pool.submit(searches[i].objective.loss_of_key, key)] = (i, key)
+            done, _ = wait(list(inflight), return_when=FIRST_COMPLETED)
+            for future in sorted(done, key=lambda f: inflight[f]):
+                i, key = inflight.pop(future)
+                future.result()  # raises the evaluation's error, if any
+                keys, todo = batches[i]
+                todo.discard(key)
+                if not todo:
+                    del batches[i]
+                    advance(i, searches[i].objective.known(keys))
+        if waiting:
+            raise ValueError(f"searches {sorted(waiting)} wait for each other's results")
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+        for g in gens:
+            g.close()
+    return results
+
+
+def _key(theta) -> tuple:
+    return tuple(float(v) for v in theta)
+
+
+class _Search:
+    """One search's inputs, checked, and its generator (`run`)."""
+
+    def __init__(
+        self,
+        demo,
+        planner: str = "dwa",
+        segments=None,
+        *,
+        seed: int = 0,
+        max_evals: int = 200,
+        popsize: int | None = None,
+        sigma0: float = 0.3,
+        tol: float = 1e-4,
+        patience: int = 8,
+        restarts: int | None = None,
+        starts=(),
+        epsilon: float | None = None,
+        weights=None,
+        progress: bool | None = None,
+        label: str = "",
+        archive_size: int = 32,
+        robot=None,
+    ):
+        """The box's midpoint (the paper's start) and every θ in `starts` (name → value
+        mappings, full vectors or `After(i)`, e.g. the defaults and a solution found
+        elsewhere) are evaluated first, and each of these points, best first, centres one
+        CMA-ES run over the continuous parameters with the point's own integer sample
+        counts: the sample counts make the loss multimodal, and a search that may change
+        them early leaves a good start's neighbourhood before it has found its best (on
+        the planted curve, 0.031 against 0.0096 in 150 evaluations from the defaults). A
+        run ends when pycma stops it or when its best loss has not fallen by more than
+        `tol` for `patience` generations; these runs share half of the budget. Then runs
+        over every parameter restart from the best θ so far with twice the population
+        each time (IPOP). The search ends when `max_evals` distinct evaluations are spent
+        (a generation that would exceed it is not run), after `restarts` restarts (None:
+        no limit), when the loss reaches 0, or when two IPOP runs in a row found nothing
+        better (the loss is flat). The planner runs on `robot` (None: the kind's built-in
+        robot), whose space bounds the search."""
+        if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
+            raise ValueError(f"max_evals must be a positive integer, got {max_evals!r}")
+        if restarts is not None and (not isinstance(restarts, (int, np.integer)) or restarts < 0):
+            raise ValueError(f"restarts must be None or an integer >= 0, got {restarts!r}")
+        if not 0 < sigma0 <= 1:
+            raise ValueError(f"sigma0 is relative to the unit box and must lie in (0, 1], got {sigma0}")
+        if not isinstance(patience, (int, np.integer)) or patience < 1:
+            raise ValueError(f"patience must be a positive integer, got {patience!r}")
+        self.objective = _Objective(_pieces(demo, segments), planner, epsilon, weights, robot)
+        self.planner = planner
+        self.starts = [
+            s if isinstance(s, After) else self.objective.snap(param_vector(planner, s, spec=self.objective.spec))
+            for s in starts
+        ]
+        self.seed, self.max_evals, self.popsize, self.sigma0 = seed, max_evals, popsize, sigma0
+        self.tol, self.patience, self.restarts = tol, patience, restarts
+        self.progress, self.label, self.archive_size = progress, label, archive_size
+
+    def run(self):
+        """The search as a generator: yields a list of θs to evaluate (and receives their
+        losses, in order) or an `After` (and receives that search's parameters); returns
+        the OptimizeResult."""
+        objective, max_evals, seed, sigma0, tol = self.objective, self.max_evals, self.seed, self.sigma0, self.tol
+        patience, restarts = self.patience, self.restarts
+        n = len(objective.spec)
+        started = time.perf_counter()
+        bar = progress_bar(max_evals, self.label or "tuning", self.progress)
+        best_theta, best_loss, curve, generations, runs = None, math.inf, [], 0, 0
+
+        def evaluate(thetas):
+            nonlocal best_theta, best_loss
+            before = objective.evaluations
+            losses = yield thetas
+            k = int(np.argmin(losses))
+            if losses[k] < best_loss:
+                best_loss, best_theta = losses[k], thetas[k]
+            if bar is not None:
+                bar.update(objective.evaluations - before)
+                bar.set_postfix(best=f"{best_loss:.4f}")
+            return losses
+
+        try:
+            # The midpoint and the given starts, as many as the budget allows; those that
+            # wait for another search are evaluated after the others.
+            slots = [objective.theta(np.full(n, 0.5))] + list(self.starts[: max(0, max_evals - 1)])
+            losses = yield from evaluate([t for t in slots if not isinstance(t, After)])
+            loss_of = dict(zip([i for i, t in enumerate(slots) if not isinstance(t, After)], losses))
+            for i, s in enumerate(slots):
+                if isinstance(s, After):
+                    slots[i] = objective.snap(param_vector(self.planner, (yield s), spec=objective.spec))
+                    loss_of[i] = (yield from evaluate([slots[i]]))[0]
+            curve.append((objective.evaluations, float(best_loss)))
+            centres = []  # best first, ties in the order of the starts
+            for i in sorted(range(len(slots)), key=loss_of.__getitem__):
+                if not any(np.array_equal(slots[i], c) for c in centres):
+                    centres.append(slots[i])
+            base_pop = self.popsize or 4 + int(3 * math.log(n))
             flat_runs = 0
             while objective.evaluations < max_evals and best_loss > 0 and flat_runs < 2:
                 if restarts is not None and runs > restarts:
@@ -296,7 +438,8 @@ def optimize(
                     thetas = [objective.theta(full(z)) for z in zs]
                     if objective.evaluations + objective.unseen(thetas) > max_evals:
                         break
-                    losses = evaluate(pool, thetas)
+                    losses = yield from evaluate(thetas)
+                    curve.append((objective.evaluations, float(best_loss)))
                     es.tell(zs, losses)
                     generations += 1
                     if min(losses) < run_best - tol:
@@ -307,17 +450,17 @@ def optimize(
                     break  # not even one generation fitted in what is left
                 if runs > len(centres):
                     flat_runs = flat_runs + 1 if best_loss >= run_start_loss else 0
-    finally:
-        if bar is not None:
-            bar.close()
-    return OptimizeResult(
-        _param_dict(objective.spec, best_theta),
-        float(best_loss),
-        objective.evaluations,
-        generations,
-        curve,
-        runs,
-        time.perf_counter() - started,
-        [(loss, _param_dict(objective.spec, theta)) for loss, theta in objective.best(archive_size)],
-        objective.worst(),
-    )
+        finally:
+            if bar is not None:
+                bar.close()
+        return OptimizeResult(
+            _param_dict(objective.spec, best_theta),
+            float(best_loss),
+            objective.evaluations,
+            generations,
+            curve,
+            runs,
+            time.perf_counter() - started,
+            [(loss, _param_dict(objective.spec, theta)) for loss, theta in objective.best(self.archive_size)],
+            objective.worst(),
+        )

@@ -86,6 +86,26 @@ def _pieces_loss(demos, planner, pieces, epsilon, weights, robot=None) -> float:
     return float(np.dot(losses, counts) / sum(counts))
 
 
+_SPEED_LIMITS = ("max_vel_x", "max_vel_lin")
+"""The planners' linear speed limits (DWA's, e-band's)."""
+
+
+def _top_speed(demo, t0, t1) -> float:
+    """The largest |v| demonstrated in [t0, t1) (0 without a command there)."""
+    i0, i1 = np.searchsorted(demo.cmd_times, [t0, t1], side="left")
+    v = np.abs(np.asarray(demo.commands)[i0:i1, 0])
+    return float(v.max()) if len(v) else 0.0
+
+
+def _with_top_speed(params, spec, top) -> dict:
+    """`params` with its speed limit at `top` (inside the limit's bounds)."""
+    out = dict(params)
+    for p in spec:
+        if p.name in _SPEED_LIMITS and top > 0:
+            out[p.name] = float(np.clip(top, p.lower, p.upper))
+    return out
+
+
 def _check_scans(demos) -> dict:
     """The scan geometry every demonstration shares (the classifier reads one kind of scan)."""
     scans = [
@@ -203,9 +223,17 @@ def tune(
         """Context k's segments as `optimize` takes them."""
         return [p if several else p[1:] for p in members[k]]
 
+    def at_speed(stretches):
+        """The defaults with the speed limit at the demonstrator's top speed on
+        `stretches` ((demonstration index, t0, t1)): a planner slower than the
+        demonstrator cannot imitate it, and the top speed is in the commands."""
+        top = max((_top_speed(demos[i], a, b) for i, a, b in stretches), default=0.0)
+        return _with_top_speed(defaults, spec, top)
+
     if k_total == 1:
         # One context is the no-context problem: the paper reports them as one.
-        job = dict(common, segments=where(0), seed=seed, max_evals=max_evals, starts=[defaults])
+        starts = [defaults, at_speed(members[0])]
+        job = dict(common, segments=where(0), seed=seed, max_evals=max_evals, starts=starts)
         (only,) = optimize_all([dict(job, label="context 1/1")], workers=workers)
         results = [only]
         whole = only
@@ -219,7 +247,7 @@ def tune(
                 segments=None,
                 seed=seed + _NO_CONTEXT_SEED_OFFSET,
                 max_evals=no_context_evals,
-                starts=[defaults],
+                starts=[defaults, at_speed([(i, -math.inf, math.inf) for i in range(len(demos))])],
                 label="no context",
             )
         ]
@@ -229,7 +257,7 @@ def tune(
                 segments=where(k),
                 seed=seed + k,
                 max_evals=max_evals,
-                starts=[defaults, After(0)],
+                starts=[defaults, After(0), at_speed(members[k])],
                 label=f"context {k + 1}/{k_total}",
             )
             for k in range(k_total)

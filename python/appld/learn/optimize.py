@@ -13,6 +13,7 @@ evaluated once.
 
 from __future__ import annotations
 
+import contextlib
 import heapq
 import itertools
 import math
@@ -60,27 +61,20 @@ def default_workers() -> int:
     return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
 
 
-class _Objective:
-    """The BC loss of a unit-box point, evaluated on one or more stretches of one or more
-    demonstrations: `pieces` lists (demonstration, (t0, t1) or None for all of it)."""
+class _Space:
+    """A search's parameter space (`spec`: the planner's parameter specs) and the memo of
+    its evaluated θs; `loss(θ)` is the objective (a subclass's)."""
 
-    def __init__(self, pieces, kind, epsilon, weights, robot=None):
-        self.pieces, self.kind, self.robot = pieces, kind, robot
-        self.epsilon, self.weights = epsilon, weights
-        self.spec = planner_spec(kind, robot)
-        self.lower = np.array([p.lower for p in self.spec])
-        self.upper = np.array([p.upper for p in self.spec])
-        self.integer = np.array([p.integer for p in self.spec])
-        self._local = threading.local()
+    def __init__(self, spec):
+        self.spec = spec
+        self.lower = np.array([p.lower for p in self.spec], dtype=float)
+        self.upper = np.array([p.upper for p in self.spec], dtype=float)
+        self.integer = np.array([p.integer for p in self.spec], dtype=bool)
         self._memo: dict = {}
         self._memo_lock = threading.Lock()
-        counts = [len(d.cmd_times) if seg is None else d.command_count(*seg) for d, seg in pieces]
-        self.counts = np.array(counts, dtype=float)
-        if self.counts.sum() == 0:
-            raise ValueError("the segments hold no demonstrated command")
-        robot_json = LocalPlanner(kind=kind, robot=robot).robot
-        for d, _ in pieces:
-            replay_cache(d, kind, robot_json)  # build the shared caches once, before the threads start
+
+    def loss(self, theta: np.ndarray) -> float:
+        raise NotImplementedError
 
     def theta(self, z) -> np.ndarray:
         z = np.clip(np.asarray(z, dtype=float), 0.0, 1.0)
@@ -111,15 +105,7 @@ class _Objective:
         with self._memo_lock:
             if key in self._memo:
                 return self._memo[key]
-        planner = getattr(self._local, "planner", None)
-        if planner is None:
-            planner = self._local.planner = LocalPlanner(kind=self.kind, robot=self.robot)
-        planner.set_params(np.array(key))
-        losses = [
-            bc_loss(d, planner, None, seg, self.epsilon, self.weights) if n else 0.0
-            for (d, seg), n in zip(self.pieces, self.counts)
-        ]
-        loss = float(np.dot(losses, self.counts) / self.counts.sum())
+        loss = float(self.loss(np.array(key)))
         with self._memo_lock:
             self._memo[key] = loss
         return loss
@@ -143,6 +129,35 @@ class _Objective:
         with self._memo_lock:
             items = sorted((loss, theta) for theta, loss in self._memo.items())
         return [(float(loss), np.array(theta)) for loss, theta in items[:count]]
+
+
+class _Objective(_Space):
+    """The BC loss of a θ, evaluated on one or more stretches of one or more
+    demonstrations: `pieces` lists (demonstration, (t0, t1) or None for all of it)."""
+
+    def __init__(self, pieces, kind, epsilon, weights, robot=None):
+        super().__init__(planner_spec(kind, robot))
+        self.pieces, self.kind, self.robot = pieces, kind, robot
+        self.epsilon, self.weights = epsilon, weights
+        self._local = threading.local()
+        counts = [len(d.cmd_times) if seg is None else d.command_count(*seg) for d, seg in pieces]
+        self.counts = np.array(counts, dtype=float)
+        if self.counts.sum() == 0:
+            raise ValueError("the segments hold no demonstrated command")
+        robot_json = LocalPlanner(kind=kind, robot=robot).robot
+        for d, _ in pieces:
+            replay_cache(d, kind, robot_json)  # build the shared caches once, before the threads start
+
+    def loss(self, theta):
+        planner = getattr(self._local, "planner", None)
+        if planner is None:
+            planner = self._local.planner = LocalPlanner(kind=self.kind, robot=self.robot)
+        planner.set_params(theta)
+        losses = [
+            bc_loss(d, planner, None, seg, self.epsilon, self.weights) if n else 0.0
+            for (d, seg), n in zip(self.pieces, self.counts)
+        ]
+        return float(np.dot(losses, self.counts) / self.counts.sum())
 
 
 def _pieces(demo, segments) -> list:
@@ -197,7 +212,9 @@ class After:
         return f"After({self.index})"
 
 
-def optimize(demo, planner: str = "dwa", segments=None, *, workers: int | None = None, **kwargs) -> OptimizeResult:
+def optimize(
+    demo, planner: str = "dwa", segments=None, *, workers: int | None = None, **kwargs
+) -> OptimizeResult:
     """CMA-ES for the parameters of `planner` minimising the BC loss on `segments`
     (a list of (t0, t1); the whole demonstration when None), weighted by each
     segment's number of demonstrated commands. `demo` may be a list of demonstrations:
@@ -319,6 +336,12 @@ class _Search:
         label: str = "",
         archive_size: int = 32,
         robot=None,
+        start_share: float = 0.4,
+        start_sigma: float | None = 0.15,
+        start_runs: int | None = 2,
+        polish_share: float = 0.3,
+        polish_step: float = 0.05,
+        ipop: bool = True,
     ):
         """The box's midpoint (the paper's start) and every θ in `starts` (name → value
         mappings, full vectors or `After(i)`, e.g. the defaults and a solution found
@@ -343,26 +366,99 @@ class _Search:
             raise ValueError(f"sigma0 is relative to the unit box and must lie in (0, 1], got {sigma0}")
         if not isinstance(patience, (int, np.integer)) or patience < 1:
             raise ValueError(f"patience must be a positive integer, got {patience!r}")
-        self.objective = _Objective(_pieces(demo, segments), planner, epsilon, weights, robot)
+        # (A _Space stands for the demonstration in tests: a synthetic objective.)
+        if isinstance(demo, _Space):
+            self.objective = demo
+        else:
+            self.objective = _Objective(_pieces(demo, segments), planner, epsilon, weights, robot)
         self.planner = planner
         self.starts = [
-            s if isinstance(s, After) else self.objective.snap(param_vector(planner, s, spec=self.objective.spec))
+            s
+            if isinstance(s, After)
+            else self.objective.snap(param_vector(planner, s, spec=self.objective.spec))
             for s in starts
         ]
         self.seed, self.max_evals, self.popsize, self.sigma0 = seed, max_evals, popsize, sigma0
         self.tol, self.patience, self.restarts = tol, patience, restarts
         self.progress, self.label, self.archive_size = progress, label, archive_size
+        self.start_share, self.start_sigma, self.start_runs = start_share, start_sigma, start_runs
+        self.polish_share, self.polish_step, self.ipop = polish_share, polish_step, ipop
+        self._state = None  # numpy's global random state while this search's pycma runs
+
+    @contextlib.contextmanager
+    def _random(self):
+        """pycma draws from numpy's global generator (and seeds it when a run starts):
+        while the searches interleave, each one's draws come from its own state, so its
+        stream does not depend on what the others drew in between."""
+        outer = np.random.get_state()
+        if self._state is not None:
+            np.random.set_state(self._state)
+        try:
+            yield
+        finally:
+            self._state = np.random.get_state()
+            np.random.set_state(outer)
+
+    def _polish(self, best, evaluate, curve, limit):
+        """Compass search around the incumbent: each poll tries every parameter one step
+        up and one step down (integers by whole counts), moves to the best improvement
+        and doubles that parameter's step, or halves every step when none improves."""
+        objective = self.objective
+        n = len(objective.spec)
+        span = objective.upper - objective.lower
+        step = np.where(
+            objective.integer, np.maximum(1.0, np.round(self.polish_step * span)), self.polish_step * span
+        )
+        floor = np.where(objective.integer, 1.0, 1e-3 * span)
+        while objective.evaluations < limit:
+            theta, loss = best()
+            if loss <= 0:
+                return
+            cands = []
+            for d in range(n):
+                for sign in (1.0, -1.0):
+                    t = theta.copy()
+                    t[d] += sign * step[d]
+                    t = objective.snap(t)
+                    if not np.array_equal(t, theta) and not any(np.array_equal(t, c) for _, c in cands):
+                        cands.append((d, t))
+            # A θ evaluated before is no better than the incumbent, the best of them all.
+            cands = [c for c in cands if objective.unseen([c[1]])][: limit - objective.evaluations]
+            if not cands:
+                if np.all(step <= floor):
+                    return
+                step = np.maximum(np.where(objective.integer, np.floor(step / 2), step / 2), floor)
+                continue
+            losses = yield from evaluate([t for _, t in cands])
+            curve.append((objective.evaluations, float(best()[1])))
+            k = int(np.argmin(losses))
+            if losses[k] < loss:
+                d = cands[k][0]
+                step[d] = min(step[d] * 2, 0.25 * span[d]) if not objective.integer[d] else step[d] * 2
+            else:
+                if np.all(step <= floor):
+                    return
+                step = np.maximum(np.where(objective.integer, np.floor(step / 2), step / 2), floor)
 
     def run(self):
         """The search as a generator: yields a list of θs to evaluate (and receives their
         losses, in order) or an `After` (and receives that search's parameters); returns
         the OptimizeResult."""
-        objective, max_evals, seed, sigma0, tol = self.objective, self.max_evals, self.seed, self.sigma0, self.tol
+        objective, max_evals, seed, sigma0, tol = (
+            self.objective,
+            self.max_evals,
+            self.seed,
+            self.sigma0,
+            self.tol,
+        )
         patience, restarts = self.patience, self.restarts
         n = len(objective.spec)
         started = time.perf_counter()
         bar = progress_bar(max_evals, self.label or "tuning", self.progress)
         best_theta, best_loss, curve, generations, runs = None, math.inf, [], 0, 0
+
+        def best():
+            return best_theta, best_loss
 
         def evaluate(thetas):
             nonlocal best_theta, best_loss
@@ -393,8 +489,13 @@ class _Search:
                     centres.append(slots[i])
             base_pop = self.popsize or 4 + int(3 * math.log(n))
             flat_runs = 0
-            while objective.evaluations < max_evals and best_loss > 0 and flat_runs < 2:
+            n_starts = len(centres) if self.start_runs is None else min(len(centres), self.start_runs)
+            reserve = int(round(self.polish_share * max_evals))
+            cma_evals = max_evals - reserve
+            while objective.evaluations < cma_evals and best_loss > 0 and flat_runs < 2:
                 if restarts is not None and runs > restarts:
+                    break
+                if runs >= n_starts and not self.ipop:
                     break
                 run_start_loss = best_loss
                 opts = {
@@ -405,14 +506,14 @@ class _Search:
                     "tolx": 1e-6,
                     "integer_variables": list(np.flatnonzero(objective.integer)),
                 }
-                if runs < len(centres):
+                if runs < n_starts:
                     centre, pop = centres[runs], base_pop
                 else:
-                    centre, pop = best_theta, base_pop * 2 ** (runs - len(centres) + 1)
+                    centre, pop = best_theta, base_pop * 2 ** (runs - n_starts + 1)
                 x0 = objective.unit(centre)
                 # A start's run moves only the continuous parameters (its own sample counts
                 # stay): CMA-ES then works in their subspace.
-                free = np.flatnonzero(~objective.integer) if runs < len(centres) else np.arange(n)
+                free = np.flatnonzero(~objective.integer) if runs < n_starts else np.arange(n)
                 if len(free) < 2:  # pycma needs two dimensions
                     free = np.arange(n)
                 if len(free) < n:
@@ -424,23 +525,31 @@ class _Search:
                     return x
 
                 # A budget smaller than one generation shrinks the generation.
-                opts["popsize"] = max(2, min(pop, max_evals - objective.evaluations))
-                es = cma.CMAEvolutionStrategy(x0[free], sigma0, opts)
+                opts["popsize"] = max(2, min(pop, cma_evals - objective.evaluations))
+                sigma = sigma0 if runs >= n_starts or self.start_sigma is None else self.start_sigma
+                with self._random():
+                    es = cma.CMAEvolutionStrategy(x0[free], sigma, opts)
                 runs += 1
                 spent, stale, run_best = objective.evaluations, 0, math.inf
                 # The starts' runs share half the budget (a generation at least), the
                 # restarts have the rest.
-                cap = max(1, max_evals // (2 * len(centres))) if runs <= len(centres) else max_evals
-                while not es.stop() and stale < patience and best_loss > 0:
+                share = int(self.start_share * max_evals)
+                cap = max(1, share // n_starts) if runs <= n_starts else max_evals
+                while stale < patience and best_loss > 0:
+                    with self._random():
+                        if es.stop():
+                            break
                     if objective.evaluations - spent >= cap:
                         break
-                    zs = es.ask()
+                    with self._random():
+                        zs = es.ask()
                     thetas = [objective.theta(full(z)) for z in zs]
-                    if objective.evaluations + objective.unseen(thetas) > max_evals:
+                    if objective.evaluations + objective.unseen(thetas) > cma_evals:
                         break
                     losses = yield from evaluate(thetas)
                     curve.append((objective.evaluations, float(best_loss)))
-                    es.tell(zs, losses)
+                    with self._random():
+                        es.tell(zs, losses)
                     generations += 1
                     if min(losses) < run_best - tol:
                         run_best, stale = min(losses), 0
@@ -448,8 +557,10 @@ class _Search:
                         stale += 1
                 if objective.evaluations == spent:
                     break  # not even one generation fitted in what is left
-                if runs > len(centres):
+                if runs > n_starts:
                     flat_runs = flat_runs + 1 if best_loss >= run_start_loss else 0
+            if reserve or self.polish_share:
+                yield from self._polish(best, evaluate, curve, max_evals)
         finally:
             if bar is not None:
                 bar.close()

@@ -159,10 +159,12 @@ def tune(
     CMA-ES budget per context (and for the no-context baseline unless `no_context_evals`
     is given); a context's loss is taken over all its segments. `window` is the mode
     filter's p, in scan frames. The no-context θ (all demonstrations, whole) is searched
-    first, from the defaults; each context's search starts from the better of the
-    defaults and that θ, and restarts (IPOP) until its budget is spent or its loss is
-    flat (`restarts` caps the restarts; see `appld.learn.optimize.optimize`). The
-    report's "convergence" holds each search's best loss against its evaluations.
+    from the defaults and from the defaults at the demonstrator's top speed; each
+    context's search starts from the best of the defaults, that θ and the defaults at
+    the context's top speed (`restarts` caps its restarts; see
+    `appld.learn.optimize.optimize`). All the searches share the `workers`: a context's
+    search evaluates its other starts while the no-context one runs. The report's
+    "convergence" holds each search's best loss against its evaluations.
 
     `validate` (a `appld.learn.validate.ValidationConfig`, True for its defaults, False
     to skip) checks the best distinct θs of each context's search in closed loop on the

@@ -4,11 +4,13 @@ objective (the paper's Algorithm 1, line 7).
 The search runs in the unit box: each parameter is mapped linearly from its bounds
 (read from the C++ spec) to [0, 1], CMA-ES starts at the box's midpoint as the paper
 does with σ0 relative to the box, and integer parameters are rounded to integers before
-evaluation (and marked as integer variables for pycma). Each generation's candidates
-are evaluated in parallel threads, one planner handle per thread over the shared replay
-cache; the loss of a candidate does not depend on which thread evaluates it, so a seed
-gives the same result for any number of workers. Identical rounded candidates are
-evaluated once.
+evaluation (and marked as integer variables for pycma). Candidates are evaluated in
+parallel threads, one planner handle per thread over the shared replay cache, and
+several searches (`optimize_all`: a tune's contexts) share one pool, so that a slow
+candidate of one search does not idle the other workers. The loss of a candidate does
+not depend on which thread evaluates it, and each search sees only its own losses and
+draws from its own random state, so a seed gives the same result for any number of
+workers. Identical rounded candidates are evaluated once.
 """
 
 from __future__ import annotations
@@ -345,19 +347,25 @@ class _Search:
     ):
         """The box's midpoint (the paper's start) and every θ in `starts` (name → value
         mappings, full vectors or `After(i)`, e.g. the defaults and a solution found
-        elsewhere) are evaluated first, and each of these points, best first, centres one
-        CMA-ES run over the continuous parameters with the point's own integer sample
-        counts: the sample counts make the loss multimodal, and a search that may change
-        them early leaves a good start's neighbourhood before it has found its best (on
-        the planted curve, 0.031 against 0.0096 in 150 evaluations from the defaults). A
-        run ends when pycma stops it or when its best loss has not fallen by more than
-        `tol` for `patience` generations; these runs share half of the budget. Then runs
-        over every parameter restart from the best θ so far with twice the population
-        each time (IPOP). The search ends when `max_evals` distinct evaluations are spent
-        (a generation that would exceed it is not run), after `restarts` restarts (None:
-        no limit), when the loss reaches 0, or when two IPOP runs in a row found nothing
-        better (the loss is flat). The planner runs on `robot` (None: the kind's built-in
-        robot), whose space bounds the search."""
+        elsewhere) are evaluated first, and each of the `start_runs` best of these points
+        (None: all) centres one CMA-ES run (σ `start_sigma`, None: `sigma0`) over the
+        continuous parameters with the point's own integer sample counts: the sample
+        counts make the loss multimodal, and a search that may change them early leaves a
+        good start's neighbourhood before it has found its best. These runs share
+        `start_share` of the budget. A run ends when pycma stops it or when its best loss
+        has not fallen by more than `tol` for `patience` generations. Then, while
+        `1 - polish_share` of the budget lasts, runs over every parameter (σ `sigma0`)
+        restart from the best θ so far with twice the population each time (IPOP; `ipop`
+        False skips them), and a compass search polishes the best θ with the rest: each
+        poll tries every parameter one step up and down (`polish_step` of its range at
+        first, integers by whole counts), moves to the best improvement, and halves the
+        steps when there is none (on the planted maze demonstration at 120 evaluations
+        the integer sample counts of the obstacle field were found only so). The search
+        ends when `max_evals` distinct evaluations are spent (a generation that would
+        exceed it is not run), after `restarts` restarts (None: no limit), when the loss
+        reaches 0, when two IPOP runs in a row found nothing better (the loss is flat)
+        and the polish has converged. The planner runs on `robot` (None: the kind's
+        built-in robot), whose space bounds the search."""
         if not isinstance(max_evals, (int, np.integer)) or max_evals < 1:
             raise ValueError(f"max_evals must be a positive integer, got {max_evals!r}")
         if restarts is not None and (not isinstance(restarts, (int, np.integer)) or restarts < 0):
@@ -366,6 +374,19 @@ class _Search:
             raise ValueError(f"sigma0 is relative to the unit box and must lie in (0, 1], got {sigma0}")
         if not isinstance(patience, (int, np.integer)) or patience < 1:
             raise ValueError(f"patience must be a positive integer, got {patience!r}")
+        for name, value in (("start_share", start_share), ("polish_share", polish_share)):
+            if not 0 <= value <= 1:
+                raise ValueError(f"{name} is a fraction of the budget and must lie in [0, 1], got {value}")
+        if start_sigma is not None and not 0 < start_sigma <= 1:
+            raise ValueError(f"start_sigma must be None or lie in (0, 1], got {start_sigma}")
+        if not 0 < polish_step <= 1:
+            raise ValueError(
+                f"polish_step is relative to each range and must lie in (0, 1], got {polish_step}"
+            )
+        if start_runs is not None and (
+            isinstance(start_runs, bool) or not isinstance(start_runs, (int, np.integer)) or start_runs < 0
+        ):
+            raise ValueError(f"start_runs must be None or an integer >= 0, got {start_runs!r}")
         # (A _Space stands for the demonstration in tests: a synthetic objective.)
         if isinstance(demo, _Space):
             self.objective = demo
@@ -400,9 +421,12 @@ class _Search:
             np.random.set_state(outer)
 
     def _polish(self, best, evaluate, curve, limit):
-        """Compass search around the incumbent: each poll tries every parameter one step
-        up and one step down (integers by whole counts), moves to the best improvement
-        and doubles that parameter's step, or halves every step when none improves."""
+        """Compass search around the incumbent until `limit` evaluations: each poll tries
+        every parameter one step up and one step down (integers by whole counts); a
+        parameter whose step improved on the incumbent doubles its step, the others halve
+        theirs; the incumbent moves to the best θ seen, which includes, when several
+        parameters improved, all their improving steps taken together. It ends when a
+        poll at the smallest steps improves nothing."""
         objective = self.objective
         n = len(objective.spec)
         span = objective.upper - objective.lower
@@ -410,6 +434,7 @@ class _Search:
             objective.integer, np.maximum(1.0, np.round(self.polish_step * span)), self.polish_step * span
         )
         floor = np.where(objective.integer, 1.0, 1e-3 * span)
+        ceiling = np.where(objective.integer, span, 0.25 * span)
         while objective.evaluations < limit:
             theta, loss = best()
             if loss <= 0:
@@ -424,21 +449,25 @@ class _Search:
                         cands.append((d, t))
             # A θ evaluated before is no better than the incumbent, the best of them all.
             cands = [c for c in cands if objective.unseen([c[1]])][: limit - objective.evaluations]
-            if not cands:
-                if np.all(step <= floor):
-                    return
-                step = np.maximum(np.where(objective.integer, np.floor(step / 2), step / 2), floor)
-                continue
-            losses = yield from evaluate([t for _, t in cands])
+            losses = (yield from evaluate([t for _, t in cands])) if cands else []
+            better = {}
+            for (d, t), value in zip(cands, losses):
+                if value < loss and (d not in better or value < better[d][0]):
+                    better[d] = (value, t)
+            if not better and np.all(step <= floor):
+                return
+            improved = np.zeros(n, dtype=bool)
+            improved[list(better)] = True
+            halved = np.where(objective.integer, np.floor(step / 2), step / 2)
+            step = np.clip(np.where(improved, step * 2, halved), floor, ceiling)
+            if len(better) > 1 and objective.evaluations < limit:
+                joint = theta.copy()
+                for d, (_, t) in better.items():
+                    joint[d] = t[d]
+                joint = objective.snap(joint)
+                if objective.unseen([joint]):
+                    yield from evaluate([joint])
             curve.append((objective.evaluations, float(best()[1])))
-            k = int(np.argmin(losses))
-            if losses[k] < loss:
-                d = cands[k][0]
-                step[d] = min(step[d] * 2, 0.25 * span[d]) if not objective.integer[d] else step[d] * 2
-            else:
-                if np.all(step <= floor):
-                    return
-                step = np.maximum(np.where(objective.integer, np.floor(step / 2), step / 2), floor)
 
     def run(self):
         """The search as a generator: yields a list of θs to evaluate (and receives their

@@ -342,7 +342,7 @@ class _Search:
         start_sigma: float | None = 0.15,
         start_runs: int | None = 2,
         polish_share: float = 0.3,
-        polish_step: float = 0.05,
+        polish_step: float = 0.1,
         ipop: bool = True,
     ):
         """The box's midpoint (the paper's start) and every θ in `starts` (name → value

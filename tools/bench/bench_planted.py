@@ -49,7 +49,8 @@ def main():
     print(f"planted jackal_maze, {demo.duration:.1f} s, {len(model.contexts)} contexts")
     print(f"tune wall time {wall:.1f} s, {evals} evaluations ({evals / wall:.1f}/s)")
     print(
-        f"{'context':<10} {'region':<9} {'tuned':>8} {'search':>8} {'planted':>8} {'default':>8} {'gap closed':>11}"
+        f"{'context':<10} {'region':<9} {'tuned':>8} {'search':>8} {'planted':>8} {'default':>8}"
+        f" {'gap closed':>11}"
     )
     worst = 1.0
     for c, searched in zip(model.contexts, model.report["search_loss"]):
@@ -60,7 +61,8 @@ def main():
         closed = (c.default_loss - c.loss) / gap if gap > 0 else float("nan")
         worst = min(worst, closed) if gap > 0 else worst
         print(
-            f"{c.name:<10} {region:<9} {c.loss:8.4f} {searched:8.4f} {own:8.4f} {c.default_loss:8.4f} {closed:10.1%}"
+            f"{c.name:<10} {region:<9} {c.loss:8.4f} {searched:8.4f} {own:8.4f} {c.default_loss:8.4f}"
+            f" {closed:10.1%}"
         )
     print(f"smallest fraction of the gap closed: {worst:.1%} (target >= 95 %)")
 

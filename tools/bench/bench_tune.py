@@ -46,7 +46,8 @@ def main():
         )
     ok = True
     print(
-        f"  search losses {[round(v, 4) for v in model.report['search_loss']]}, no context {model.no_context['loss']:.4f}"
+        f"  search losses {[round(v, 4) for v in model.report['search_loss']]},"
+        f" no context {model.no_context['loss']:.4f}"
     )
     for c in model.contexts:
         below = c.loss < c.default_loss and (len(model.contexts) == 1 or c.loss < c.no_context_loss)

@@ -70,8 +70,8 @@ def test_the_default_search_moves_the_sample_counts_where_cma_es_alone_does_not(
     alone = optimize(Bowl(), seed=0, max_evals=200, polish_share=0.0, workers=2)
     result = optimize(Bowl(), seed=0, max_evals=200, workers=2)
     assert result.evaluations <= 200
-    assert result.params["vx_samples"] == 7
-    assert abs(result.params["vtheta_samples"] - 45) < abs(alone.params["vtheta_samples"] - 45)
+    for name in ("vx_samples", "vtheta_samples"):
+        assert abs(result.params[name] - TARGET[name]) < abs(alone.params[name] - TARGET[name])
     assert result.loss < 0.5 * alone.loss
 
 

@@ -54,6 +54,18 @@ const float kStep[8] = {1,
                         static_cast<float>(M_SQRT2),
                         static_cast<float>(M_SQRT2)};
 
+// The potential a move k from cell i (at potential d) gives cell j, or +inf when the
+// move is not allowed (j blocked, or a diagonal cutting a blocked corner); (x, y) is
+// i's cell and j = i moved by k. Settling and rolling back relax through this one
+// expression, so both compute the same floats.
+inline float relaxed(const Costmap& map, const std::vector<std::uint8_t>& blocked,
+                     const std::vector<float>& cost, float d, int i, int x, int y, int j, int k) {
+  if (blocked[j]) return std::numeric_limits<float>::infinity();
+  if (k >= 4 && (blocked[map.index(x + kDx[k], y)] || blocked[map.index(x, y + kDy[k])]))
+    return std::numeric_limits<float>::infinity();
+  return d + kStep[k] * 0.5f * (cost[i] + cost[j]);
+}
+
 // navfn's view of a cell at distance d from the nearest obstacle.
 void price(const GlobalPlannerConfig& config, const InflationModel& inflation, double d,
            std::uint8_t& blocked, float& cost) {
@@ -125,9 +137,7 @@ void NavigationFunction::settle(int cell) {
       // The corner cells of a diagonal move are this cell's straight neighbours, so
       // marking every neighbour covers all the search reads.
       read_at_[j] = std::min(read_at_[j], pop);
-      if (blocked_[j]) continue;
-      if (k >= 4 && (blocked_[map.index(nx, y)] || blocked_[map.index(x, ny)])) continue;
-      const float nd = d + kStep[k] * 0.5f * (cell_cost_[i] + cell_cost_[j]);
+      const float nd = relaxed(map, blocked_, cell_cost_, d, i, x, y, j, k);
       if (nd < potential_[j]) {
         potential_[j] = nd;
         next_[j] = i;
@@ -177,24 +187,23 @@ void NavigationFunction::rollBack(int keep) {
     potential_[j] = std::numeric_limits<float>::infinity();
     next_[j] = -1;
   }
-  std::pair<int, int> from[8];  // (pop, move) of the kept neighbours that relax j
+  std::pair<int, int> from[8];  // (pop, move) of j's kept neighbours
   for (const int j : touched) {
-    if (popped_at_[j] != kNever || blocked_[j]) continue;
+    if (popped_at_[j] != kNever) continue;
     const int jx = j % w, jy = j / w;
     int count = 0;
     for (int k = 0; k < 8; ++k) {
       const int ix = jx - kDx[k], iy = jy - kDy[k];
       if (!map.inBounds(ix, iy)) continue;
       const int i = static_cast<int>(map.index(ix, iy));
-      if (popped_at_[i] == kNever) continue;
-      if (k >= 4 && (blocked_[map.index(jx, iy)] || blocked_[map.index(ix, jy)])) continue;
-      from[count++] = {popped_at_[i], k};
+      if (popped_at_[i] != kNever) from[count++] = {popped_at_[i], k};
     }
     std::sort(from, from + count);
     for (int c = 0; c < count; ++c) {
       const int k = from[c].second;
-      const int i = static_cast<int>(map.index(jx - kDx[k], jy - kDy[k]));
-      const float nd = potential_[i] + kStep[k] * 0.5f * (cell_cost_[i] + cell_cost_[j]);
+      const int ix = jx - kDx[k], iy = jy - kDy[k];
+      const int i = static_cast<int>(map.index(ix, iy));
+      const float nd = relaxed(map, blocked_, cell_cost_, potential_[i], i, ix, iy, j, k);
       if (nd < potential_[j]) {
         potential_[j] = nd;
         next_[j] = i;
@@ -257,8 +266,7 @@ std::vector<Point2> NavigationFunction::pathFrom(const Point2& start) {
     throw Error("global planner: the robot is inside an obstacle");
   int i = static_cast<int>(map.index(sx, sy));
   settle(i);
-  if (popped_at_[i] == NavigationFunction::kNever)
-    throw Error("global planner: the goal is unreachable");
+  if (popped_at_[i] == kNever) throw Error("global planner: the goal is unreachable");
   std::vector<Point2> path{start};
   const int w = map.width();
   for (; i != goal_index_; i = next_[i]) path.push_back(map.cellCenter(i % w, i / w));

@@ -173,7 +173,8 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
                               config.seed ^ kJitterSeedSalt);
   std::unique_ptr<Costmap> frame;  // the newest scan's local costmap
   KeptPlan plan;
-  // Grids for the current costmap and plan; rebuilt whenever either changes.
+  // Grids for the current costmap and plan, searched only as far as the planner reads
+  // them; rebuilt whenever either changes.
   std::unique_ptr<MapGridCache> map_grids;
   MoveBase move_base(config.move_base);
   move_base.start(0.0, start);
@@ -295,7 +296,7 @@ ClosedLoopResult runClosedLoop(Simulator& sim, LocalPlanner& planner, const Pose
         if (!config.replan_every_scan && plan.valid && prunePlan(odom_pose, plan.points))
           map_grids.reset();
         if (move_base.state() == MoveBaseState::Controlling) {
-          if (!map_grids) map_grids = std::make_unique<MapGridCache>();
+          if (!map_grids) map_grids = std::make_unique<MapGridCache>(true);
           PlanningFrame view;
           view.costmap = frame.get();
           view.map_grids = map_grids.get();

@@ -100,14 +100,10 @@ void markPassable(const Costmap& map, const MapGridBlocking& blocking,
   }
 }
 
-// computeTargetDistance: 4-connected breadth-first distances from the seeds (cell
-// indices of the map; a seed is one whatever its cost), through the passable cells.
-void bfs(Framed& f, const std::vector<int>& seeds, DistanceGrid& out) {
-  const int stride = f.stride;
-  f.dist = f.passable;
-  f.queue.resize(f.dist.size());
-  std::uint16_t* dist = f.dist.data();
-  int* queue = f.queue.data();
+// Seeds a search: every seed (a cell index of the map; a seed is one whatever its cost)
+// gets distance 0 and joins the queue once. Returns the queue's length.
+std::size_t seedSearch(const Framed& f, const std::vector<int>& seeds, std::uint16_t* dist,
+                       int* queue) {
   std::size_t tail = 0;
   for (int s : seeds) {
     const int j = f.framedIndex(s);
@@ -115,19 +111,36 @@ void bfs(Framed& f, const std::vector<int>& seeds, DistanceGrid& out) {
     dist[j] = 0;
     queue[tail++] = j;
   }
-  for (std::size_t head = 0; head < tail; ++head) {
-    const int i = queue[head];
-    const std::uint16_t nd = static_cast<std::uint16_t>(dist[i] + 1);
-    const int nb[4] = {i - 1, i + 1, i - stride, i + stride};
-    // Branch-free: whether a neighbour is still to enter is close to a coin toss.
-    for (int j : nb) {
-      const std::uint16_t v = dist[j];
-      const bool enter = v == DistanceGrid::kUnreachable;
-      dist[j] = enter ? nd : v;
-      queue[tail] = j;
-      tail += enter;
-    }
+  return tail;
+}
+
+// One step of computeTargetDistance's 4-connected breadth-first search through the
+// passable cells: the queue's head enters its unreached neighbours. A cell's distance is
+// final when it joins the queue.
+inline void expand(std::uint16_t* dist, int* queue, std::size_t& head, std::size_t& tail,
+                   int stride) {
+  const int i = queue[head++];
+  const std::uint16_t nd = static_cast<std::uint16_t>(dist[i] + 1);
+  const int nb[4] = {i - 1, i + 1, i - stride, i + stride};
+  // Branch-free: whether a neighbour is still to enter is close to a coin toss.
+  for (int j : nb) {
+    const std::uint16_t v = dist[j];
+    const bool enter = v == DistanceGrid::kUnreachable;
+    dist[j] = enter ? nd : v;
+    queue[tail] = j;
+    tail += enter;
   }
+}
+
+void bfs(Framed& f, const std::vector<int>& seeds, DistanceGrid& out) {
+  const int stride = f.stride;
+  f.dist = f.passable;
+  f.queue.resize(f.dist.size());
+  std::uint16_t* dist = f.dist.data();
+  int* queue = f.queue.data();
+  std::size_t tail = seedSearch(f, seeds, dist, queue);
+  for (std::size_t head = 0; head < tail;) expand(dist, queue, head, tail, stride);
+  out.search.reset();
   out.dist.resize(static_cast<std::size_t>(f.w) * f.h);
   for (int y = 0; y < f.h; ++y) {
     const std::uint16_t* in = dist + static_cast<std::size_t>(y + 1) * stride + 1;
@@ -135,6 +148,41 @@ void bfs(Framed& f, const std::vector<int>& seeds, DistanceGrid& out) {
     for (int x = 0; x < f.w; ++x) o[x] = in[x] == kClosed ? DistanceGrid::kUnreachable : in[x];
   }
 }
+
+}  // namespace
+
+// The same search as bfs, run only until the cell asked for has joined the queue (or the
+// queue has run dry): the cells read are near the robot, while the goal and most of the
+// plan lie far from it.
+class GridSearch {
+ public:
+  GridSearch(const Framed& f, const std::vector<int>& seeds)
+      : w_(f.w), stride_(f.stride), dist_(f.passable), queue_(new int[dist_.size()]) {
+    tail_ = seedSearch(f, seeds, dist_.data(), queue_.get());
+  }
+
+  std::uint16_t resolve(std::size_t i, std::vector<std::uint16_t>& out) {
+    const int cell = static_cast<int>(i);
+    const int j = (cell / w_ + 1) * stride_ + cell % w_ + 1;
+    std::uint16_t* dist = dist_.data();
+    while (dist[j] == DistanceGrid::kUnreachable && head_ < tail_)
+      expand(dist, queue_.get(), head_, tail_, stride_);
+    const std::uint16_t v = dist[j];
+    if (v == kClosed || v == DistanceGrid::kUnreachable) return DistanceGrid::kUnreachable;
+    out[i] = v;
+    return v;
+  }
+
+ private:
+  int w_, stride_;
+  std::vector<std::uint16_t> dist_;  // framed, as in bfs
+  std::unique_ptr<int[]> queue_;
+  std::size_t head_ = 0, tail_ = 0;
+};
+
+std::uint16_t DistanceGrid::resolve(std::size_t i) const { return search->resolve(i, dist); }
+
+namespace {
 
 // The cells of the adjusted plan's first stretch inside the map, in plan order.
 std::vector<int> planCells(const Costmap& map, const std::vector<Point2>& plan) {
@@ -154,6 +202,14 @@ void resetGrid(const Costmap& map, DistanceGrid& out) {
   out.dist.assign(static_cast<std::size_t>(map.width()) * map.height(), DistanceGrid::kUnreachable);
   out.seeded = false;
   out.goal_cell = -1;
+  out.search.reset();
+}
+
+void startSearch(const Costmap& map, const std::vector<int>& seeds, const Framed& f,
+                 DistanceGrid& out) {
+  out.dist.assign(static_cast<std::size_t>(map.width()) * map.height(), DistanceGrid::kUnreachable);
+  out.seeded = true;
+  out.search = std::make_shared<GridSearch>(f, seeds);
 }
 
 void pathGrid(const std::vector<int>& cells, Framed& f, DistanceGrid& out) {
@@ -184,6 +240,8 @@ void openPathGrid(const Costmap& map, const MapGridBlocking& blocking,
                   const std::vector<std::uint8_t>& within_robot,
                   const std::vector<std::size_t>& opened, const DistanceGrid& base,
                   DistanceGrid& out) {
+  if (base.search) throw Error("openPathGrid: the base grid is lazy");
+  out.search.reset();
   out.dist = base.dist;
   out.seeded = base.seeded;
   out.goal_cell = base.goal_cell;
@@ -263,6 +321,33 @@ void computeMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_pla
   markPassable(map, blocking, nullptr, f);
   pathGrid(cells, f, out.path);
   goalGrid(cells, f, out.goal);
+}
+
+void startMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                   const MapGridBlocking& blocking, MapGrids& out) {
+  const std::vector<int> cells = planCells(map, adjusted_plan);
+  if (cells.empty()) {
+    resetGrid(map, out.path);
+    resetGrid(map, out.goal);
+    return;
+  }
+  Framed& f = scratch();
+  markPassable(map, blocking, nullptr, f);
+  startSearch(map, cells, f, out.path);
+  out.path.goal_cell = -1;
+  startSearch(map, {cells.back()}, f, out.goal);
+  out.goal.goal_cell = cells.back();
+}
+
+void startPathGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                   const MapGridBlocking& blocking, const std::vector<std::uint8_t>* within_robot,
+                   DistanceGrid& out) {
+  const std::vector<int> cells = planCells(map, adjusted_plan);
+  if (cells.empty()) return resetGrid(map, out);
+  Framed& f = scratch();
+  markPassable(map, blocking, within_robot, f);
+  startSearch(map, cells, f, out);
+  out.goal_cell = -1;
 }
 
 namespace {
@@ -359,6 +444,17 @@ const MapGridCache::Entry* MapGridCache::find(int key, PlanSpan span) const {
 
 const MapGrids& MapGridCache::get(const Costmap& map, const std::vector<Point2>& path,
                                   const MapGridBlocking& blocking, PlanSpan span) const {
+  if (lazy_) {
+    if (const Entry* hit = find(blocking.key(), span)) return hit->lazy;
+    auto entry = std::make_unique<Entry>();
+    entry->key = blocking.key();
+    entry->span = span;
+    entry->id = 0;
+    startMapGrids(map, adjustPlanResolution(path, span, map.resolution()), blocking, entry->lazy);
+    entry->next = head_.load(std::memory_order_relaxed);
+    head_.store(entry.get(), std::memory_order_release);
+    return entry.release()->lazy;
+  }
   Unpacked& u = unpacked();
   const Entry* hit = find(blocking.key(), span);
   if (hit == nullptr) {

@@ -385,7 +385,57 @@ TEST(MapGrid, RandomMapsPlansAndBlockingsMatchAPlainSearch) {
     ASSERT_EQ(cached.goal.dist, want_goal.dist);
     appld::openPathGrid(map, blocking, within, opened, path_grid, opened_grid);
     ASSERT_EQ(opened_grid.dist, want_within.dist) << "trial " << trial;
+
+    // Lazy grids answer every read, in any order, as the full search does; a read of a
+    // few cells near one spot leaves most of the map unsearched.
+    appld::MapGrids lazy;
+    appld::startMapGrids(map, plan, blocking, lazy);
+    DistanceGrid lazy_within;
+    appld::startPathGrid(map, plan, blocking, &within, lazy_within);
+    const appld::MapGridCache lazy_cache(true);
+    const appld::MapGrids& lazy_cached = lazy_cache.get(map, path, blocking, {0, path.size() - 1});
+    ASSERT_EQ(&lazy_cached, &lazy_cache.get(map, path, blocking, {0, path.size() - 1}));
+    ASSERT_EQ(lazy.goal.goal_cell, cells.back());
+    ASSERT_EQ(lazy.path.seeded, true);
+    std::vector<std::size_t> order(lethal.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::shuffle(order.begin(), order.end(), rng);
+    const std::size_t first = order[0];
+    ASSERT_EQ(lazy.path.at(first), want_path.dist[first]);
+    ASSERT_EQ(lazy.goal.at(first), want_goal.dist[first]);
+    for (std::size_t i : order) {
+      ASSERT_EQ(lazy.path.at(i), want_path.dist[i]) << "trial " << trial << " cell " << i;
+      ASSERT_EQ(lazy.goal.at(i), want_goal.dist[i]) << "trial " << trial << " cell " << i;
+      ASSERT_EQ(lazy_within.at(i), want_within.dist[i]) << "trial " << trial << " cell " << i;
+      ASSERT_EQ(lazy_cached.path.at(i), want_path.dist[i]) << "trial " << trial << " cell " << i;
+    }
+    // Every cell read once: what the grids hold is the full search's.
+    ASSERT_EQ(lazy.path.dist, want_path.dist);
+    ASSERT_EQ(lazy.goal.dist, want_goal.dist);
+    DistanceGrid reopened;
+    EXPECT_THROW(appld::openPathGrid(map, blocking, within, opened, lazy.path, reopened),
+                 appld::Error);
   }
+}
+
+TEST(MapGrid, ALazyGridHoldsTheCellsReadAndAnswersLikeTheFullSearch) {
+  // An open 100 x 100 map with the plan along the bottom row. Reads get the full
+  // search's answers, and the grid's storage holds only the cells read so far.
+  const int w = 100, h = 100;
+  const appld::Costmap map(std::vector<std::uint8_t>(w * h, 0), w, h, 0.05, {0.0, 0.0});
+  const MapGridBlocking blocking(InflationModel({0.1, 0.2, 10.0}, 0.05));
+  const std::vector<appld::Point2> plan =
+      appld::adjustPlanResolution({{0.025, 0.025}, {4.975, 0.025}}, {0, 1}, 0.05);
+  appld::MapGrids lazy;
+  appld::startMapGrids(map, plan, blocking, lazy);
+  EXPECT_EQ(lazy.path.at(2 * w + 50), 2);
+  const auto known = std::count_if(lazy.path.dist.begin(), lazy.path.dist.end(),
+                                   [](std::uint16_t d) { return d != DistanceGrid::kUnreachable; });
+  EXPECT_EQ(known, 1);  // only the cell read is written out
+  // The goal is the row's last cell: (50, 2) is 49 + 2 steps from it.
+  EXPECT_EQ(lazy.goal.at(2 * w + 50), 51);
+  EXPECT_EQ(lazy.goal.at(99), 0);
+  EXPECT_EQ(lazy.goal.at(99 * w), 99 + 99);
 }
 
 TEST(MapGridBlocking, OneComparisonBlocksExactlyWhatTheRoundingBlocks) {

@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -61,11 +62,27 @@ struct PlanSpan {
 APPLD_API std::vector<Point2> adjustPlanResolution(const std::vector<Point2>& path, PlanSpan span,
                                                    double resolution);
 
-struct DistanceGrid {
+class GridSearch;
+
+// A grid's distances, in cells, one per map cell; kUnreachable: blocked or never reached.
+// A lazy grid (startMapGrids, startPathGrid) runs its breadth-first search only as far as
+// its reads need, so it must be read through at() and stay on one thread; `dist` then
+// holds only the distances found so far.
+struct APPLD_API DistanceGrid {
   static constexpr std::uint16_t kUnreachable = 0xFFFF;
-  std::vector<std::uint16_t> dist;  // cells; kUnreachable: blocked or never reached
-  bool seeded = false;              // false: no plan point lies inside the map
-  int goal_cell = -1;               // the goal grid's seed
+  // Mutable: a lazy grid's reads fill it in (the distances themselves never change).
+  mutable std::vector<std::uint16_t> dist;
+  bool seeded = false;  // false: no plan point lies inside the map
+  int goal_cell = -1;   // the goal grid's seed
+  std::shared_ptr<GridSearch> search;  // set while the grid is lazy
+
+  std::uint16_t at(std::size_t i) const {
+    const std::uint16_t v = dist[i];
+    return v != kUnreachable || !search ? v : resolve(i);
+  }
+
+ private:
+  std::uint16_t resolve(std::size_t i) const;
 };
 
 // The path grid: BFS from every plan cell. `within_robot`, when given, holds one flag
@@ -92,15 +109,24 @@ struct MapGrids {
 // Both grids at once: the blocked cells are found once for the two searches.
 APPLD_API void computeMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
                                const MapGridBlocking& blocking, MapGrids& out);
+// The same grids as lazy searches (see DistanceGrid): the deployment loop reads only the
+// cells near the robot, a small part of the map. `within_robot` as in computePathGrid.
+APPLD_API void startMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                             const MapGridBlocking& blocking, MapGrids& out);
+APPLD_API void startPathGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                             const MapGridBlocking& blocking,
+                             const std::vector<std::uint8_t>* within_robot, DistanceGrid& out);
 
 // One costmap's grids, computed on first request and kept; safe to share between
 // threads. A hit reads a list that only ever grows at its head, without a lock (every
 // cycle of every evaluation asks); a miss computes under the cache's lock. The grids are
 // kept compactly (a distance per row and one byte per cell above it, two bytes in the
 // rare row that spans 255 or more) and unpacked into the asking thread's own buffer.
+// A lazy cache (for one thread: a deployment loop's frame) keeps lazy grids instead.
 class APPLD_API MapGridCache {
  public:
   MapGridCache() = default;
+  explicit MapGridCache(bool lazy) : lazy_(lazy) {}
   MapGridCache(const MapGridCache&) = delete;
   MapGridCache& operator=(const MapGridCache&) = delete;
   ~MapGridCache();
@@ -109,6 +135,7 @@ class APPLD_API MapGridCache {
   const MapGrids& get(const Costmap& map, const std::vector<Point2>& path,
                       const MapGridBlocking& blocking, PlanSpan span) const;
   std::size_t memoryBytes() const;
+  bool lazy() const { return lazy_; }
 
   struct PackedGrid {
     int width = 0;
@@ -126,10 +153,12 @@ class APPLD_API MapGridCache {
     PlanSpan span;
     std::uint64_t id;  // unique over the process: which entry a thread's buffer holds
     PackedGrid path, goal;
+    MapGrids lazy;  // a lazy cache's grids
     const Entry* next;
   };
   const Entry* find(int key, PlanSpan span) const;
 
+  bool lazy_ = false;
   mutable std::mutex mutex_;
   mutable std::atomic<const Entry*> head_{nullptr};
 };

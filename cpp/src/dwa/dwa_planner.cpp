@@ -108,7 +108,11 @@ DwaPlanner::Grids DwaPlanner::mapGrids(const PlanningFrame& frame, PlanSpan span
   if (frame.map_grids != nullptr) {
     const MapGrids& shared = frame.map_grids->get(map, *frame.path, blocking, span);
     grids = {&shared.path, &shared.goal};
-    if (!opened_.empty()) {
+    if (!opened_.empty() && frame.map_grids->lazy()) {
+      startPathGrid(map, adjustPlanResolution(*frame.path, span, map.resolution()), blocking,
+                    &within_robot_, own_.path);
+      grids.path = &own_.path;
+    } else if (!opened_.empty()) {
       openPathGrid(map, blocking, within_robot_, opened_, shared.path, own_.path);
       grids.path = &own_.path;
     }

@@ -60,8 +60,8 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
         if (!locate.toCell(p.x, p.y, cx, cy)) return legal = false;
         const std::size_t cell = map_.index(cx, cy);
         const float d = field[cell];
-        if (d <= 0.0f || path_.dist[cell] == DistanceGrid::kUnreachable ||
-            goal_.dist[cell] == DistanceGrid::kUnreachable) {
+        if (d <= 0.0f || path_.at(cell) == DistanceGrid::kUnreachable ||
+            goal_.at(cell) == DistanceGrid::kUnreachable) {
           return legal = false;
         }
         if (!critic_.legal(map_, zone_, p, c, s, cx, cy, d, probed, last_clear, &memo_))

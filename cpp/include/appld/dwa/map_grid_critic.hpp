@@ -19,8 +19,8 @@ struct MapGridScore {
 
 inline MapGridScore mapGridScore(const DistanceGrid& path, const DistanceGrid& goal,
                                  std::size_t cell_index, double unit) {
-  const auto p = path.dist[cell_index];
-  const auto g = goal.dist[cell_index];
+  const auto p = path.at(cell_index);
+  const auto g = goal.at(cell_index);
   if (p == DistanceGrid::kUnreachable || g == DistanceGrid::kUnreachable) {
     return {0.0, 0.0, false};
   }
@@ -41,7 +41,7 @@ inline double mapGridUnit(const DwaFixedConfig& config, double resolution) {
 inline double mapGridGoalDistance(const DistanceGrid& goal, const Costmap& map,
                                   const MapGridBlocking& blocking, int cx, int cy) {
   const std::size_t i = map.index(cx, cy);
-  const auto g = goal.dist[i];
+  const auto g = goal.at(i);
   if (g != DistanceGrid::kUnreachable) return g;
   const double cells = static_cast<double>(map.width()) * map.height();
   if (!blocking.blocked(map, i)) return cells + 1.0;
@@ -49,7 +49,7 @@ inline double mapGridGoalDistance(const DistanceGrid& goal, const Costmap& map,
   const int ny[4] = {cy, cy, cy - 1, cy + 1};
   for (int k = 0; k < 4; ++k) {
     if (map.inBounds(nx[k], ny[k]) &&
-        goal.dist[map.index(nx[k], ny[k])] != DistanceGrid::kUnreachable) {
+        goal.at(map.index(nx[k], ny[k])) != DistanceGrid::kUnreachable) {
       return cells;
     }
   }

@@ -21,6 +21,7 @@ import dataclasses
 import json
 import math
 import os
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -114,13 +115,22 @@ def run_benchmark(
 
     if not isinstance(trials, int) or trials < 1:
         raise ValueError(f"trials must be a positive integer, got {trials!r}")
-    specs = {w: make_world(f"barn_{w}", barn_path=barn_path) for w in worlds}
+    specs = {worlds[0]: make_world(f"barn_{worlds[0]}", barn_path=barn_path)} if worlds else {}
+    built = threading.Lock()
     # seed-major, so that the runs finished so far always cover every world
     jobs = [(w, s) for s in range(trials) for w in worlds]
 
+    def spec_of(world):
+        # Built on first use, in a worker: while one thread builds (holding the GIL) the
+        # other's run goes on in C++.
+        with built:
+            if world not in specs:
+                specs[world] = make_world(f"barn_{world}", barn_path=barn_path)
+            return specs[world]
+
     def run(job):
         world, seed = job
-        spec = specs[world]
+        spec = spec_of(world)
         config = RunConfig(
             time_limit=TIME_LIMIT + START_GRACE,
             goal_tolerance=GOAL_RADIUS,

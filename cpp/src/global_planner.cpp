@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <queue>
 
@@ -73,6 +74,21 @@ void price(const GlobalPlannerConfig& config, const InflationModel& inflation, d
   cost = static_cast<float>(config.neutral_cost + config.cost_factor * inflation.cost(d));
 }
 
+// A queue entry: (potential, cell) as one integer that orders like the pair, since the
+// bit patterns of non-negative floats order like their values.
+std::uint64_t queued(float potential, int cell) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &potential, sizeof bits);
+  return static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell);
+}
+float queuedPotential(std::uint64_t e) {
+  const auto bits = static_cast<std::uint32_t>(e >> 32);
+  float potential;
+  std::memcpy(&potential, &bits, sizeof potential);
+  return potential;
+}
+int queuedCell(std::uint64_t e) { return static_cast<int>(e & 0xFFFFFFFFu); }
+
 bool sameGeometry(const Costmap& a, const Costmap& b) {
   return a.width() == b.width() && a.height() == b.height() && a.resolution() == b.resolution() &&
          a.origin().x == b.origin().x && a.origin().y == b.origin().y;
@@ -113,16 +129,17 @@ void NavigationFunction::start() {
     throw Error("global planner: the goal is inside an obstacle");
   goal_index_ = static_cast<int>(map.index(gx, gy));
   potential_[goal_index_] = 0.0f;
-  open_.push_back({0.0f, goal_index_});
+  open_.push_back(queued(0.0f, goal_index_));
 }
 
 void NavigationFunction::settle(int cell) {
   const Costmap& map = *map_;
   const int w = map.width();
-  const std::greater<std::pair<float, int>> later;
+  const std::greater<std::uint64_t> later;
   while (popped_at_[cell] == kNever && !open_.empty()) {
     std::pop_heap(open_.begin(), open_.end(), later);
-    const auto [d, i] = open_.back();
+    const float d = queuedPotential(open_.back());
+    const int i = queuedCell(open_.back());
     open_.pop_back();
     if (d > potential_[i]) continue;
     const int pop = static_cast<int>(order_.size());
@@ -141,7 +158,7 @@ void NavigationFunction::settle(int cell) {
       if (nd < potential_[j]) {
         potential_[j] = nd;
         next_[j] = i;
-        open_.push_back({nd, j});
+        open_.push_back(queued(nd, j));
         std::push_heap(open_.begin(), open_.end(), later);
       }
     }
@@ -213,17 +230,17 @@ void NavigationFunction::rollBack(int keep) {
   // One live entry per reached, unsettled cell, as the undone search's queue held
   // besides stale ones: the untouched cells' own, and the touched cells' anew.
   std::size_t live = 0;
-  for (const auto& e : open_) {
-    if (stamp_[e.second] != mark && popped_at_[e.second] == kNever &&
-        e.first == potential_[e.second])
+  for (const std::uint64_t e : open_) {
+    const int j = queuedCell(e);
+    if (stamp_[j] != mark && popped_at_[j] == kNever && queuedPotential(e) == potential_[j])
       open_[live++] = e;
   }
   open_.resize(live);
   for (const int j : touched) {
     if (popped_at_[j] == kNever && std::isfinite(potential_[j]))
-      open_.push_back({potential_[j], j});
+      open_.push_back(queued(potential_[j], j));
   }
-  std::make_heap(open_.begin(), open_.end(), std::greater<std::pair<float, int>>());
+  std::make_heap(open_.begin(), open_.end(), std::greater<std::uint64_t>());
 }
 
 std::size_t NavigationFunction::update(const Costmap& map) {

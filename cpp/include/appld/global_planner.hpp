@@ -10,6 +10,7 @@
 // robot whose footprint brushes an inflated wall still has to be able to plan.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <utility>
@@ -72,9 +73,11 @@ class APPLD_API NavigationFunction {
   std::vector<int> order_;  // settled cells in pop order
   std::vector<int> next_;   // toward the goal; -1 at the goal and where unreachable
   std::vector<float> potential_;
-  // A binary min-heap of (potential, cell) (std::push_heap with std::greater), kept as
-  // a plain vector so that rollBack can filter it.
-  std::vector<std::pair<float, int>> open_;
+  // A binary min-heap of (potential, cell), packed into one integer each (std::push_heap
+  // with std::greater), kept as a plain vector so that rollBack can filter it. No two
+  // entries are equal (a cell is queued again only at a lower potential), so the pops
+  // come in the same order from any min-heap.
+  std::vector<std::uint64_t> open_;
   std::vector<int> stamp_;  // rollBack's scratch marks
   int stamp_value_ = 0;
   Point2 goal_;

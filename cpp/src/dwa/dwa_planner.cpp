@@ -117,9 +117,10 @@ DwaPlanner::Grids DwaPlanner::mapGrids(const PlanningFrame& frame, PlanSpan span
       grids.path = &own_.path;
     }
   } else {
+    // Lazy: a cycle reads the grids only near the robot.
     const std::vector<Point2> plan = adjustPlanResolution(*frame.path, span, map.resolution());
-    computePathGrid(map, plan, blocking, opened_.empty() ? nullptr : &within_robot_, own_.path);
-    computeGoalGrid(map, plan, blocking, own_.goal);
+    startMapGrids(map, plan, blocking, own_);
+    if (!opened_.empty()) startPathGrid(map, plan, blocking, &within_robot_, own_.path);
     grids = {&own_.path, &own_.goal};
   }
   if (!opened_.empty()) {

@@ -2,7 +2,8 @@
 // it. Each cycle takes the part of the plan ROS would hand over (localPlanSpan); within
 // xy_goal_tolerance of its last point it stops and turns to the goal heading
 // (goal_approach.hpp). Otherwise it builds MapGrid's path and goal grids (from the
-// frame's MapGridCache when the cycle's span and footprint allow, else afresh), caps
+// frame's MapGridCache when the cycle's span and footprint allow, else afresh as lazy
+// searches that go only as far as the cycle reads), caps
 // max_vel_x by the distance to the span's end, samples the dynamic window
 // (velocity_window.hpp), rolls every sample out over sim_time from the float-rounded
 // odometry, rejects rollouts whose footprint touches a lethal cell or leaves the map
@@ -101,8 +102,8 @@ class APPLD_API DwaPlanner : public LocalPlanner {
   std::vector<VelocitySample> samples_;
   OscillationState state_;
   bool rotating_to_goal_ = false;
-  // Grids built for one cycle: both without a cache, the path grid when the footprint
-  // opens blocked cells.
+  // Grids built for one cycle: both without a cache (lazy searches), the path grid when
+  // the footprint opens blocked cells.
   MapGrids own_;
   std::vector<std::uint8_t> within_robot_;  // all zero between cycles
   std::vector<std::size_t> opened_;

@@ -72,6 +72,17 @@ int main() {
           last = dwa.plan(f, pose, v);
         },
         300);
+    // The whole cycle's parts: the scan into the rolling costmap, the snapshot (the
+    // distance field), and the planner on it building its own (lazy) grids.
+    const double update_us = microsPerCall([&] { rolling.update(scan, pose); }, 300);
+    const double snapshot_us = microsPerCall([&] { (void)rolling.snapshot(); }, 300);
+    appld::PlanningFrame uncached = frame;
+    uncached.map_grids = nullptr;
+    const double own_grids_us = microsPerCall([&] { last = dwa.plan(uncached, pose, v); }, 300);
+    std::printf(
+        "%-28s whole cycle: costmap update %7.1f us, snapshot %7.1f us, planning with its own "
+        "grids %7.1f us\n",
+        c.name, update_us, snapshot_us, own_grids_us);
     unscaled.setParams(p.toVector());
     appld::PlanResult other;
     const double unscaled_us = microsPerCall([&] { other = unscaled.plan(frame, pose, v); }, 2000);

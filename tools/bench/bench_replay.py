@@ -41,11 +41,12 @@ def main():
         )
         demo = run.to_demonstration()
     duration = demo.duration
+    planner = appld.DwaPlanner()
     t = time.perf_counter()
-    cache = replay_cache(demo, "dwa")
+    # The cache bc_loss reads: one per demonstration, planner kind and robot.
+    cache = replay_cache(demo, planner.kind, planner.robot)
     print(f"demonstration: {duration:.1f} s, {len(demo.scan_times)} scans, {len(demo.cmd_times)} commands")
     print(f"replay cache: built in {time.perf_counter() - t:.2f} s, {cache.memory_bytes / 1e6:.0f} MB")
-    planner = appld.DwaPlanner()
     for name, params in (("defaults", None), ("densest (20 x 60, 2 m/s)", DENSE)):
         planner.set_params(params)
         s = timed(lambda: bc_loss(demo, planner))

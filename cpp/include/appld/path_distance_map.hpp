@@ -72,8 +72,8 @@ struct APPLD_API DistanceGrid {
   static constexpr std::uint16_t kUnreachable = 0xFFFF;
   // Mutable: a lazy grid's reads fill it in (the distances themselves never change).
   mutable std::vector<std::uint16_t> dist;
-  bool seeded = false;  // false: no plan point lies inside the map
-  int goal_cell = -1;   // the goal grid's seed
+  bool seeded = false;                 // false: no plan point lies inside the map
+  int goal_cell = -1;                  // the goal grid's seed
   std::shared_ptr<GridSearch> search;  // set while the grid is lazy
 
   std::uint16_t at(std::size_t i) const {

@@ -8,7 +8,6 @@ result in closed loop. Several demonstrations tune into one model.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import time
 import warnings
@@ -18,7 +17,7 @@ import numpy as np
 from appld.learn.cluster import MERGE_THRESHOLD, cluster_segments
 from appld.learn.context import train_context_classifier
 from appld.learn.features import FeatureSpec
-from appld.learn.optimize import optimize
+from appld.learn.optimize import After, optimize_all
 from appld.learn.replay import bc_loss, matching
 from appld.learn.segment import segment as champ_segment
 from appld.learn.validate import ValidationConfig, validate_contexts, validate_course
@@ -87,6 +86,26 @@ def _pieces_loss(demos, planner, pieces, epsilon, weights, robot=None) -> float:
     return float(np.dot(losses, counts) / sum(counts))
 
 
+_SPEED_LIMITS = ("max_vel_x", "max_vel_lin")
+"""The planners' linear speed limits (DWA's, e-band's)."""
+
+
+def _top_speed(demo, t0, t1) -> float:
+    """The largest |v| demonstrated in [t0, t1) (0 without a command there)."""
+    i0, i1 = np.searchsorted(demo.cmd_times, [t0, t1], side="left")
+    v = np.abs(np.asarray(demo.commands)[i0:i1, 0])
+    return float(v.max()) if len(v) else 0.0
+
+
+def _with_top_speed(params, spec, top) -> dict:
+    """`params` with its speed limit at `top` (inside the limit's bounds)."""
+    out = dict(params)
+    for p in spec:
+        if p.name in _SPEED_LIMITS and top > 0:
+            out[p.name] = float(np.clip(top, p.lower, p.upper))
+    return out
+
+
 def _check_scans(demos) -> dict:
     """The scan geometry every demonstration shares (the classifier reads one kind of scan)."""
     scans = [
@@ -140,10 +159,12 @@ def tune(
     CMA-ES budget per context (and for the no-context baseline unless `no_context_evals`
     is given); a context's loss is taken over all its segments. `window` is the mode
     filter's p, in scan frames. The no-context θ (all demonstrations, whole) is searched
-    first, from the defaults; each context's search starts from the better of the
-    defaults and that θ, and restarts (IPOP) until its budget is spent or its loss is
-    flat (`restarts` caps the restarts; see `appld.learn.optimize.optimize`). The
-    report's "convergence" holds each search's best loss against its evaluations.
+    from the defaults and from the defaults at the demonstrator's top speed; each
+    context's search starts from the best of the defaults, that θ and the defaults at
+    the context's top speed (`restarts` caps its restarts; see
+    `appld.learn.optimize.optimize`). All the searches share the `workers`: a context's
+    search evaluates its other starts while the no-context one runs. The report's
+    "convergence" holds each search's best loss against its evaluations.
 
     `validate` (a `appld.learn.validate.ValidationConfig`, True for its defaults, False
     to skip) checks the best distinct θs of each context's search in closed loop on the
@@ -189,12 +210,10 @@ def tune(
     members = [[p for p, label in zip(pieces, labels) if label == k] for k in range(k_total)]
 
     defaults = planner_preset(planner, "default", robot)
-    search = functools.partial(
-        optimize,
-        demos if several else demo,
-        planner,
+    common = dict(
+        demo=demos if several else demo,
+        planner=planner,
         robot=robot,
-        workers=workers,
         restarts=restarts,
         sigma0=sigma0,
         epsilon=epsilon,
@@ -206,31 +225,46 @@ def tune(
         """Context k's segments as `optimize` takes them."""
         return [p if several else p[1:] for p in members[k]]
 
+    def at_speed(stretches):
+        """The defaults with the speed limit at the demonstrator's top speed on
+        `stretches` ((demonstration index, t0, t1)): a planner slower than the
+        demonstrator cannot imitate it, and the top speed is in the commands."""
+        top = max((_top_speed(demos[i], a, b) for i, a, b in stretches), default=0.0)
+        return _with_top_speed(defaults, spec, top)
+
     if k_total == 1:
         # One context is the no-context problem: the paper reports them as one.
-        only = search(where(0), seed=seed, max_evals=max_evals, starts=[defaults], label="context 1/1")
+        starts = [defaults, at_speed(members[0])]
+        job = dict(common, segments=where(0), seed=seed, max_evals=max_evals, starts=starts)
+        (only,) = optimize_all([dict(job, label="context 1/1")], workers=workers)
         results = [only]
         whole = only
     else:
-        # The whole demonstration's θ first: each context's search then starts from the
-        # better of it and the defaults.
-        whole = search(
-            None,
-            seed=seed + _NO_CONTEXT_SEED_OFFSET,
-            max_evals=no_context_evals,
-            starts=[defaults],
-            label="no context",
-        )
-        results = [
-            search(
-                where(k),
+        # The whole demonstration's θ (search 0) and the contexts' on one pool: each
+        # context's search evaluates the box's midpoint and the defaults while the first
+        # runs, then starts from the best of them and its answer.
+        jobs = [
+            dict(
+                common,
+                segments=None,
+                seed=seed + _NO_CONTEXT_SEED_OFFSET,
+                max_evals=no_context_evals,
+                starts=[defaults, at_speed([(i, -math.inf, math.inf) for i in range(len(demos))])],
+                label="no context",
+            )
+        ]
+        jobs += [
+            dict(
+                common,
+                segments=where(k),
                 seed=seed + k,
                 max_evals=max_evals,
-                starts=[defaults, whole.params],
+                starts=[defaults, After(0), at_speed(members[k])],
                 label=f"context {k + 1}/{k_total}",
             )
             for k in range(k_total)
         ]
+        whole, *results = optimize_all(jobs, workers=workers)
     searches = results + ([whole] if k_total > 1 else [])
     flat = all(r.evaluations > 1 and r.worst_loss == r.loss for r in searches)
     if flat:

@@ -1,7 +1,8 @@
 """Benchmark: does the optimiser find a known answer? The planted maze demonstration is
 driven by the project's DWA with a known θ per region (PLANTED_DWA_PARAMS), so replaying
 a region with its own θ reproduces it. `appld.tune` runs on it; per context the table
-gives the tuned loss, the planted θ's own loss on the same segment (the context's
+gives the tuned loss (after closed-loop validation; "search": the search's own best),
+the planted θ's own loss on the same segment (the context's
 majority region's θ: the best single θ known for it), the defaults' loss, and the
 fraction of the gap between the defaults and the planted θ that tuning closed (target:
 >= 95 % in every context), with the wall time and the evaluations spent.
@@ -47,16 +48,22 @@ def main():
     evals = sum(model.report["evaluations"])
     print(f"planted jackal_maze, {demo.duration:.1f} s, {len(model.contexts)} contexts")
     print(f"tune wall time {wall:.1f} s, {evals} evaluations ({evals / wall:.1f}/s)")
-    print(f"{'context':<10} {'region':<9} {'tuned':>8} {'planted':>8} {'default':>8} {'gap closed':>11}")
+    print(
+        f"{'context':<10} {'region':<9} {'tuned':>8} {'search':>8} {'planted':>8} {'default':>8}"
+        f" {'gap closed':>11}"
+    )
     worst = 1.0
-    for c in model.contexts:
+    for c, searched in zip(model.contexts, model.report["search_loss"]):
         seg = tuple(c.segments[0])
         region = majority_region(spans, seg)
         own = bc_loss(demo, appld.DwaPlanner(PLANTED_DWA_PARAMS[region]), None, seg)
         gap = c.default_loss - own
         closed = (c.default_loss - c.loss) / gap if gap > 0 else float("nan")
         worst = min(worst, closed) if gap > 0 else worst
-        print(f"{c.name:<10} {region:<9} {c.loss:8.4f} {own:8.4f} {c.default_loss:8.4f} {closed:10.1%}")
+        print(
+            f"{c.name:<10} {region:<9} {c.loss:8.4f} {searched:8.4f} {own:8.4f} {c.default_loss:8.4f}"
+            f" {closed:10.1%}"
+        )
     print(f"smallest fraction of the gap closed: {worst:.1%} (target >= 95 %)")
 
 

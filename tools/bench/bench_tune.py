@@ -45,6 +45,10 @@ def main():
             f"models {'identical' if same else 'DIFFER'}"
         )
     ok = True
+    print(
+        f"  search losses {[round(v, 4) for v in model.report['search_loss']]},"
+        f" no context {model.no_context['loss']:.4f}"
+    )
     for c in model.contexts:
         below = c.loss < c.default_loss and (len(model.contexts) == 1 or c.loss < c.no_context_loss)
         ok &= below

@@ -167,9 +167,11 @@ def tune(
     "convergence" holds each search's best loss against its evaluations.
 
     `validate` (a `appld.learn.validate.ValidationConfig`, True for its defaults, False
-    to skip) checks the best distinct θs of each context's search in closed loop on the
+    to skip) checks distinct θs of each context's search in closed loop on the
     demonstration's map (its static map, else the occupancy map of its scans), from the
-    first segment's first pose to its last, and keeps the lowest-loss θ that succeeds in
+    first segment's first pose to its last: the best θ of each combination of sample
+    counts the search evaluated, by loss, then the runners-up by loss
+    (`appld.learn.validate.distinct_candidates`). It keeps the first that succeeds in
     every trial (when none does, the most successful); then the adaptive model drives
     every demonstrated route. The report's "validation" holds every trial. The same
     inputs and seed give the same model for any number of `workers`.

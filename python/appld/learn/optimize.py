@@ -42,9 +42,10 @@ class OptimizeResult:
     """Best parameters found (name → value), their loss, and the search's record:
     `curve` holds (distinct evaluations so far, best loss so far) after the warm starts
     and after every generation, `runs` the number of CMA-ES runs (the first and its
-    restarts), and `archive` the best `archive_size` distinct evaluated θs as (loss,
-    params) pairs, lowest loss first (ties in the order of θ, so any number of workers
-    gives the same archive): closed-loop validation picks its candidates from it.
+    restarts), and `archive` the best `archive_size` distinct evaluated θs and the best
+    θ of every other combination of integer parameter values the search evaluated, as
+    (loss, params) pairs, lowest loss first (ties in the order of θ, so any number of
+    workers gives the same archive): closed-loop validation picks its candidates from it.
     `worst_loss` is the highest loss evaluated: equal to `loss`, the loss did not
     change with θ anywhere the search looked."""
 
@@ -131,6 +132,23 @@ class _Space:
         with self._memo_lock:
             items = sorted((loss, theta) for theta, loss in self._memo.items())
         return [(float(loss), np.array(theta)) for loss, theta in items[:count]]
+
+    def archive(self, count: int) -> list:
+        """The `count` lowest-loss distinct θs evaluated so far and, beyond them, the
+        lowest-loss θ of every other combination of the integer parameters evaluated, as
+        (loss, θ) pairs, lowest loss first (ties in the order of θ): a converged search's
+        best θs all share one combination of sample counts, and the closed-loop check
+        needs the best of the others too."""
+        with self._memo_lock:
+            items = sorted((loss, theta) for theta, loss in self._memo.items())
+        taken = items[:count]
+        lattices = {_lattice(theta, self.integer) for _, theta in taken}
+        for loss, theta in items[count:]:
+            lattice = _lattice(theta, self.integer)
+            if lattice not in lattices:
+                lattices.add(lattice)
+                taken.append((loss, theta))
+        return [(float(loss), np.array(theta)) for loss, theta in taken]
 
 
 class _Objective(_Space):
@@ -313,6 +331,11 @@ def _drive(searches, workers) -> list:
 
 def _key(theta) -> tuple:
     return tuple(float(v) for v in theta)
+
+
+def _lattice(theta, integer) -> tuple:
+    """The integer parameters' values of θ (`integer`: which parameters are integers)."""
+    return tuple(v for v, i in zip(theta, integer) if i)
 
 
 class _Search:
@@ -601,6 +624,6 @@ class _Search:
             curve,
             runs,
             time.perf_counter() - started,
-            [(loss, _param_dict(objective.spec, theta)) for loss, theta in objective.best(self.archive_size)],
+            [(loss, _param_dict(objective.spec, theta)) for loss, theta in objective.archive(self.archive_size)],
             objective.worst(),
         )

@@ -2,10 +2,11 @@
 
 The BC loss is open loop: it scores each command against the demonstrator's in the
 demonstrator's own state, so a θ can imitate well and still, once it drives, drift into
-a bend and stop. After CMA-ES, `appld.tune` therefore drives the best few θs of each
-context's search through that context's stretch of the demonstration in the simulator
-and keeps the lowest-loss θ that gets through every trial; then it drives the whole
-demonstrated route with the adaptive model (classifier, mode filter, switching).
+a bend and stop. After CMA-ES, `appld.tune` therefore drives a few θs of each context's
+search through that context's stretch of the demonstration in the simulator — the best
+θ of each combination of sample counts the search evaluated, then the runners-up — and
+keeps the first that gets through every trial; then it drives the whole demonstrated
+route with the adaptive model (classifier, mode filter, switching).
 
 The world of the check is the demonstration's static map when it has one, else the
 occupancy map built from its own scans and odometry, so a real recording is validated
@@ -34,10 +35,13 @@ from appld.robot import robot_profile
 @dataclass(frozen=True)
 class ValidationConfig:
     """How tuned θs are checked in closed loop. `candidates` distinct θs per context from
-    the search's archive, lowest BC loss first (two θs are distinct when they differ by
-    more than `min_distance` in the unit box of the parameter bounds, Euclidean), each
-    driven `trials` times; a leg's time limit is `time_factor` × the demonstrator's time
-    plus `time_margin` seconds. `unknown_reach`: see `validation_world`. `course` also
+    the search's archive (two θs are distinct when they differ by more than
+    `min_distance` in the unit box of the parameter bounds, Euclidean): first the best θ
+    of each combination of integer parameter values (sample counts), combinations by
+    their best BC loss, then the others, lowest loss first (`distinct_candidates`); each
+    is driven `trials` times, in that order, and the first that succeeds in every trial
+    is kept; a leg's time limit is `time_factor` × the demonstrator's time plus
+    `time_margin` seconds. `unknown_reach`: see `validation_world`. `course` also
     drives the whole demonstrated route with the adaptive model. `seed` seeds the trials
     (trial t of every candidate gets the same noise)."""
 
@@ -141,17 +145,39 @@ def pose_at(demo, t: float) -> np.ndarray:
 
 
 def distinct_candidates(archive, kind: str, count: int, min_distance: float, robot=None) -> list:
-    """Up to `count` (loss, θ) pairs from `archive` (lowest loss first), skipping a θ
-    within `min_distance` (unit box of the space on `robot`) of one already taken."""
+    """Up to `count` (loss, θ) pairs from `archive` ((loss, θ) pairs, lowest loss first),
+    in the order closed-loop validation drives them: first the lowest-loss θ of every
+    combination of the integer parameters (the sample counts), combinations in the order
+    of their best loss; then the other θs, lowest loss first. A θ within `min_distance`
+    (Euclidean, unit box of the space on `robot`) of one already taken is skipped.
+
+    The sample counts decide what a DWA can do at all (with 3 rotational samples it
+    cannot follow a bend), and a search that converged has its best θs in one such
+    combination, all imitating alike and all failing alike once they drive: so the best
+    of each other combination is tried before the second-best of the first. The order
+    depends on the archive alone (ties keep the archive's order)."""
     spec = planner_spec(kind, robot)
     lower = np.array([p.lower for p in spec])
     span = np.array([p.upper - p.lower for p in spec])
+    integer = [p.name for p in spec if p.integer]
+    entries = [
+        (float(loss), dict(params), (np.array([float(params[p.name]) for p in spec]) - lower) / span)
+        for loss, params in archive
+    ]
+    firsts, seen = [], set()
+    for j, (_, params, _) in enumerate(entries):
+        lattice = tuple(float(params[name]) for name in integer)
+        if lattice not in seen:
+            seen.add(lattice)
+            firsts.append(j)
+    first = set(firsts)
+    order = firsts + [j for j in range(len(entries)) if j not in first]
     taken, units = [], []
-    for loss, params in archive:
-        u = (np.array([float(params[p.name]) for p in spec]) - lower) / span
+    for j in order:
+        loss, params, u = entries[j]
         if any(np.linalg.norm(u - v) <= min_distance for v in units):
             continue
-        taken.append((float(loss), dict(params)))
+        taken.append((loss, params))
         units.append(u)
         if len(taken) == count:
             break
@@ -208,8 +234,8 @@ class Validator:
         return {"outcome": r.outcome, "time": float(r.time)}
 
     def choose(self, candidates, leg, pool, bar=None) -> dict:
-        """Drives `candidates` ((loss, θ), lowest loss first) in order and stops at the
-        first that succeeds in every trial. Returns the chosen index (None when none
+        """Drives `candidates` ((loss, θ), in `distinct_candidates`' order) in order and
+        stops at the first that succeeds in every trial. Returns the chosen index (None when none
         succeeded everywhere) and every tried candidate's trials."""
         tried = []
         for loss, params in candidates:
@@ -257,12 +283,15 @@ def validate_contexts(
     try:
         with ThreadPoolExecutor(max_workers=workers) as pool:
             for search, where in zip(searches, members):
+                # The search's best θ is always the first candidate, even if the archive is
+                # empty or lists another θ of the same loss first.
                 candidates = distinct_candidates(
-                    search.archive, kind, config.candidates, config.min_distance, robot
+                    [(search.loss, dict(search.params))] + list(search.archive),
+                    kind,
+                    config.candidates,
+                    config.min_distance,
+                    robot,
                 )
-                # The search's best θ is always the first candidate, even if the archive is empty.
-                if not candidates or candidates[0][1] != search.params:
-                    candidates = [(search.loss, dict(search.params))] + candidates[: config.candidates - 1]
                 i, segment = where[0]
                 leg = validator(i).leg(segment)
                 result = validator(i).choose(candidates, leg, pool, bar)
@@ -270,7 +299,8 @@ def validate_contexts(
                 if bar is not None:  # the candidates not needed count as done
                     bar.update((config.candidates - len(tried)) * config.trials)
                 if result["chosen"] is None:
-                    # None got through every trial: keep the most successful, lowest loss first.
+                    # None got through every trial: keep the most successful, the earliest
+                    # candidate among equals (the search's best when none succeeded at all).
                     pick = max(range(len(tried)), key=lambda j: (tried[j]["successes"], -j))
                 else:
                     pick = result["chosen"]

@@ -75,6 +75,35 @@ def test_the_default_search_moves_the_sample_counts_where_cma_es_alone_does_not(
     assert result.loss < 0.5 * alone.loss
 
 
+def test_the_archive_keeps_the_best_of_every_sample_count_combination():
+    # Beyond its `count` best, the archive holds the lowest-loss θ of each combination
+    # of integer values not among them, lowest loss first.
+    space = Bowl()
+    target = space.target
+    i_vx, i_vth = (
+        next(i for i, p in enumerate(space.spec) if p.name == n) for n in ("vx_samples", "vtheta_samples")
+    )
+    thetas = []
+    for dv, (vx, vth) in itertools.product((0.0, 0.1, 0.2), ((7, 45), (7, 45), (8, 45), (7, 50))):
+        t = target.copy()
+        t[0] += dv + 0.01 * len(thetas)  # max_vel_x: every θ distinct
+        t[i_vx], t[i_vth] = vx, vth
+        thetas.append(space.snap(t))
+    losses = {tuple(t): space.loss_of_theta(t) for t in thetas}
+    best = sorted((loss, t) for t, loss in losses.items())
+    archive = space.archive(3)
+    assert [loss for loss, _ in archive[:3]] == [loss for loss, _ in best[:3]]
+    assert {(t[i_vx], t[i_vth]) for _, t in best[:3]} == {(7.0, 45.0)}  # the best 3 share one
+    combos = [(t[i_vx], t[i_vth]) for _, t in archive]
+    assert sorted(set(combos)) == [(7.0, 45.0), (7.0, 50.0), (8.0, 45.0)]
+    for combo in set(combos[3:]):
+        assert combo not in combos[:3] and combos.count(combo) == 1
+        first = min(loss for loss, t in best if (t[i_vx], t[i_vth]) == combo)
+        assert any(loss == first for loss, t in archive[3:] if (t[i_vx], t[i_vth]) == combo)
+    assert [loss for loss, _ in archive] == sorted(loss for loss, _ in archive)
+    assert len(space.archive(len(thetas))) == len(thetas)  # everything, nothing twice
+
+
 def _jobs(delay, seed=0):
     return [
         dict(demo=Bowl(delay), seed=seed, max_evals=60, label="a"),

@@ -58,6 +58,38 @@ def test_distinct_candidates_skip_near_duplicates():
     assert len(distinct_candidates(archive, "dwa", 8, 0.0)) == 4
 
 
+def test_the_best_of_each_sample_count_combination_comes_before_the_runners_up():
+    # A converged search: its three best θs share 20 × 3 samples (and would all fail alike
+    # in closed loop); the best of 20 × 60 and of 3 × 60 are tried before the runners-up,
+    # combinations in the order of their best loss, the rest by loss.
+    def theta(vx, vth, v):
+        return {**CURVE_THETA, "vx_samples": vx, "vtheta_samples": vth, "max_vel_x": v}
+
+    a1, a2, a3 = theta(20, 3, 0.4), theta(20, 3, 0.7), theta(20, 3, 1.0)
+    b1, b2 = theta(20, 60, 0.4), theta(20, 60, 1.3)
+    c1 = theta(3, 60, 0.4)
+    archive = [(0.0089, a1), (0.0090, a2), (0.0091, a3), (0.0095, b1), (0.0100, b2), (0.0295, c1)]
+    got = distinct_candidates(archive, "dwa", 8, 0.05)
+    assert got == [(0.0089, a1), (0.0095, b1), (0.0295, c1), (0.0090, a2), (0.0091, a3), (0.0100, b2)]
+    assert distinct_candidates(archive, "dwa", 3, 0.05) == [(0.0089, a1), (0.0095, b1), (0.0295, c1)]
+    # One combination only: lowest loss first, as before.
+    assert distinct_candidates(archive[:3], "dwa", 8, 0.05) == archive[:3]
+    # Near duplicates are skipped: `near` is 0.01 from a1 in the unit box.
+    near = {**a1, "max_vel_x": a1["max_vel_x"] + 0.019}
+    got = distinct_candidates([(0.0089, a1), (0.00895, near), (0.0095, b1)], "dwa", 8, 0.05)
+    assert got == [(0.0089, a1), (0.0095, b1)]
+
+
+def test_the_searchs_best_stays_the_first_candidate():
+    # validate_contexts puts the search's θ in front of its archive: a θ of the same loss
+    # the archive lists first (another combination) comes after it.
+    best = {**CURVE_THETA, "vx_samples": 20, "vtheta_samples": 3}
+    other = {**CURVE_THETA, "vx_samples": 3, "vtheta_samples": 60}
+    archive = [(0.01, other), (0.01, best)]
+    got = distinct_candidates([(0.01, best)] + archive, "dwa", 8, 0.05)
+    assert got == [(0.01, best), (0.01, other)]
+
+
 def test_pose_at_takes_the_newest_odometry_at_or_before(curve_demo):
     t = curve_demo.odom_times
     np.testing.assert_array_equal(pose_at(curve_demo, t[10]), curve_demo.poses[10])

@@ -624,6 +624,9 @@ class _Search:
             curve,
             runs,
             time.perf_counter() - started,
-            [(loss, _param_dict(objective.spec, theta)) for loss, theta in objective.archive(self.archive_size)],
+            [
+                (loss, _param_dict(objective.spec, theta))
+                for loss, theta in objective.archive(self.archive_size)
+            ],
             objective.worst(),
         )

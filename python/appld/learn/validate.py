@@ -235,8 +235,8 @@ class Validator:
 
     def choose(self, candidates, leg, pool, bar=None) -> dict:
         """Drives `candidates` ((loss, θ), in `distinct_candidates`' order) in order and
-        stops at the first that succeeds in every trial. Returns the chosen index (None when none
-        succeeded everywhere) and every tried candidate's trials."""
+        stops at the first that succeeds in every trial. Returns the chosen index (None
+        when none succeeded everywhere) and every tried candidate's trials."""
         tried = []
         for loss, params in candidates:
             runs = list(pool.map(lambda t, p=params: self._run(leg, t, p), range(self.config.trials)))

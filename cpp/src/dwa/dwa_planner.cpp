@@ -108,14 +108,19 @@ DwaPlanner::Grids DwaPlanner::mapGrids(const PlanningFrame& frame, PlanSpan span
   if (frame.map_grids != nullptr) {
     const MapGrids& shared = frame.map_grids->get(map, *frame.path, blocking, span);
     grids = {&shared.path, &shared.goal};
-    if (!opened_.empty()) {
+    if (!opened_.empty() && frame.map_grids->lazy()) {
+      startPathGrid(map, adjustPlanResolution(*frame.path, span, map.resolution()), blocking,
+                    &within_robot_, own_.path);
+      grids.path = &own_.path;
+    } else if (!opened_.empty()) {
       openPathGrid(map, blocking, within_robot_, opened_, shared.path, own_.path);
       grids.path = &own_.path;
     }
   } else {
+    // Lazy: a cycle reads the grids only near the robot.
     const std::vector<Point2> plan = adjustPlanResolution(*frame.path, span, map.resolution());
-    computePathGrid(map, plan, blocking, opened_.empty() ? nullptr : &within_robot_, own_.path);
-    computeGoalGrid(map, plan, blocking, own_.goal);
+    startMapGrids(map, plan, blocking, own_);
+    if (!opened_.empty()) startPathGrid(map, plan, blocking, &within_robot_, own_.path);
     grids = {&own_.path, &own_.goal};
   }
   if (!opened_.empty()) {

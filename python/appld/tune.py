@@ -11,13 +11,14 @@ import dataclasses
 import math
 import time
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
 from appld.learn.cluster import MERGE_THRESHOLD, cluster_segments
 from appld.learn.context import train_context_classifier
 from appld.learn.features import FeatureSpec
-from appld.learn.optimize import After, optimize_all
+from appld.learn.optimize import After, default_workers, optimize_all
 from appld.learn.replay import bc_loss, matching
 from appld.learn.segment import segment as champ_segment
 from appld.learn.validate import ValidationConfig, validate_contexts, validate_course
@@ -299,29 +300,41 @@ def tune(
             demos, planner, [(params, i, (a, b)) for i, a, b in members[k]], epsilon, weights, robot
         )
 
-    contexts = [
-        Context(
-            f"context {k}",
-            params,
-            [(a, b) for _, a, b in members[k]],
-            loss,
-            loss_of(defaults, k),
-            loss_of(whole.params, k),
-            [i for i, _, _ in members[k]],
-        )
-        for k, (params, loss) in enumerate(chosen)
-    ]
+    # The report's losses on the workers (the replay runs without the GIL), while this
+    # thread trains the classifier.
+    pool = ThreadPoolExecutor(max_workers=workers or default_workers())
+    default_losses = [pool.submit(loss_of, defaults, k) for k in range(k_total)]
+    whole_losses = [pool.submit(loss_of, whole.params, k) for k in range(k_total)]
+    whole_default = pool.submit(
+        _pieces_loss, demos, planner, [(defaults, i, (a, b)) for i, a, b in pieces], epsilon, weights, robot
+    )
+    try:
+        classifier, classifier_report = None, None
+        if k_total > 1:
+            if several:
+                classifier, classifier_report = train_context_classifier(
+                    demos, pieces, feature_spec, seed=seed, labels=labels
+                )
+            else:
+                classifier, classifier_report = train_context_classifier(
+                    demo, [p[1:] for p in pieces], feature_spec, seed=seed, labels=labels
+                )
+        contexts = [
+            Context(
+                f"context {k}",
+                params,
+                [(a, b) for _, a, b in members[k]],
+                loss,
+                default_losses[k].result(),
+                whole_losses[k].result(),
+                [i for i, _, _ in members[k]],
+            )
+            for k, (params, loss) in enumerate(chosen)
+        ]
+        whole_default_loss = whole_default.result()
+    finally:
+        pool.shutdown(cancel_futures=True)
 
-    classifier, classifier_report = None, None
-    if k_total > 1:
-        if several:
-            classifier, classifier_report = train_context_classifier(
-                demos, pieces, feature_spec, seed=seed, labels=labels
-            )
-        else:
-            classifier, classifier_report = train_context_classifier(
-                demo, [p[1:] for p in pieces], feature_spec, seed=seed, labels=labels
-            )
     counts = [sum(demos[i].command_count(a, b) for i, a, b in members[k]) for k in range(k_total)]
     report = {
         "segments": [[a, b] for _, a, b in pieces],
@@ -333,9 +346,7 @@ def tune(
         "convergence": [[list(p) for p in r.curve] for r in results]
         + ([[list(p) for p in whole.curve]] if k_total > 1 else []),
         "whole_demo_loss": {
-            "default": _pieces_loss(
-                demos, planner, [(defaults, i, (a, b)) for i, a, b in pieces], epsilon, weights, robot
-            ),
+            "default": whole_default_loss,
             "no_context": whole.loss,
             "appld": float(np.average([c.loss for c in contexts], weights=counts)),
         },

@@ -281,20 +281,32 @@ def validate_contexts(
     chosen, contexts = [], []
     workers = workers or max(1, os.cpu_count() or 1)
     try:
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            for search, where in zip(searches, members):
-                # The search's best θ is always the first candidate, even if the archive is
-                # empty or lists another θ of the same loss first.
-                candidates = distinct_candidates(
-                    [(search.loss, dict(search.params))] + list(search.archive),
-                    kind,
-                    config.candidates,
-                    config.min_distance,
-                    robot,
-                )
-                i, segment = where[0]
-                leg = validator(i).leg(segment)
-                result = validator(i).choose(candidates, leg, pool, bar)
+        legs = []
+        for search, where in zip(searches, members):
+            # The search's best θ is always the first candidate, even if the archive is
+            # empty or lists another θ of the same loss first.
+            candidates = distinct_candidates(
+                [(search.loss, dict(search.params))] + list(search.archive),
+                kind,
+                config.candidates,
+                config.min_distance,
+                robot,
+            )
+            i, segment = where[0]
+            legs.append((search, i, segment, validator(i).leg(segment), candidates))
+        # The contexts are checked side by side, their trials on one pool, so that the
+        # workers stay busy when a context's trials do not divide among them; each
+        # context still tries its candidates in order, so the outcome is the same.
+        with (
+            ThreadPoolExecutor(max_workers=workers) as pool,
+            ThreadPoolExecutor(max_workers=max(1, len(legs))) as per_context,
+        ):
+            results = [
+                per_context.submit(validator(i).choose, candidates, leg, pool, bar)
+                for _, i, _, leg, candidates in legs
+            ]
+            for (search, i, segment, leg, _), future in zip(legs, results):
+                result = future.result()
                 tried = result["tried"]
                 if bar is not None:  # the candidates not needed count as done
                     bar.update((config.candidates - len(tried)) * config.trials)

@@ -224,16 +224,25 @@ void goalGrid(const std::vector<int>& cells, Framed& f, DistanceGrid& out) {
   bfs(f, {cells.back()}, out);
 }
 
+// computePathGrid, or with `lazy` startPathGrid.
+void searchPathGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                    const MapGridBlocking& blocking, const std::vector<std::uint8_t>* within_robot,
+                    DistanceGrid& out, bool lazy) {
+  const std::vector<int> cells = planCells(map, adjusted_plan);
+  if (cells.empty()) return resetGrid(map, out);
+  Framed& f = scratch();
+  markPassable(map, blocking, within_robot, f);
+  if (!lazy) return pathGrid(cells, f, out);
+  startSearch(map, cells, f, out);
+  out.goal_cell = -1;
+}
+
 }  // namespace
 
 void computePathGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
                      const MapGridBlocking& blocking, const std::vector<std::uint8_t>* within_robot,
                      DistanceGrid& out) {
-  const std::vector<int> cells = planCells(map, adjusted_plan);
-  if (cells.empty()) return resetGrid(map, out);
-  Framed& f = scratch();
-  markPassable(map, blocking, within_robot, f);
-  pathGrid(cells, f, out);
+  searchPathGrid(map, adjusted_plan, blocking, within_robot, out, false);
 }
 
 void openPathGrid(const Costmap& map, const MapGridBlocking& blocking,
@@ -309,30 +318,39 @@ void computeGoalGrid(const Costmap& map, const std::vector<Point2>& adjusted_pla
   goalGrid(cells, f, out);
 }
 
-void computeMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
-                     const MapGridBlocking& blocking, MapGrids& out) {
-  const std::vector<int> cells = planCells(map, adjusted_plan);
+namespace {
+
+// What both grids start from: the plan's cells and this thread's framed passable cells.
+// Without a plan cell inside the map both grids are unseeded and `cells` is empty.
+Framed& prepareBoth(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                    const MapGridBlocking& blocking, MapGrids& out, std::vector<int>& cells) {
+  cells = planCells(map, adjusted_plan);
+  Framed& f = scratch();
   if (cells.empty()) {
     resetGrid(map, out.path);
     resetGrid(map, out.goal);
-    return;
+  } else {
+    markPassable(map, blocking, nullptr, f);
   }
-  Framed& f = scratch();
-  markPassable(map, blocking, nullptr, f);
+  return f;
+}
+
+}  // namespace
+
+void computeMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
+                     const MapGridBlocking& blocking, MapGrids& out) {
+  std::vector<int> cells;
+  Framed& f = prepareBoth(map, adjusted_plan, blocking, out, cells);
+  if (cells.empty()) return;
   pathGrid(cells, f, out.path);
   goalGrid(cells, f, out.goal);
 }
 
 void startMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
                    const MapGridBlocking& blocking, MapGrids& out) {
-  const std::vector<int> cells = planCells(map, adjusted_plan);
-  if (cells.empty()) {
-    resetGrid(map, out.path);
-    resetGrid(map, out.goal);
-    return;
-  }
-  Framed& f = scratch();
-  markPassable(map, blocking, nullptr, f);
+  std::vector<int> cells;
+  const Framed& f = prepareBoth(map, adjusted_plan, blocking, out, cells);
+  if (cells.empty()) return;
   startSearch(map, cells, f, out.path);
   out.path.goal_cell = -1;
   startSearch(map, {cells.back()}, f, out.goal);
@@ -342,12 +360,7 @@ void startMapGrids(const Costmap& map, const std::vector<Point2>& adjusted_plan,
 void startPathGrid(const Costmap& map, const std::vector<Point2>& adjusted_plan,
                    const MapGridBlocking& blocking, const std::vector<std::uint8_t>* within_robot,
                    DistanceGrid& out) {
-  const std::vector<int> cells = planCells(map, adjusted_plan);
-  if (cells.empty()) return resetGrid(map, out);
-  Framed& f = scratch();
-  markPassable(map, blocking, within_robot, f);
-  startSearch(map, cells, f, out);
-  out.goal_cell = -1;
+  searchPathGrid(map, adjusted_plan, blocking, within_robot, out, true);
 }
 
 namespace {

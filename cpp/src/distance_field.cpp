@@ -14,6 +14,7 @@ struct Scratch {
   std::vector<int> f;           // one row's squared column distances
   std::vector<std::int64_t> g;  // and those plus the squared column index
   std::vector<int> v;           // lower envelope: the parabolas' apex columns
+  std::vector<int> live;        // the columns holding a lethal cell
   // and where each takes over, num / den: exact, and compared without dividing
   std::vector<std::int64_t> num, den;
 };
@@ -58,6 +59,14 @@ void computeDistanceField(const std::uint8_t* lethal, int width, int height, dou
     int* c = col + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) c[x] = std::min(c[x], down[x] + 1);
   }
+  // Columns without a lethal cell (far in every row) never hold the minimum, so the
+  // envelope is built from the others only: a rolling window's obstacles lie within
+  // obstacle_range of its centre, and half its columns are empty.
+  s.live.clear();
+  for (int x = 0; x < w; ++x)
+    if (col[x] < far) s.live.push_back(x);
+  const int* live = s.live.data();
+  const int lives = static_cast<int>(s.live.size());
   s.f.resize(w);
   s.g.resize(w);
   s.v.resize(w);
@@ -71,16 +80,18 @@ void computeDistanceField(const std::uint8_t* lethal, int width, int height, dou
   const float scale = static_cast<float>(resolution);
   for (int y = 0; y < h; ++y) {
     const int* c = col + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
+    for (int i = 0; i < lives; ++i) {
+      const int x = live[i];
       f[x] = c[x] * c[x];
       g[x] = f[x] + static_cast<std::int64_t>(x) * x;
     }
     // Parabola q overtakes parabola p at ((f[q] + q^2) - (f[p] + p^2)) / (2 (q - p)); the
     // first parabola holds from -infinity (den 0 marks it).
     int k = 0;
-    v[0] = 0;
+    v[0] = live[0];
     den[0] = 0;
-    for (int q = 1; q < w; ++q) {
+    for (int i = 1; i < lives; ++i) {
+      const int q = live[i];
       std::int64_t nq, dq;
       for (;;) {
         const int p = v[k];

@@ -62,3 +62,27 @@ TEST(DistanceField, BitIdenticalToOpenCvExactTransform) {
     }
   }
 }
+
+TEST(DistanceField, ObstaclesInABandOfColumnsAsInARollingWindow) {
+  // Lethal cells only within obstacle range of the window's centre: most columns hold none
+  // and are left out of the row pass; the field must still be OpenCV's, bit for bit, also
+  // beside the band and with a single live column.
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int w = 200, h = 120 + 7 * trial;
+    const int lo = trial == 0 ? 99 : 100 - 4 * trial, hi = trial == 0 ? 99 : 100 + 3 * trial;
+    std::vector<std::uint8_t> lethal(static_cast<std::size_t>(w) * h, 0);
+    std::bernoulli_distribution occ(0.03);
+    for (int y = 0; y < h; ++y)
+      for (int x = lo; x <= hi; ++x) lethal[static_cast<std::size_t>(y) * w + x] = occ(rng);
+    lethal[static_cast<std::size_t>(h / 2) * w + lo] = 1;
+    const auto mine = appld::distanceField(lethal, w, h, 0.05);
+    const auto ref = appld_reference::openCvField(lethal, w, h, 0.05);
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      std::uint32_t a, b;
+      std::memcpy(&a, &mine[i], sizeof a);
+      std::memcpy(&b, &ref[i], sizeof b);
+      ASSERT_EQ(a, b) << "trial " << trial << " cell " << i << ": " << mine[i] << " vs " << ref[i];
+    }
+  }
+}

@@ -65,7 +65,7 @@ def test_the_polish_walks_the_sample_counts_to_their_optimum():
 
 def test_the_default_search_moves_the_sample_counts_where_cma_es_alone_does_not():
     # CMA-ES alone keeps the midpoint's 12 and 32 samples on the bowl (a whole count is
-    # worth less than its own step noise); the polish of the same budget's last 30 %
+    # worth less than its own step noise); the polish of the same budget's last half
     # walks them towards 7 and 45.
     alone = optimize(Bowl(), seed=0, max_evals=200, polish_share=0.0, workers=2)
     result = optimize(Bowl(), seed=0, max_evals=200, workers=2)
@@ -73,6 +73,45 @@ def test_the_default_search_moves_the_sample_counts_where_cma_es_alone_does_not(
     for name in ("vx_samples", "vtheta_samples"):
         assert abs(result.params[name] - TARGET[name]) < abs(alone.params[name] - TARGET[name])
     assert result.loss < 0.5 * alone.loss
+
+
+class Corner(Bowl):
+    """The bowl with the planted obstacle field's trap: while occdist_scale is 0 the
+    inflation radius does nothing (the loss is 0.2 over all of it); with any obstacle
+    weight a thick inflation costs, and the optimum (0.1 + the bowl) lies at the thinnest
+    inflation, the lower bound, with occdist_scale 0.3."""
+
+    def loss(self, theta):
+        rest = Bowl.loss(self, theta)
+        u = self.unit(theta)
+        i_occ, i_infl = (next(i for i, p in enumerate(self.spec) if p.name == n) for n in CORNER)
+        off = ((u - self.unit(self.target)) ** 2)[[i_occ, i_infl]].sum()  # not in the trap's terms
+        occ, infl = u[i_occ], u[i_infl]
+        trap = 0.2 if occ == 0.0 else 0.1 + 0.4 * infl + (occ - 0.3) ** 2
+        return float(rest - off + trap)
+
+
+CORNER = ("occdist_scale", "inflation_radius")
+
+
+def test_the_polish_moves_a_flat_parameter_to_its_bound_and_finds_the_corner():
+    space = Corner()
+    start = space.snap([TARGET[p.name] for p in space.spec])
+    i_occ, i_infl = (next(i for i, p in enumerate(space.spec) if p.name == n) for n in CORNER)
+    start[i_occ], start[i_infl] = 0.0, 0.35  # in the trap, the inflation at mid-range
+    assert space.loss_of_theta(start) == pytest.approx(0.2)
+    # No single step of the polish's first poll is better: a plain compass search stops here.
+    for d, p in enumerate(space.spec):
+        for sign in (1.0, -1.0):
+            t = start.copy()
+            t[d] += sign * (1.0 if p.integer else 0.1 * (p.upper - p.lower))
+            assert Corner().loss_of_theta(space.snap(t)) >= 0.2
+    result = optimize(
+        Corner(), seed=0, max_evals=300, starts=[start], start_runs=0, ipop=False, polish_share=1.0, workers=1
+    )
+    assert result.params["inflation_radius"] == 0.1  # moved to its bound along the plateau
+    assert result.params["occdist_scale"] == pytest.approx(0.3, abs=0.01)
+    assert result.loss < 0.101
 
 
 def test_the_archive_keeps_the_best_of_every_sample_count_combination():

@@ -364,7 +364,7 @@ class _Search:
         start_share: float = 0.4,
         start_sigma: float | None = 0.15,
         start_runs: int | None = 2,
-        polish_share: float = 0.3,
+        polish_share: float = 0.5,
         polish_step: float = 0.1,
         ipop: bool = True,
     ):
@@ -448,8 +448,16 @@ class _Search:
         every parameter one step up and one step down (integers by whole counts); a
         parameter whose step improved on the incumbent doubles its step, the others halve
         theirs; the incumbent moves to the best θ seen, which includes, when several
-        parameters improved, all their improving steps taken together. It ends when a
-        poll at the smallest steps improves nothing."""
+        parameters improved, all their improving steps taken together. A poll that
+        improves nothing but finds a continuous parameter flat (both its steps score the
+        incumbent's loss exactly: it does nothing there, e.g. the inflation radius while
+        occdist_scale is 0) moves the centre along that plateau to the parameter's nearer
+        bound, when that scores the same too, and polls there: a parameter that does
+        nothing where the search converged can matter once another one moves, and the
+        optimum may lie at a bound (on the planted maze demonstration the obstacle
+        field's is at the thinnest inflation, reached so). Each parameter moves so at most
+        once; the result is still the best θ seen. It ends when a poll at the smallest
+        steps improves nothing and nothing is left to move."""
         objective = self.objective
         n = len(objective.spec)
         span = objective.upper - objective.lower
@@ -458,8 +466,11 @@ class _Search:
         )
         floor = np.where(objective.integer, 1.0, 1e-3 * span)
         ceiling = np.where(objective.integer, span, 0.25 * span)
+        plateau = None  # (θ, loss): the centre after a move along a plateau
+        plateau_step = step
+        moved = set()
         while objective.evaluations < limit:
-            theta, loss = best()
+            theta, loss = plateau if plateau is not None else best()
             if loss <= 0:
                 return
             cands = []
@@ -471,14 +482,23 @@ class _Search:
                     if not np.array_equal(t, theta) and not any(np.array_equal(t, c) for _, c in cands):
                         cands.append((d, t))
             # A θ evaluated before is no better than the incumbent, the best of them all.
-            cands = [c for c in cands if objective.unseen([c[1]])][: limit - objective.evaluations]
-            losses = (yield from evaluate([t for _, t in cands])) if cands else []
-            better = {}
-            for (d, t), value in zip(cands, losses):
+            todo = [c for c in cands if objective.unseen([c[1]])][: limit - objective.evaluations]
+            if todo:
+                yield from evaluate([t for _, t in todo])
+            known = [c for c in cands if not objective.unseen([c[1]])]
+            values = objective.known([_key(t) for _, t in known])
+            better, scores = {}, {}
+            for (d, t), value in zip(known, values):
+                scores.setdefault(d, []).append(value)
                 if value < loss and (d not in better or value < better[d][0]):
                     better[d] = (value, t)
-            if not better and np.all(step <= floor):
-                return
+            if plateau is not None and not better:
+                # Nothing better next to the plateau's end: back to the incumbent, with
+                # the steps it had.
+                plateau, step = None, plateau_step
+                continue
+            plateau = None
+            smallest = np.all(step <= floor)
             improved = np.zeros(n, dtype=bool)
             improved[list(better)] = True
             halved = np.where(objective.integer, np.floor(step / 2), step / 2)
@@ -490,6 +510,31 @@ class _Search:
                 joint = objective.snap(joint)
                 if objective.unseen([joint]):
                     yield from evaluate([joint])
+            flat = [
+                d
+                for d in range(n)
+                if not objective.integer[d] and d not in moved and len(scores.get(d, [])) == 2
+                and all(v == loss for v in scores[d])
+            ]
+            centre, level = plateau if plateau is not None else best()
+            moves = []
+            for d in flat:
+                t = centre.copy()
+                lower = centre[d] - objective.lower[d] <= objective.upper[d] - centre[d]
+                t[d] = objective.lower[d] if lower else objective.upper[d]
+                if objective.unseen([t]):
+                    moves.append((d, t))
+            moves = moves[: limit - objective.evaluations]
+            moved.update(flat)
+            if moves:
+                values = yield from evaluate([t for _, t in moves])
+                same = [t for (_, t), v in zip(moves, values) if v == level]
+                if best()[1] < level:
+                    plateau = None
+                elif same:
+                    plateau, plateau_step = (same[0], level), step.copy()
+            elif not better and smallest:
+                return
             curve.append((objective.evaluations, float(best()[1])))
 
     def run(self):

@@ -513,7 +513,9 @@ class _Search:
             flat = [
                 d
                 for d in range(n)
-                if not objective.integer[d] and d not in moved and len(scores.get(d, [])) == 2
+                if not objective.integer[d]
+                and d not in moved
+                and len(scores.get(d, [])) == 2
                 and all(v == loss for v in scores[d])
             ]
             centre, level = plateau if plateau is not None else best()

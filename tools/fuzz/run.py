@@ -9,8 +9,10 @@ crashing inputs are kept (their paths are printed) to become regression tests.
 from __future__ import annotations
 
 import argparse
+import os
 import pathlib
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -28,7 +30,12 @@ def run(target: str, seconds: int, seed: int, work: pathlib.Path, runs: int | No
     script = str(HERE / f"fuzz_{target}.py")
     corpus, artifacts = work / target / "corpus", work / target / "crashes"
     artifacts.mkdir(parents=True, exist_ok=True)
-    subprocess.run([sys.executable, script, "--write-seeds", str(corpus)], check=True)
+    # The targets' scratch files (tempfile's) go here: libFuzzer ends the process with
+    # exit(), which skips Python's clean-up, so they are removed from outside.
+    scratch = work / target / "scratch"
+    scratch.mkdir(exist_ok=True)
+    env = dict(os.environ, TMPDIR=str(scratch))
+    subprocess.run([sys.executable, script, "--write-seeds", str(corpus)], check=True, env=env)
     log = subprocess.run(
         [
             sys.executable,
@@ -43,7 +50,9 @@ def run(target: str, seconds: int, seed: int, work: pathlib.Path, runs: int | No
         ],
         capture_output=True,
         text=True,
+        env=env,
     )
+    shutil.rmtree(scratch, ignore_errors=True)
     lines = log.stderr.splitlines()
     seeded = next((_cov(line) for line in lines if "INITED" in line), None)
     final = [c for c in map(_cov, lines) if c is not None]

@@ -114,6 +114,28 @@ def test_the_polish_moves_a_flat_parameter_to_its_bound_and_finds_the_corner():
     assert result.loss < 0.101
 
 
+class Idle(Bowl):
+    """The bowl with pdist_scale doing nothing anywhere: a plateau that leads nowhere."""
+
+    def loss(self, theta):
+        theta = np.array(theta, dtype=float)
+        theta[[p.name for p in self.spec].index("pdist_scale")] = TARGET["pdist_scale"]
+        return Bowl.loss(self, theta)
+
+
+def test_a_plateau_that_leads_nowhere_costs_a_few_evaluations_not_the_optimum():
+    # The polish moves pdist_scale to a bound, finds nothing better there, returns to the
+    # incumbent with its steps and still walks the rest of the bowl to its minimum.
+    result = optimize(Idle(), seed=0, max_evals=400, start_runs=0, ipop=False, polish_share=1.0, workers=1)
+    plain = optimize(Bowl(), seed=0, max_evals=400, start_runs=0, ipop=False, polish_share=1.0, workers=1)
+    assert result.params["vx_samples"] == 7 and result.params["vtheta_samples"] == 45
+    assert result.params["pdist_scale"] in (0.0, 1.0)  # moved along the plateau
+    assert result.loss == pytest.approx(plain.loss, abs=1e-9) and result.loss < 1e-3
+    assert result.evaluations < 400 and result.evaluations <= plain.evaluations + 3  # converged
+    losses = [v for _, v in result.curve]
+    assert all(a >= b for a, b in itertools.pairwise(losses))
+
+
 def test_the_archive_keeps_the_best_of_every_sample_count_combination():
     # Beyond its `count` best, the archive holds the lowest-loss θ of each combination
     # of integer values not among them, lowest loss first.

@@ -456,8 +456,11 @@ class _Search:
         nothing where the search converged can matter once another one moves, and the
         optimum may lie at a bound (on the planted maze demonstration the obstacle
         field's is at the thinnest inflation, reached so). Each parameter moves so at most
-        once; the result is still the best θ seen. It ends when a poll at the smallest
-        steps improves nothing and nothing is left to move."""
+        once; the result is still the best θ seen. Before the first poll, the continuous
+        parameters within 2 % of their range of a bound (CMA-ES leaves them near, not at,
+        the bound it presses against) are put on it, and when that scores the same the
+        polish starts there. It ends when a poll at the smallest steps improves nothing and
+        nothing is left to move."""
         objective = self.objective
         n = len(objective.spec)
         span = objective.upper - objective.lower
@@ -469,6 +472,18 @@ class _Search:
         plateau = None  # (θ, loss): the centre after a move along a plateau
         plateau_step = step
         moved = set()
+        theta, loss = best()
+        near = ~objective.integer & (
+            np.minimum(theta - objective.lower, objective.upper - theta) < 0.02 * span
+        )
+        if loss > 0 and near.any() and objective.evaluations < limit:
+            snapped = theta.copy()
+            lower = theta - objective.lower <= objective.upper - theta
+            snapped[near] = np.where(lower, objective.lower, objective.upper)[near]
+            if objective.unseen([snapped]):
+                (value,) = yield from evaluate([snapped])
+                if value == loss:
+                    plateau, plateau_step = (snapped, loss), step.copy()
         while objective.evaluations < limit:
             theta, loss = plateau if plateau is not None else best()
             if loss <= 0:

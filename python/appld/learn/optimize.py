@@ -511,6 +511,7 @@ class _Search:
                 # Nothing better next to the plateau's end: back to the incumbent, with
                 # the steps it had.
                 plateau, step = None, plateau_step
+                curve.append((objective.evaluations, float(best()[1])))
                 continue
             plateau = None
             smallest = np.all(step <= floor)
@@ -533,7 +534,7 @@ class _Search:
                 and len(scores.get(d, [])) == 2
                 and all(v == loss for v in scores[d])
             ]
-            centre, level = plateau if plateau is not None else best()
+            centre, level = best()
             moves = []
             for d in flat:
                 t = centre.copy()

@@ -8,12 +8,7 @@
 // range_min, range_max; then scan_times, ranges, odom_times, poses, velocities, cmd_times,
 // commands, goal, each as int64 count + float64 values; then int64 map width, height and,
 // when non-zero, float64 resolution, origin x, origin y and width x height uint8 cells.
-// Python writes one with:
-//   import numpy as np, struct; d = Demonstration.load(p); m = d.static_map
-//   f.write(struct.pack("<q", d.ranges.shape[1])); f.write(struct.pack("<4d", d.angle_min,
-//   d.angle_increment, d.range_min, d.range_max)); for a in (d.scan_times, d.ranges, ...,
-//   d.goal): a = np.ascontiguousarray(a, "<f8").ravel(); f.write(struct.pack("<q", a.size))
-//   f.write(a.tobytes()); then the map (struct.pack("<qq", 0, 0) without one).
+// `.venv/bin/python tools/bench/dump_demo.py demo.npz demo.bin` writes one.
 // APPLD_BENCH_ONLY=fast runs only the pruned search (for a profiler); APPLD_BENCH_T1=s
 // replays only the first s seconds.
 #include <algorithm>

@@ -89,6 +89,11 @@ class _Space:
         x[self.integer] = np.round(x[self.integer])
         return np.clip(x, self.lower, self.upper)
 
+    def nearer_bound(self, theta) -> np.ndarray:
+        """Each parameter's bound nearer to its value in θ (the lower one at mid-range)."""
+        theta = np.asarray(theta, dtype=float)
+        return np.where(theta - self.lower <= self.upper - theta, self.lower, self.upper)
+
     def unit(self, theta) -> np.ndarray:
         return (np.asarray(theta, dtype=float) - self.lower) / (self.upper - self.lower)
 
@@ -478,8 +483,7 @@ class _Search:
         )
         if loss > 0 and near.any() and objective.evaluations < limit:
             snapped = theta.copy()
-            lower = theta - objective.lower <= objective.upper - theta
-            snapped[near] = np.where(lower, objective.lower, objective.upper)[near]
+            snapped[near] = objective.nearer_bound(theta)[near]
             if objective.unseen([snapped]):
                 (value,) = yield from evaluate([snapped])
                 if value == loss:
@@ -538,8 +542,7 @@ class _Search:
             moves = []
             for d in flat:
                 t = centre.copy()
-                lower = centre[d] - objective.lower[d] <= objective.upper[d] - centre[d]
-                t[d] = objective.lower[d] if lower else objective.upper[d]
+                t[d] = objective.nearer_bound(centre)[d]
                 if objective.unseen([t]):
                     moves.append((d, t))
             moves = moves[: limit - objective.evaluations]

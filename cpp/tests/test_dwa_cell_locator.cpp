@@ -1,6 +1,7 @@
 // CellLocator (the DWA's division-free worldToCell) against Costmap::worldToCell: the
 // same cell, or the same refusal, for random points, points on and next to cell
-// boundaries and the map's edges, and points far off the map.
+// boundaries and the map's edges, and points far off the map; fourCells gives the cells
+// of a footprint's four corners as worldToCell does whenever it accepts.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -59,6 +60,57 @@ TEST(DwaCellLocator, MatchesWorldToCell) {
         expectSame(map, locate, origin.x + 0.5 * res, far);
       }
     }
+  }
+}
+
+// The corners as ObstacleCritic's outline computes them, located by worldToCell.
+bool cornersByDivision(const appld::Costmap& map, double x, double y, double c, double s,
+                       const double* px, const double* py, int* v) {
+  for (int i = 0; i < 4; ++i) {
+    const double wx = x + c * px[i] - s * py[i];
+    const double wy = y + s * px[i] + c * py[i];
+    if (!map.worldToCell(wx, wy, v[2 * i], v[2 * i + 1])) return false;
+  }
+  return true;
+}
+
+TEST(DwaCellLocator, FourCellsMatchWorldToCell) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double px[4] = {0.254, 0.254, -0.254, -0.254};
+  const double py[4] = {0.215, -0.215, -0.215, 0.215};
+  for (double res : {0.05, 0.025, 0.1, 1.0 / 3.0}) {
+    const int w = 200, h = 160;
+    const appld::Point2 origin{-4.3, 2.1};
+    const appld::Costmap map(std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h, 0), w, h,
+                             res, origin);
+    const appld::dwa::CellLocator locate(map, 1.0 / map.resolution());
+    int accepted = 0, inside = 0;
+    for (int k = 0; k < 20000; ++k) {
+      // Around the map and past its edges; every tenth pose on a cell boundary.
+      double x = origin.x + (u(rng) * 1.2 - 0.1) * w * res;
+      double y = origin.y + (u(rng) * 1.2 - 0.1) * h * res;
+      if (k % 10 == 0) x = origin.x + static_cast<int>(u(rng) * w) * res - px[0];
+      const double theta = (u(rng) - 0.5) * 2.0 * M_PI;
+      const double c = k % 7 == 0 ? 1.0 : std::cos(theta), s = k % 7 == 0 ? 0.0 : std::sin(theta);
+      int fast[8], slow[8];
+      const bool all_on_map = cornersByDivision(map, x, y, c, s, px, py, slow);
+      inside += all_on_map;
+      if (!locate.fourCells(x, y, c, s, px, py, fast)) continue;
+      ++accepted;
+      ASSERT_TRUE(all_on_map) << x << " " << y << " " << theta;
+      for (int i = 0; i < 8; ++i) ASSERT_EQ(fast[i], slow[i]) << x << " " << y << " " << theta;
+    }
+    // Only corners within 1e-9 of a cell of a boundary are left to the division.
+    EXPECT_GT(accepted, inside * 9 / 10) << res;
+  }
+  int v[8];
+  const appld::Costmap map(std::vector<std::uint8_t>(100, 0), 10, 10, 0.05, {0.0, 0.0});
+  const appld::dwa::CellLocator locate(map, 20.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double bad : {std::nan(""), inf, -inf, 1e300, -1e300}) {
+    EXPECT_FALSE(locate.fourCells(bad, 0.25, 1.0, 0.0, px, py, v));
+    EXPECT_FALSE(locate.fourCells(0.25, bad, 1.0, 0.0, px, py, v));
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace appld::dwa {
@@ -190,6 +191,27 @@ ObstacleCritic::OutlineMemo::OutlineMemo(const Costmap& map, const ObstacleCriti
       static_cast<std::size_t>(map.width()) * static_cast<std::size_t>(map.height()) <= 65536;
 }
 
+namespace {
+
+// The common four-vertex outline as one fixed-size copy or comparison: with a run-time
+// count the compiler emits a string instruction whose start-up costs more than the copy.
+void rememberCells(ObstacleCritic::ClearOutline& last_clear, const int* v, std::size_t n) {
+  if (n == 4) {
+    std::memcpy(last_clear.cells, v, 8 * sizeof(int));
+  } else {
+    std::copy(v, v + 2 * n, last_clear.cells);
+  }
+  last_clear.count = n;
+}
+
+bool sameCells(const ObstacleCritic::ClearOutline& last_clear, const int* v, std::size_t n) {
+  if (last_clear.count != n) return false;
+  if (n == 4) return std::memcmp(last_clear.cells, v, 8 * sizeof(int)) == 0;
+  return std::equal(v, v + 2 * n, last_clear.cells);
+}
+
+}  // namespace
+
 bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, const Pose2D& pose,
                                   double c, double s, float& probed, ClearOutline& last_clear,
                                   const OutlineMemo* memo) const {
@@ -207,9 +229,7 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, con
   }
   // The outline of the last clear pose again (consecutive steps often keep their cells);
   // `probed` already holds its vertices' distances.
-  bool same = last_clear.count == n;
-  for (std::size_t i = 0; same && i < 2 * n; ++i) same = v[i] == last_clear.cells[i];
-  if (same) return true;
+  if (sameCells(last_clear, v, n)) return true;
   OutlineMemo::Slot* slot = nullptr;
   std::uint64_t key = 0;
   if (memo != nullptr && memo->enabled()) {
@@ -219,8 +239,7 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, con
     if (slot->epoch == memo->epoch() && slot->key == key) {
       if (slot->probed < 0.0f) return false;
       probed = std::min(probed, slot->probed);
-      std::copy(v, v + 2 * n, last_clear.cells);
-      last_clear.count = n;
+      rememberCells(last_clear, v, n);
       return true;
     }
   }
@@ -269,8 +288,7 @@ bool ObstacleCritic::edgesClear(const Costmap& map, const ClearZone& zone, const
       return false;
     }
   }
-  std::copy(v, v + 2 * n, last_clear.cells);
-  last_clear.count = n;
+  rememberCells(last_clear, v, n);
   return true;
 }
 

@@ -48,6 +48,16 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
   int unchecked = 0;
   ObstacleCritic::ClearOutline last_clear;
   const CellLocator locate(map_, zone_.inv_resolution);
+  // How far any checked pose's centre can move and stay in the clear zone: a cell shift
+  // along an axis is at most the move in cells plus one, and no pose of the rollout is
+  // farther than n * step_length from the start (whose cell the first step checks).
+  double zone_room = 0.0;
+  int sx, sy;
+  if (locate.toCell(start.x, start.y, sx, sy)) {
+    const int zone_cells =
+        std::min({sx - zone_.lo, sy - zone_.lo, zone_.hi_x - sx, zone_.hi_y - sy});
+    zone_room = (zone_cells - 2) * res - n * step_length;
+  }
   r.steps =
       generator_.rollout(start, current, vx, vtheta, [&](const Pose2D& p, double c, double s) {
         ++step;
@@ -74,10 +84,7 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
           r.closest_s = s;
         }
         last = cell;
-        // A cell shift along an axis is at most the move in cells plus one.
-        const int zone_cells =
-            std::min({cx - zone_.lo, cy - zone_.lo, zone_.hi_x - cx, zone_.hi_y - cy});
-        const double free = std::min(d - free_margin_, (zone_cells - 1) * res);
+        const double free = std::min(d - free_margin_, zone_room);
         // The last step is always checked: its cell gives the grid distances.
         if (free > 0.0) {
           const double room = step_length > 0.0 ? free * inv_step : n;

@@ -4,8 +4,16 @@
 // from the rounded quotient by a few units in the last place (|q| * 4e-16 at most), so
 // wherever that product lies more than kMargin from a cell boundary (and from the map's
 // edges) both truncate to the same cell; in the rare remaining cases the division
-// decides.
+// decides. With SSE2 (every x86-64) the coordinates are computed and tested two at a
+// time: the same IEEE operations in the same order per lane, so the same bits, with
+// one mask test in place of a compare and branch per coordinate.
 #pragma once
+
+#include <algorithm>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "appld/costmap.hpp"
 
@@ -19,16 +27,30 @@ class CellLocator {
         ox_(map.origin().x),
         oy_(map.origin().y),
         inv_(inverse),
-        w_(map.width()),
-        h_(map.height()) {}
+        upper_x_(std::min(map.width() - kMargin, 1e4)),
+        upper_y_(std::min(map.height() - kMargin, 1e4)) {
+#if defined(__SSE2__)
+    origin_ = _mm_set_pd(oy_, ox_);
+    inverse_ = _mm_set1_pd(inv_);
+    upper_ = _mm_set_pd(upper_y_, upper_x_);
+#endif
+  }
 
   // What map.worldToCell(x, y, cx, cy) gives.
   bool toCell(double x, double y, int& cx, int& cy) const {
+#if defined(__SSE2__)
+    const __m128d f = _mm_mul_pd(_mm_sub_pd(_mm_set_pd(y, x), origin_), inverse_);
+    const __m128i cell = _mm_cvttpd_epi32(f);
+    if (decided(f, cell, upper_)) {
+      cx = _mm_cvtsi128_si32(cell);
+      cy = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 1));
+      return true;
+    }
+#else
     const double fx = (x - ox_) * inv_;
     const double fy = (y - oy_) * inv_;
     // Within 1e4 cells of the origin the product's error is below 4e-12 of a cell.
-    if (fx > kMargin && fy > kMargin && fx < w_ - kMargin && fy < h_ - kMargin && fx < 1e4 &&
-        fy < 1e4) {
+    if (fx > kMargin && fy > kMargin && fx < upper_x_ && fy < upper_y_) {
       const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
       const double rx = fx - ix, ry = fy - iy;
       if (rx > kMargin && rx < 1.0 - kMargin && ry > kMargin && ry < 1.0 - kMargin) {
@@ -37,6 +59,7 @@ class CellLocator {
         return true;
       }
     }
+#endif
     return map_.worldToCell(x, y, cx, cy);
   }
 
@@ -46,16 +69,31 @@ class CellLocator {
   // locate them one by one.
   bool fourCells(double x, double y, double c, double s, const double* px, const double* py,
                  int* v) const {
+#if defined(__SSE2__)
+    const __m128d vc = _mm_set1_pd(c), vs = _mm_set1_pd(s);
+    const __m128d vx = _mm_set1_pd(x), vy = _mm_set1_pd(y);
+    const __m128d ox = _mm_set1_pd(ox_), oy = _mm_set1_pd(oy_), inv = _mm_set1_pd(inv_);
+    const __m128d upper_x = _mm_set1_pd(upper_x_), upper_y = _mm_set1_pd(upper_y_);
+    bool ok = true;
+    for (int h = 0; h < 4; h += 2) {
+      const __m128d qx = _mm_loadu_pd(px + h), qy = _mm_loadu_pd(py + h);
+      const __m128d fx = _mm_mul_pd(
+          _mm_sub_pd(_mm_sub_pd(_mm_add_pd(vx, _mm_mul_pd(vc, qx)), _mm_mul_pd(vs, qy)), ox), inv);
+      const __m128d fy = _mm_mul_pd(
+          _mm_sub_pd(_mm_add_pd(_mm_add_pd(vy, _mm_mul_pd(vs, qx)), _mm_mul_pd(vc, qy)), oy), inv);
+      const __m128i cx = _mm_cvttpd_epi32(fx), cy = _mm_cvttpd_epi32(fy);
+      ok &= decided(fx, cx, upper_x) & decided(fy, cy, upper_y);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(v + 2 * h), _mm_unpacklo_epi32(cx, cy));
+    }
+    return ok;
+#else
     double f[8];
     for (int i = 0; i < 4; ++i) {
       f[2 * i] = (x + c * px[i] - s * py[i] - ox_) * inv_;
       f[2 * i + 1] = (y + s * px[i] + c * py[i] - oy_) * inv_;
     }
     bool ok = true;
-    for (int i = 0; i < 8; ++i) {
-      const double limit = (i & 1) ? h_ - kMargin : w_ - kMargin;
-      ok &= f[i] > kMargin && f[i] < limit && f[i] < 1e4;
-    }
+    for (int i = 0; i < 8; ++i) ok &= f[i] > kMargin && f[i] < ((i & 1) ? upper_y_ : upper_x_);
     if (!ok) return false;
     for (int i = 0; i < 8; ++i) {
       v[i] = static_cast<int>(f[i]);
@@ -63,13 +101,31 @@ class CellLocator {
       ok &= r > kMargin && r < 1.0 - kMargin;
     }
     return ok;
+#endif
   }
 
  private:
   static constexpr double kMargin = 1e-9;
+#if defined(__SSE2__)
+  // Whether both coordinates `f` (in cells, their truncations `cell`) lie in
+  // (kMargin, upper) and more than kMargin from a cell boundary: false for NaN. The
+  // truncations are used only then, where they are in range.
+  static bool decided(__m128d f, __m128i cell, __m128d upper) {
+    const __m128d margin = _mm_set1_pd(kMargin), inner = _mm_set1_pd(1.0 - kMargin);
+    const __m128d r = _mm_sub_pd(f, _mm_cvtepi32_pd(cell));
+    const __m128d in = _mm_and_pd(_mm_cmpgt_pd(f, margin), _mm_cmplt_pd(f, upper));
+    const __m128d off = _mm_and_pd(_mm_cmpgt_pd(r, margin), _mm_cmplt_pd(r, inner));
+    return _mm_movemask_pd(_mm_and_pd(in, off)) == 3;
+  }
+#endif
   const Costmap& map_;
   double ox_, oy_, inv_;
-  int w_, h_;
+  // Within 1e4 cells of the origin the product's error is below 4e-12 of a cell, so the
+  // coordinates the product decides lie below these.
+  double upper_x_, upper_y_;
+#if defined(__SSE2__)
+  __m128d origin_, inverse_, upper_;
+#endif
 };
 
 }  // namespace appld::dwa

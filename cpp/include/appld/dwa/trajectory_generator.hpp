@@ -25,9 +25,10 @@ class APPLD_API TrajectoryGenerator {
   const DwaFixedConfig& config() const { return config_; }
 
  private:
-  static double ramp(double target, double v, double acc, double dt) {
-    if (target < v) return (v - acc * dt > target) ? v - acc * dt : target;
-    return (v + acc * dt < target) ? v + acc * dt : target;
+  // `change`: the acceleration limit times dt, the same product every step.
+  static double ramp(double target, double v, double change) {
+    if (target < v) return (v - change > target) ? v - change : target;
+    return (v + change < target) ? v + change : target;
   }
 
   DwaFixedConfig config_;
@@ -52,11 +53,11 @@ int TrajectoryGenerator::rollout(const Pose2D& start, const Velocity& current, d
   double c = std::cos(p.theta), s = std::sin(p.theta);
   double turn_vth = 0.0, turn_c = 1.0, turn_s = 0.0;
   // Copies, so that what the visitor stores cannot make the loop reload them.
-  const double acc_x = config_.acc_lim_x, acc_theta = config_.acc_lim_theta;
+  const double change_x = config_.acc_lim_x * dt, change_theta = config_.acc_lim_theta * dt;
   for (int i = 0; i < n; ++i) {
     if (!visit(p, c, s)) return i + 1;
-    vx = ramp(vx_samp, vx, acc_x, dt);
-    vth = ramp(vtheta_samp, vth, acc_theta, dt);
+    vx = ramp(vx_samp, vx, change_x);
+    vth = ramp(vtheta_samp, vth, change_theta);
     p.x += vx * c * dt;
     p.y += vx * s * dt;
     p.theta += vth * dt;

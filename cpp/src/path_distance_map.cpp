@@ -1,5 +1,9 @@
 #include "appld/path_distance_map.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -412,7 +416,25 @@ void unpack(const MapGridCache::PackedGrid& in, DistanceGrid& out) {
       continue;
     }
     const std::uint8_t* off = in.offset.data() + y * width;
-    for (int x = 0; x < width; ++x) {
+    int x = 0;
+#if defined(__SSE2__)
+    // Sixteen cells at a time: kFar bytes widen to 0xFFFF (kUnreachable) masks that the
+    // sums are or-ed with; the others are base + offset, below 0xFFFF (pack checks).
+    static_assert(DistanceGrid::kUnreachable == 0xFFFF && MapGridCache::PackedGrid::kFar == 0xFF);
+    const __m128i zero = _mm_setzero_si128(), far = _mm_set1_epi8(static_cast<char>(0xFF));
+    const __m128i wide_base = _mm_set1_epi16(static_cast<short>(base));
+    for (; x + 16 <= width; x += 16) {
+      const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(off + x));
+      const __m128i is_far = _mm_cmpeq_epi8(b, far);
+      const __m128i lo = _mm_or_si128(_mm_add_epi16(_mm_unpacklo_epi8(b, zero), wide_base),
+                                      _mm_unpacklo_epi8(is_far, is_far));
+      const __m128i hi = _mm_or_si128(_mm_add_epi16(_mm_unpackhi_epi8(b, zero), wide_base),
+                                      _mm_unpackhi_epi8(is_far, is_far));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(o + x), lo);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(o + x + 8), hi);
+    }
+#endif
+    for (; x < width; ++x) {
       o[x] = off[x] == MapGridCache::PackedGrid::kFar ? DistanceGrid::kUnreachable
                                                       : static_cast<std::uint16_t>(base + off[x]);
     }

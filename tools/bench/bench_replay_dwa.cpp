@@ -10,7 +10,7 @@
 // when non-zero, float64 resolution, origin x, origin y and width x height uint8 cells.
 // `.venv/bin/python tools/bench/dump_demo.py demo.npz demo.bin` writes one.
 // APPLD_BENCH_ONLY=fast runs only the pruned search (for a profiler); APPLD_BENCH_T1=s
-// replays only the first s seconds.
+// replays only the first s seconds; APPLD_BENCH_CASE=defaults (or dense) runs one case.
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -139,7 +139,9 @@ int main(int argc, char** argv) {
   const Case cases[] = {{"defaults", fast.params(), 57.0},
                         {"dense (20 x 60, 2 m/s)", dense, 600.0}};
   bool ok = true;
+  const char* only_case = std::getenv("APPLD_BENCH_CASE");
   for (const Case& c : cases) {
+    if (only_case != nullptr && std::string(c.name).rfind(only_case, 0) != 0) continue;
     fast.setParams(c.theta);
     reference.setParams(c.theta);
     const Timed f = run(cache, fast, rounds);

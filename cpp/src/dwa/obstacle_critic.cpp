@@ -14,6 +14,7 @@ ObstacleCritic::ObstacleCritic(const Footprint& footprint, const InflationModel&
     quad_x_[i] = poly[i].x;
     quad_y_[i] = poly[i].y;
   }
+  quad_ = poly.size() == 4;
 }
 
 namespace {
@@ -243,7 +244,14 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, con
       return true;
     }
   }
-  float vd[kMax];
+  return outlineMiss(map, zone, v, n, probed, last_clear, memo, slot, key);
+}
+
+bool ObstacleCritic::outlineMiss(const Costmap& map, const ClearZone& zone, const int* v,
+                                 std::size_t n, float& probed, ClearOutline& last_clear,
+                                 const OutlineMemo* memo, OutlineMemo::Slot* slot,
+                                 std::uint64_t key) const {
+  float vd[ClearOutline::kMaxVertices];
   float read = std::numeric_limits<float>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     vd[i] = map.distanceAt(v[2 * i], v[2 * i + 1]);

@@ -41,7 +41,7 @@ class CellLocator {
 #if defined(__SSE2__)
     const __m128d f = _mm_mul_pd(_mm_sub_pd(_mm_set_pd(y, x), origin_), inverse_);
     const __m128i cell = _mm_cvttpd_epi32(f);
-    if (decided(f, cell, upper_)) {
+    if (_mm_movemask_pd(decidedMask(f, cell, upper_)) == 3) {
       cx = _mm_cvtsi128_si32(cell);
       cy = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 1));
       return true;
@@ -74,7 +74,7 @@ class CellLocator {
     const __m128d vx = _mm_set1_pd(x), vy = _mm_set1_pd(y);
     const __m128d ox = _mm_set1_pd(ox_), oy = _mm_set1_pd(oy_), inv = _mm_set1_pd(inv_);
     const __m128d upper_x = _mm_set1_pd(upper_x_), upper_y = _mm_set1_pd(upper_y_);
-    bool ok = true;
+    __m128d ok = _mm_castsi128_pd(_mm_set1_epi32(-1));
     for (int h = 0; h < 4; h += 2) {
       const __m128d qx = _mm_loadu_pd(px + h), qy = _mm_loadu_pd(py + h);
       const __m128d fx = _mm_mul_pd(
@@ -82,10 +82,10 @@ class CellLocator {
       const __m128d fy = _mm_mul_pd(
           _mm_sub_pd(_mm_add_pd(_mm_add_pd(vy, _mm_mul_pd(vs, qx)), _mm_mul_pd(vc, qy)), oy), inv);
       const __m128i cx = _mm_cvttpd_epi32(fx), cy = _mm_cvttpd_epi32(fy);
-      ok &= decided(fx, cx, upper_x) & decided(fy, cy, upper_y);
+      ok = _mm_and_pd(ok, _mm_and_pd(decidedMask(fx, cx, upper_x), decidedMask(fy, cy, upper_y)));
       _mm_storeu_si128(reinterpret_cast<__m128i*>(v + 2 * h), _mm_unpacklo_epi32(cx, cy));
     }
-    return ok;
+    return _mm_movemask_pd(ok) == 3;
 #else
     double f[8];
     for (int i = 0; i < 4; ++i) {
@@ -107,15 +107,15 @@ class CellLocator {
  private:
   static constexpr double kMargin = 1e-9;
 #if defined(__SSE2__)
-  // Whether both coordinates `f` (in cells, their truncations `cell`) lie in
-  // (kMargin, upper) and more than kMargin from a cell boundary: false for NaN. The
-  // truncations are used only then, where they are in range.
-  static bool decided(__m128d f, __m128i cell, __m128d upper) {
+  // Per lane, whether the coordinate `f` (in cells, its truncation `cell`) lies in
+  // (kMargin, upper) and more than kMargin from a cell boundary: clear for NaN. The
+  // truncations are used only where it is set, where they are in range.
+  static __m128d decidedMask(__m128d f, __m128i cell, __m128d upper) {
     const __m128d margin = _mm_set1_pd(kMargin), inner = _mm_set1_pd(1.0 - kMargin);
     const __m128d r = _mm_sub_pd(f, _mm_cvtepi32_pd(cell));
     const __m128d in = _mm_and_pd(_mm_cmpgt_pd(f, margin), _mm_cmplt_pd(f, upper));
     const __m128d off = _mm_and_pd(_mm_cmpgt_pd(r, margin), _mm_cmplt_pd(r, inner));
-    return _mm_movemask_pd(_mm_and_pd(in, off)) == 3;
+    return _mm_and_pd(in, off);
   }
 #endif
   const Costmap& map_;

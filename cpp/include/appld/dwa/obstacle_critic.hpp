@@ -17,8 +17,10 @@
 // the halves are tested the same way, so most edges cost a lookup or two.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -106,6 +108,24 @@ class APPLD_API ObstacleCritic {
         cy <= zone.hi_y) {
       return true;
     }
+    if (quad_ && memo != nullptr && memo->enabled()) {
+      // The common case inline: a rectangle-like footprint whose outline was met before.
+      const CellLocator locate(costmap, zone.inv_resolution);
+      int v[8];
+      if (locate.fourCells(pose.x, pose.y, cos_theta, sin_theta, quad_x_, quad_y_, v)) {
+        if (last_clear.count == 4 && std::memcmp(last_clear.cells, v, sizeof v) == 0) return true;
+        const std::uint64_t key = quadKey(costmap, v);
+        OutlineMemo::Slot& slot = memo->slot(key);
+        if (slot.epoch == memo->epoch() && slot.key == key) {
+          if (slot.probed < 0.0f) return false;
+          probed = std::min(probed, slot.probed);
+          std::memcpy(last_clear.cells, v, sizeof v);
+          last_clear.count = 4;
+          return true;
+        }
+        return outlineMiss(costmap, zone, v, 4, probed, last_clear, memo, &slot, key);
+      }
+    }
     return outlineClear(costmap, zone, pose, cos_theta, sin_theta, probed, last_clear, memo);
   }
 
@@ -129,14 +149,27 @@ class APPLD_API ObstacleCritic {
   bool outlineClear(const Costmap& costmap, const ClearZone& zone, const Pose2D& pose, double c,
                     double s, float& probed, ClearOutline& last_clear,
                     const OutlineMemo* memo) const;
+  // The memo's key of four vertex cells (v as x0, y0, x1, y1, ...; on a memoised map).
+  static std::uint64_t quadKey(const Costmap& costmap, const int* v) {
+    std::uint64_t key = 0;
+    for (std::size_t i = 0; i < 4; ++i)
+      key |= static_cast<std::uint64_t>(costmap.index(v[2 * i], v[2 * i + 1])) << (16 * i);
+    return key;
+  }
+  // outlineClear for vertex cells `v` (on the map) that neither the last clear outline
+  // nor the memo knows; stores the answer in `slot` (under `key`) when given.
+  bool outlineMiss(const Costmap& costmap, const ClearZone& zone, const int* v, std::size_t n,
+                   float& probed, ClearOutline& last_clear, const OutlineMemo* memo,
+                   OutlineMemo::Slot* slot, std::uint64_t key) const;
   // outlineClear past the vertex cells `v` (on the map) and their distances `vd`.
   bool edgesClear(const Costmap& costmap, const ClearZone& zone, const int* v, const float* vd,
                   std::size_t n, float& probed, ClearOutline& last_clear) const;
 
   Footprint footprint_;
   InflationModel inflation_;
-  // The first four vertices, for CellLocator::fourCells.
+  // The first four vertices, for CellLocator::fourCells; quad_: there are exactly four.
   double quad_x_[4] = {0, 0, 0, 0}, quad_y_[4] = {0, 0, 0, 0};
+  bool quad_ = false;
 };
 
 }  // namespace appld::dwa

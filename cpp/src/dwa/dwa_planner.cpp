@@ -181,9 +181,9 @@ DwaPlanner::Choice DwaPlanner::searchPruned(const Costmap& map, const Grids& gri
                                             const Velocity& current, const VelocityWindow& window,
                                             PlannerWork& work) {
   const RolloutScreener screener(generator_, obstacle_, map, *grids.path, *grids.goal, blocking,
-                                 mapGridUnit(config(), map.resolution()));
+                                 mapGridUnit(config(), map.resolution()), start, current);
   auto screen = [&](const VelocitySample& s) {
-    const RolloutScreen r = screener.screen(start, current, s.vx, s.vtheta);
+    const RolloutScreen r = screener.screen(s.vx, s.vtheta);
     count(work, r.steps);
     return r;
   };

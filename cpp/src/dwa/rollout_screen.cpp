@@ -9,13 +9,17 @@ namespace appld::dwa {
 RolloutScreener::RolloutScreener(const TrajectoryGenerator& generator, const ObstacleCritic& critic,
                                  const Costmap& map, const DistanceGrid& path,
                                  const DistanceGrid& goal, const MapGridBlocking& blocking,
-                                 double unit)
+                                 double unit, const Pose2D& start, const Velocity& current)
     : generator_(generator),
       critic_(critic),
       map_(map),
       path_(path),
       goal_(goal),
       unit_(unit),
+      start_(start),
+      start_cos_(std::cos(start.theta)),
+      start_sin_(std::sin(start.theta)),
+      current_(current),
       zone_(critic.clearZone(map)),
       memo_(map, critic) {
   const double res = map.resolution();
@@ -27,8 +31,9 @@ RolloutScreener::RolloutScreener(const TrajectoryGenerator& generator, const Obs
   free_margin_ = std::max(zone_.reach, blocked) + M_SQRT2 * res + 1e-6;
 }
 
-RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& current, double vx,
-                                      double vtheta) const {
+RolloutScreen RolloutScreener::screen(double vx, double vtheta) const {
+  const Pose2D& start = start_;
+  const Velocity& current = current_;
   RolloutScreen r;
   r.end = start;
   r.closest = start;
@@ -58,8 +63,8 @@ RolloutScreen RolloutScreener::screen(const Pose2D& start, const Velocity& curre
         std::min({sx - zone_.lo, sy - zone_.lo, zone_.hi_x - sx, zone_.hi_y - sy});
     zone_room = (zone_cells - 2) * res - n * step_length;
   }
-  r.steps =
-      generator_.rollout(start, current, vx, vtheta, [&](const Pose2D& p, double c, double s) {
+  r.steps = generator_.rollout(
+      start, start_cos_, start_sin_, current, vx, vtheta, [&](const Pose2D& p, double c, double s) {
         ++step;
         if (unchecked > 0) {
           --unchecked;

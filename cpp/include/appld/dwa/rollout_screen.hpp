@@ -46,12 +46,13 @@ struct RolloutScreen {
 // What every screen of one cycle shares.
 class APPLD_API RolloutScreener {
  public:
+  // The cycle's rollouts start at `start` with velocity `current`.
   RolloutScreener(const TrajectoryGenerator& generator, const ObstacleCritic& critic,
                   const Costmap& map, const DistanceGrid& path, const DistanceGrid& goal,
-                  const MapGridBlocking& blocking, double unit);
+                  const MapGridBlocking& blocking, double unit, const Pose2D& start,
+                  const Velocity& current);
 
-  RolloutScreen screen(const Pose2D& start, const Velocity& current, double vx,
-                       double vtheta) const;
+  RolloutScreen screen(double vx, double vtheta) const;
 
  private:
   const TrajectoryGenerator& generator_;
@@ -60,6 +61,9 @@ class APPLD_API RolloutScreener {
   const DistanceGrid& path_;
   const DistanceGrid& goal_;
   double unit_;
+  Pose2D start_;
+  double start_cos_, start_sin_;
+  Velocity current_;
   ObstacleCritic::ClearZone zone_;
   ObstacleCritic::OutlineMemo memo_;
   // A centre cell at distance d lets the rollout's centre move d - free_margin_

@@ -5,6 +5,8 @@
 // the acceleration limits and integrates.
 #pragma once
 
+#include <cmath>
+
 #include "appld/dwa/dwa_config.hpp"
 #include "appld/types.hpp"
 
@@ -20,7 +22,14 @@ class APPLD_API TrajectoryGenerator {
   // early when visit returns false. Returns the number of poses visited.
   template <typename Visitor>
   int rollout(const Pose2D& start, const Velocity& current, double vx_samp, double vtheta_samp,
-              Visitor&& visit) const;
+              Visitor&& visit) const {
+    return rollout(start, std::cos(start.theta), std::sin(start.theta), current, vx_samp,
+                   vtheta_samp, visit);
+  }
+  // The same, given cos and sin of the start's heading (the rollouts of a cycle share it).
+  template <typename Visitor>
+  int rollout(const Pose2D& start, double start_cos, double start_sin, const Velocity& current,
+              double vx_samp, double vtheta_samp, Visitor&& visit) const;
 
   const DwaFixedConfig& config() const { return config_; }
 
@@ -41,8 +50,9 @@ class APPLD_API TrajectoryGenerator {
 namespace appld::dwa {
 
 template <typename Visitor>
-int TrajectoryGenerator::rollout(const Pose2D& start, const Velocity& current, double vx_samp,
-                                 double vtheta_samp, Visitor&& visit) const {
+int TrajectoryGenerator::rollout(const Pose2D& start, double start_cos, double start_sin,
+                                 const Velocity& current, double vx_samp, double vtheta_samp,
+                                 Visitor&& visit) const {
   const int n = stepCount(vx_samp, vtheta_samp);
   const double dt = config_.sim_time / n;
   Pose2D p = start;
@@ -50,7 +60,7 @@ int TrajectoryGenerator::rollout(const Pose2D& start, const Velocity& current, d
   double vth = current.omega;
   // The heading's cosine and sine advance by the angle-addition formulas: one sincos
   // per change of rotational speed instead of one per step.
-  double c = std::cos(p.theta), s = std::sin(p.theta);
+  double c = start_cos, s = start_sin;
   double turn_vth = 0.0, turn_c = 1.0, turn_s = 0.0;
   // Copies, so that what the visitor stores cannot make the loop reload them.
   const double change_x = config_.acc_lim_x * dt, change_theta = config_.acc_lim_theta * dt;

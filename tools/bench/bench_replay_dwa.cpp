@@ -11,6 +11,8 @@
 // `.venv/bin/python tools/bench/dump_demo.py demo.npz demo.bin` writes one.
 // APPLD_BENCH_ONLY=fast runs only the pruned search (for a profiler); APPLD_BENCH_T1=s
 // replays only the first s seconds; APPLD_BENCH_CASE=defaults (or dense) runs one case.
+// To compare two builds on a drifting machine: tools/bench/ab_replay.sh (times) and
+// tools/bench/replay_instructions.sh (instruction counts).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>

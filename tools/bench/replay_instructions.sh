@@ -21,4 +21,5 @@ trap 'rm -f "$out"' EXIT
 APPLD_BENCH_ONLY=fast APPLD_BENCH_CASE=$case APPLD_BENCH_T1=$seconds \
   valgrind --tool=callgrind --toggle-collect='appld::replay(*' --callgrind-out-file="$out" \
   "$build/bench_replay_dwa" "$demo" 1 2>&1 |
-  awk -v c="$case" '/^(defaults|dense)/ { print c ": loss " $3 } /Collected/ { print "instructions in replay(): " $4 }'
+  awk -v c="$case" '/^(defaults|dense)/ { for (i = 1; i < NF; i++) if ($i == "loss") print c ": loss " $(i + 1) }
+    /Collected/ { print "instructions in replay(): " $4 }'

@@ -4,6 +4,7 @@
 #include <limits>
 #include <random>
 
+#include "appld/dwa/cell_locator.hpp"
 #include "appld/dwa/obstacle_critic.hpp"
 #include "appld/dwa/trajectory_generator.hpp"
 #include "scenes.hpp"
@@ -122,16 +123,29 @@ TEST(ObstacleCritic, LegalityTestAgreesWithTheReferenceWalk) {
     const appld::InflationModel infl({fp.inscribedRadius(), 0.3, 10.0}, 0.05);
     const appld::dwa::ObstacleCritic critic(fp, infl);
     const appld::dwa::ObstacleCritic::ClearZone zone = critic.clearZone(map);
+    const appld::dwa::CellLocator locate(map, zone.inv_resolution);
+    // The memoised form too (its hit path is a separate, inline code path).
+    const appld::dwa::ObstacleCritic::OutlineMemo memo(map, critic);
     for (int trial = 0; trial < 20000; ++trial) {
       const appld::Pose2D pose{where(rng), where(rng), heading(rng)};
       int cx, cy;
       if (!map.worldToCell(pose.x, pose.y, cx, cy) || map.distanceAt(cx, cy) <= 0.0f) continue;
       float probed = std::numeric_limits<float>::infinity();
       appld::dwa::ObstacleCritic::ClearOutline fresh;
-      const bool ok = critic.legal(map, zone, pose, std::cos(pose.theta), std::sin(pose.theta), cx,
-                                   cy, map.distanceAt(cx, cy), probed, fresh);
+      const bool ok =
+          critic.legal(map, zone, locate, pose, std::cos(pose.theta), std::sin(pose.theta), cx, cy,
+                       map.distanceAt(cx, cy), probed, fresh);
       const bool ref = referenceCost(map, fp, infl, pose) >= 0;
       ASSERT_EQ(ok, ref) << "pose " << pose.x << "," << pose.y << "," << pose.theta;
+      // Twice through the memo: the first call may fill the slot, the second reads it.
+      for (int pass = 0; pass < 2; ++pass) {
+        appld::dwa::ObstacleCritic::ClearOutline none;
+        float memo_probed = std::numeric_limits<float>::infinity();
+        ASSERT_EQ(critic.legal(map, zone, locate, pose, std::cos(pose.theta), std::sin(pose.theta),
+                               cx, cy, map.distanceAt(cx, cy), memo_probed, none, &memo),
+                  ref)
+            << "memoised, pass " << pass << ", pose " << pose.x << "," << pose.y;
+      }
       (ok ? legal : illegal) += 1;
     }
   }

@@ -79,7 +79,7 @@ RolloutScreen RolloutScreener::screen(double vx, double vtheta) const {
             goal_.at(cell) == DistanceGrid::kUnreachable) {
           return legal = false;
         }
-        if (!critic_.legal(map_, zone_, p, c, s, cx, cy, d, probed, last_clear, &memo_))
+        if (!critic_.legal(map_, zone_, locate, p, c, s, cx, cy, d, probed, last_clear, &memo_))
           return legal = false;
         // The first step is always checked; a map without obstacles has infinite distances.
         if (d < closest || step == 1) {

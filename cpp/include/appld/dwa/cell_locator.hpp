@@ -33,6 +33,10 @@ class CellLocator {
     origin_ = _mm_set_pd(oy_, ox_);
     inverse_ = _mm_set1_pd(inv_);
     upper_ = _mm_set_pd(upper_y_, upper_x_);
+    ox2_ = _mm_set1_pd(ox_);
+    oy2_ = _mm_set1_pd(oy_);
+    upper_x2_ = _mm_set1_pd(upper_x_);
+    upper_y2_ = _mm_set1_pd(upper_y_);
 #endif
   }
 
@@ -72,8 +76,7 @@ class CellLocator {
 #if defined(__SSE2__)
     const __m128d vc = _mm_set1_pd(c), vs = _mm_set1_pd(s);
     const __m128d vx = _mm_set1_pd(x), vy = _mm_set1_pd(y);
-    const __m128d ox = _mm_set1_pd(ox_), oy = _mm_set1_pd(oy_), inv = _mm_set1_pd(inv_);
-    const __m128d upper_x = _mm_set1_pd(upper_x_), upper_y = _mm_set1_pd(upper_y_);
+    const __m128d ox = ox2_, oy = oy2_, inv = inverse_, upper_x = upper_x2_, upper_y = upper_y2_;
     __m128d ok = _mm_castsi128_pd(_mm_set1_epi32(-1));
     for (int h = 0; h < 4; h += 2) {
       const __m128d qx = _mm_loadu_pd(px + h), qy = _mm_loadu_pd(py + h);
@@ -124,7 +127,8 @@ class CellLocator {
   // coordinates the product decides lie below these.
   double upper_x_, upper_y_;
 #if defined(__SSE2__)
-  __m128d origin_, inverse_, upper_;
+  // The same in both lanes or (x, y) pairs, built once for the many calls.
+  __m128d origin_, inverse_, upper_, ox2_, oy2_, upper_x2_, upper_y2_;
 #endif
 };
 

@@ -101,16 +101,16 @@ class APPLD_API ObstacleCritic {
   // Whether the footprint at `pose`, whose centre lies in cell (cx, cy) at distance
   // d_center > 0, is legal (what visit decides). `probed` is lowered to every distance
   // read on the outline, so it stays >= the outline's smallest distance.
-  bool legal(const Costmap& costmap, const ClearZone& zone, const Pose2D& pose, double cos_theta,
-             double sin_theta, int cx, int cy, float d_center, float& probed,
-             ClearOutline& last_clear, const OutlineMemo* memo = nullptr) const {
+  // `locate` is a CellLocator of `costmap` (the caller's, built once for many poses).
+  bool legal(const Costmap& costmap, const ClearZone& zone, const CellLocator& locate,
+             const Pose2D& pose, double cos_theta, double sin_theta, int cx, int cy, float d_center,
+             float& probed, ClearOutline& last_clear, const OutlineMemo* memo = nullptr) const {
     if (d_center > zone.reach && cx >= zone.lo && cy >= zone.lo && cx <= zone.hi_x &&
         cy <= zone.hi_y) {
       return true;
     }
     if (quad_ && memo != nullptr && memo->enabled()) {
       // The common case inline: a rectangle-like footprint whose outline was met before.
-      const CellLocator locate(costmap, zone.inv_resolution);
       int v[8];
       if (locate.fourCells(pose.x, pose.y, cos_theta, sin_theta, quad_x_, quad_y_, v)) {
         if (last_clear.count == 4 && std::memcmp(last_clear.cells, v, sizeof v) == 0) return true;

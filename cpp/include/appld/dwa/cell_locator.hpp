@@ -115,10 +115,11 @@ class CellLocator {
   // truncations are used only where it is set, where they are in range.
   static __m128d decidedMask(__m128d f, __m128i cell, __m128d upper) {
     const __m128d margin = _mm_set1_pd(kMargin), inner = _mm_set1_pd(1.0 - kMargin);
+    // r > kMargin implies f > kMargin: below 0 the truncation (towards zero, or INT_MIN
+    // out of int's range) is at least f, so r <= 0, and on [0, 1) r is f itself.
     const __m128d r = _mm_sub_pd(f, _mm_cvtepi32_pd(cell));
-    const __m128d in = _mm_and_pd(_mm_cmpgt_pd(f, margin), _mm_cmplt_pd(f, upper));
     const __m128d off = _mm_and_pd(_mm_cmpgt_pd(r, margin), _mm_cmplt_pd(r, inner));
-    return _mm_and_pd(in, off);
+    return _mm_and_pd(_mm_cmplt_pd(f, upper), off);
   }
 #endif
   const Costmap& map_;

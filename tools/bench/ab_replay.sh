@@ -2,9 +2,10 @@
 # Compares the replay speed of two builds on this machine, whose speed drifts by 20-50 %
 # between runs: `build/bench_replay_dwa` of each build runs in turn, ROUNDS times, and
 # the smallest time of each build and case is printed. Alternating puts both builds
-# under the same drift, and the minimum filters out the rounds a neighbour slowed down;
-# a build compared with itself agrees to a few per cent this way, where single runs
-# differ by 20 % and more.
+# under the same drift, and the minimum filters out the rounds a neighbour slowed down:
+# on an otherwise idle machine a build compared with itself agreed within 1.3 %, where
+# single runs differ by 20 % and more. Not beside other work: with a CI run beside it the
+# same comparison gave 95 against 54 ms.
 #
 #   tools/bench/ab_replay.sh BUILD_A BUILD_B DEMO.bin [ROUNDS] [SECONDS]
 #

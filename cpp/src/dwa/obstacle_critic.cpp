@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 namespace appld::dwa {
@@ -192,27 +191,6 @@ ObstacleCritic::OutlineMemo::OutlineMemo(const Costmap& map, const ObstacleCriti
       static_cast<std::size_t>(map.width()) * static_cast<std::size_t>(map.height()) <= 65536;
 }
 
-namespace {
-
-// The common four-vertex outline as one fixed-size copy or comparison: with a run-time
-// count the compiler emits a string instruction whose start-up costs more than the copy.
-void rememberCells(ObstacleCritic::ClearOutline& last_clear, const int* v, std::size_t n) {
-  if (n == 4) {
-    std::memcpy(last_clear.cells, v, 8 * sizeof(int));
-  } else {
-    std::copy(v, v + 2 * n, last_clear.cells);
-  }
-  last_clear.count = n;
-}
-
-bool sameCells(const ObstacleCritic::ClearOutline& last_clear, const int* v, std::size_t n) {
-  if (last_clear.count != n) return false;
-  if (n == 4) return std::memcmp(last_clear.cells, v, 8 * sizeof(int)) == 0;
-  return std::equal(v, v + 2 * n, last_clear.cells);
-}
-
-}  // namespace
-
 bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, const Pose2D& pose,
                                   double c, double s, float& probed, ClearOutline& last_clear,
                                   const OutlineMemo* memo) const {
@@ -234,8 +212,7 @@ bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, con
   OutlineMemo::Slot* slot = nullptr;
   std::uint64_t key = 0;
   if (memo != nullptr && memo->enabled()) {
-    for (std::size_t i = 0; i < n; ++i)
-      key |= static_cast<std::uint64_t>(map.index(v[2 * i], v[2 * i + 1])) << (16 * i);
+    key = memoKey(map, v, n);
     slot = &memo->slot(key);
     if (slot->epoch == memo->epoch() && slot->key == key) {
       if (slot->probed < 0.0f) return false;

@@ -113,14 +113,13 @@ class APPLD_API ObstacleCritic {
       // The common case inline: a rectangle-like footprint whose outline was met before.
       int v[8];
       if (locate.fourCells(pose.x, pose.y, cos_theta, sin_theta, quad_x_, quad_y_, v)) {
-        if (last_clear.count == 4 && std::memcmp(last_clear.cells, v, sizeof v) == 0) return true;
-        const std::uint64_t key = quadKey(costmap, v);
+        if (sameCells(last_clear, v, 4)) return true;
+        const std::uint64_t key = memoKey(costmap, v, 4);
         OutlineMemo::Slot& slot = memo->slot(key);
         if (slot.epoch == memo->epoch() && slot.key == key) {
           if (slot.probed < 0.0f) return false;
           probed = std::min(probed, slot.probed);
-          std::memcpy(last_clear.cells, v, sizeof v);
-          last_clear.count = 4;
+          rememberCells(last_clear, v, 4);
           return true;
         }
         return outlineMiss(costmap, zone, v, 4, probed, last_clear, memo, &slot, key);
@@ -149,12 +148,28 @@ class APPLD_API ObstacleCritic {
   bool outlineClear(const Costmap& costmap, const ClearZone& zone, const Pose2D& pose, double c,
                     double s, float& probed, ClearOutline& last_clear,
                     const OutlineMemo* memo) const;
-  // The memo's key of four vertex cells (v as x0, y0, x1, y1, ...; on a memoised map).
-  static std::uint64_t quadKey(const Costmap& costmap, const int* v) {
+  // The memo's key of n <= 4 vertex cells (v as x0, y0, x1, y1, ...; on a memoised map).
+  static std::uint64_t memoKey(const Costmap& costmap, const int* v, std::size_t n) {
     std::uint64_t key = 0;
-    for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t i = 0; i < n; ++i)
       key |= static_cast<std::uint64_t>(costmap.index(v[2 * i], v[2 * i + 1])) << (16 * i);
     return key;
+  }
+  // Whether `v` are the last clear outline's vertex cells, and remembering them as such.
+  // Four vertices as one fixed-size comparison or copy: with a run-time count the compiler
+  // emits a string instruction whose start-up costs more than the copy.
+  static bool sameCells(const ClearOutline& last_clear, const int* v, std::size_t n) {
+    if (last_clear.count != n) return false;
+    if (n == 4) return std::memcmp(last_clear.cells, v, 8 * sizeof(int)) == 0;
+    return std::equal(v, v + 2 * n, last_clear.cells);
+  }
+  static void rememberCells(ClearOutline& last_clear, const int* v, std::size_t n) {
+    if (n == 4) {
+      std::memcpy(last_clear.cells, v, 8 * sizeof(int));
+    } else {
+      std::copy(v, v + 2 * n, last_clear.cells);
+    }
+    last_clear.count = n;
   }
   // outlineClear for vertex cells `v` (on the map) that neither the last clear outline
   // nor the memo knows; stores the answer in `slot` (under `key`) when given.

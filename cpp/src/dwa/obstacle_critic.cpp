@@ -18,24 +18,11 @@ ObstacleCritic::ObstacleCritic(const Footprint& footprint, const InflationModel&
 
 namespace {
 
-// Smallest distance on the line of cells from (x0, y0) to (x1, y1), or `nearest` if
-// that is smaller. The cells are costmap_2d's LineIterator (Bresenham with the error
-// term starting at half the major extent). Every cell lies within half the edge (plus
-// a cell) of one of its ends, so no cell is nearer than (d0 + d1 - length) / 2 - res,
-// with the Manhattan extent as an upper bound on the length
-// (the distance field is 1-Lipschitz): an edge that cannot beat `nearest` or the cost
-// cutoff is not walked.
-float edgeDistance(const Costmap& map, int x0, int y0, float d0, int x1, int y1, float d1,
-                   float nearest, float res, float cutoff) {
-  nearest = std::min({nearest, d0, d1});
+// The smallest distance on the cells strictly between the ends of costmap_2d's
+// LineIterator from (x0, y0) to (x1, y1) (Bresenham with the error term starting at half
+// the major extent), or `nearest` if that is smaller.
+float interiorMin(const float* field, int width, int x0, int y0, int x1, int y1, float nearest) {
   const int adx = std::abs(x1 - x0), ady = std::abs(y1 - y0);
-  // The edge is at most this long: the chord of a Chebyshev extent never exceeds the
-  // extent's major axis times sqrt(2), and is at least the major axis.
-  const float length = res * static_cast<float>(adx + ady);
-  const float bound = 0.5f * (d0 + d1 - length) - res;
-  if (bound >= nearest || bound > cutoff) return nearest;
-  const float* field = map.distance().data();
-  const int width = map.width();
   const bool x_major = adx >= ady;
   const int den = x_major ? adx : ady;
   const int numadd = x_major ? ady : adx;
@@ -64,50 +51,21 @@ float edgeDistance(const Costmap& map, int x0, int y0, float d0, int x1, int y1,
   return std::min(even, odd);
 }
 
-// costmap_2d's LineIterator from (x0, y0) to (x1, y1) as random access: after k major
-// steps the error term, started at den / 2 and raised by numadd per step, has
-// overflowed (den / 2 + k * numadd) / den times (numadd <= den, so at most once a step).
-struct LineCells {
-  LineCells(int from_x, int from_y, int to_x, int to_y)
-      : x0(from_x), y0(from_y), sx(to_x >= from_x ? 1 : -1), sy(to_y >= from_y ? 1 : -1) {
-    const int adx = std::abs(to_x - from_x), ady = std::abs(to_y - from_y);
-    x_major = adx >= ady;
-    den = x_major ? adx : ady;
-    numadd = x_major ? ady : adx;
-  }
-  int minor(int k) const { return (den / 2 + k * numadd) / den; }
-  std::size_t index(int k, int m, int width) const {
-    const int x = x_major ? x0 + sx * k : x0 + sx * m;
-    const int y = x_major ? y0 + sy * m : y0 + sy * k;
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + x;
-  }
-
-  int x0, y0, sx, sy;
-  bool x_major;
-  int den, numadd;
-};
-
-// Whether no cell of the line strictly between cells ka and kb (minor offsets ma, mb;
-// distances da, db > 0) is lethal. A lethal cell p between them lies in their bounding
-// box, where |p - a| + |p - b| <= their Manhattan extent, and is at least d_a from a and
-// d_b from b (the field is 1-Lipschitz over cell centres); so when d_a + d_b exceeds the
-// extent there is none, else the halves either side of the middle cell are tested.
-// `unit` is the resolution with a margin for the field's float rounding.
-bool spanClear(const float* field, int width, const LineCells& line, double unit, int ka, int ma,
-               float da, int kb, int mb, float db, float& probed) {
-  while (kb - ka > 1) {
-    if (static_cast<double>(da) + db > unit * ((kb - ka) + (mb - ma))) return true;
-    const int km = ka + (kb - ka) / 2;
-    const int mm = line.minor(km);
-    const float dm = field[line.index(km, mm, width)];
-    probed = std::min(probed, dm);
-    if (dm <= 0.0f) return false;
-    if (!spanClear(field, width, line, unit, ka, ma, da, km, mm, dm, probed)) return false;
-    ka = km;
-    ma = mm;
-    da = dm;
-  }
-  return true;
+// Smallest distance on the line of cells from (x0, y0) to (x1, y1), or `nearest` if
+// that is smaller. Every cell lies within half the edge (plus a cell) of one of its
+// ends, so no cell is nearer than (d0 + d1 - length) / 2 - res, with the Manhattan
+// extent as an upper bound on the length (the distance field is 1-Lipschitz): an edge
+// that cannot beat `nearest` or the cost cutoff is not walked.
+float edgeDistance(const Costmap& map, int x0, int y0, float d0, int x1, int y1, float d1,
+                   float nearest, float res, float cutoff) {
+  nearest = std::min({nearest, d0, d1});
+  const int adx = std::abs(x1 - x0), ady = std::abs(y1 - y0);
+  // The edge is at most this long: the chord of a Chebyshev extent never exceeds the
+  // extent's major axis times sqrt(2), and is at least the major axis.
+  const float length = res * static_cast<float>(adx + ady);
+  const float bound = 0.5f * (d0 + d1 - length) - res;
+  if (bound >= nearest || bound > cutoff) return nearest;
+  return interiorMin(map.distance().data(), map.width(), x0, y0, x1, y1, nearest);
 }
 
 }  // namespace
@@ -254,24 +212,31 @@ bool ObstacleCritic::edgesClear(const Costmap& map, const ClearZone& zone, const
         known[2 * f] == v[2 * f] && known[2 * f + 1] == v[2 * f + 1]) {
       continue;
     }
-    const LineCells line(v[2 * e], v[2 * e + 1], v[2 * f], v[2 * f + 1]);
-    // Both ends lie at positive distances, so this also passes a one-cell line.
+    const int adx = std::abs(v[2 * f] - v[2 * e]), ady = std::abs(v[2 * f + 1] - v[2 * e + 1]);
+    const int den = std::max(adx, ady), numadd = std::min(adx, ady);
+    // Both ends lie at positive distances, so this also passes a one-cell line. A lethal
+    // cell p of the line lies in the ends' bounding box, where |p - a| + |p - b| is at
+    // most the Manhattan extent, and is at least d_a from a and d_b from b (the field is
+    // 1-Lipschitz over cell centres): ends farther apart than that leave no room for one.
     const double sum = static_cast<double>(vd[e]) + vd[f];
-    if (sum > unit * (line.den + line.numadd)) continue;
+    if (sum > unit * (den + numadd)) continue;
     // A whole line's cells stay within 1/2 + 1/(2 den) cells (along the minor axis) of
     // the straight line between its end cells, so |p - a| + |p - b| is at most the
     // length plus twice that (the sum is convex: its maximum over that band is at a
     // corner); tighter than the Manhattan extent for slanted edges.
     // sum > unit * (sqrt(den^2 + numadd^2) + 1 + 1 / den), multiplied by den and squared
     // (no square root or division; the rounding is far inside unit's margin).
-    const double den = line.den;
     const double t = den * (sum * inv_unit - 1.0) - 1.0;
-    if (t > 0.0 && t * t > den * den * (den * den + static_cast<double>(line.numadd) * line.numadd))
+    if (t > 0.0 &&
+        t * t > static_cast<double>(den) * den *
+                    (static_cast<double>(den) * den + static_cast<double>(numadd) * numadd))
       continue;
-    if (!spanClear(field, map.width(), line, unit, 0, 0, vd[e], line.den, line.numadd, vd[f],
-                   probed)) {
-      return false;
-    }
+    // Else every cell is read: a footprint edge is a few cells long, and the walk is
+    // cheaper than splitting it (a division per split) and has no branch per cell.
+    const float nearest =
+        interiorMin(field, map.width(), v[2 * e], v[2 * e + 1], v[2 * f], v[2 * f + 1], probed);
+    probed = nearest;
+    if (nearest <= 0.0f) return false;
   }
   rememberCells(last_clear, v, n);
   return true;

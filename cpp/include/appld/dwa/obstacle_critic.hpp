@@ -12,9 +12,8 @@
 // The search (rollout_screen.hpp) asks two cheaper questions: only whether a pose is
 // legal, and the smallest outline distance at one pose. Legality needs no minimum: an
 // edge is clear when its end points' distances add up to more than its Manhattan
-// extent (a lethal cell between them would be nearer to one of them), else it is split
-// at its middle cell (a LineIterator cell is computable directly from its index) and
-// the halves are tested the same way, so most edges cost a lookup or two.
+// extent (a lethal cell between them would be nearer to one of them), else its cells
+// are read (a footprint edge is a few cells long), so most edges cost no lookup at all.
 #pragma once
 
 #include <algorithm>

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "appld/dwa/cell_locator.hpp"
@@ -79,31 +81,38 @@ TEST(DwaCellLocator, FourCellsMatchWorldToCell) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double px[4] = {0.254, 0.254, -0.254, -0.254};
   const double py[4] = {0.215, -0.215, -0.215, 0.215};
-  for (double res : {0.05, 0.025, 0.1, 1.0 / 3.0}) {
-    const int w = 200, h = 160;
-    const appld::Point2 origin{-4.3, 2.1};
-    const appld::Costmap map(std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h, 0), w, h,
-                             res, origin);
-    const appld::dwa::CellLocator locate(map, 1.0 / map.resolution());
-    int accepted = 0, inside = 0;
-    for (int k = 0; k < 20000; ++k) {
-      // Around the map and past its edges; every tenth pose on a cell boundary.
-      double x = origin.x + (u(rng) * 1.2 - 0.1) * w * res;
-      double y = origin.y + (u(rng) * 1.2 - 0.1) * h * res;
-      if (k % 10 == 0) x = origin.x + static_cast<int>(u(rng) * w) * res - px[0];
-      const double theta = (u(rng) - 0.5) * 2.0 * M_PI;
-      const double c = k % 7 == 0 ? 1.0 : std::cos(theta), s = k % 7 == 0 ? 0.0 : std::sin(theta);
-      int fast[8], slow[8];
-      const bool all_on_map = cornersByDivision(map, x, y, c, s, px, py, slow);
-      inside += all_on_map;
-      if (!locate.fourCells(x, y, c, s, px, py, fast)) continue;
-      ++accepted;
-      ASSERT_TRUE(all_on_map) << x << " " << y << " " << theta;
-      for (int i = 0; i < 8; ++i) ASSERT_EQ(fast[i], slow[i]) << x << " " << y << " " << theta;
+  // The second size has flat indices up to 65535, past a signed 16-bit lane's range.
+  for (const auto& [w, h] : {std::pair{200, 160}, std::pair{256, 256}})
+    for (double res : {0.05, 0.025, 0.1, 1.0 / 3.0}) {
+      const appld::Point2 origin{-4.3, 2.1};
+      SCOPED_TRACE(w);
+      const appld::Costmap map(std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h, 0), w, h,
+                               res, origin);
+      const appld::dwa::CellLocator locate(map, 1.0 / map.resolution());
+      int accepted = 0, inside = 0;
+      for (int k = 0; k < 20000; ++k) {
+        // Around the map and past its edges; every tenth pose on a cell boundary.
+        double x = origin.x + (u(rng) * 1.2 - 0.1) * w * res;
+        double y = origin.y + (u(rng) * 1.2 - 0.1) * h * res;
+        if (k % 10 == 0) x = origin.x + static_cast<int>(u(rng) * w) * res - px[0];
+        const double theta = (u(rng) - 0.5) * 2.0 * M_PI;
+        const double c = k % 7 == 0 ? 1.0 : std::cos(theta), s = k % 7 == 0 ? 0.0 : std::sin(theta);
+        int fast[8], slow[8];
+        const bool all_on_map = cornersByDivision(map, x, y, c, s, px, py, slow);
+        inside += all_on_map;
+        std::uint64_t indices = 0;
+        if (!locate.fourCells(x, y, c, s, px, py, fast, &indices)) continue;
+        ++accepted;
+        ASSERT_TRUE(all_on_map) << x << " " << y << " " << theta;
+        for (int i = 0; i < 8; ++i) ASSERT_EQ(fast[i], slow[i]) << x << " " << y << " " << theta;
+        for (int i = 0; i < 4; ++i) {
+          ASSERT_EQ((indices >> (16 * i)) & 0xFFFF, map.index(slow[2 * i], slow[2 * i + 1]))
+              << x << " " << y << " " << theta;
+        }
+      }
+      // Only corners within 1e-9 of a cell of a boundary are left to the division.
+      EXPECT_GT(accepted, inside * 9 / 10) << res;
     }
-    // Only corners within 1e-9 of a cell of a boundary are left to the division.
-    EXPECT_GT(accepted, inside * 9 / 10) << res;
-  }
   int v[8];
   const appld::Costmap map(std::vector<std::uint8_t>(100, 0), 10, 10, 0.05, {0.0, 0.0});
   const appld::dwa::CellLocator locate(map, 20.0);

@@ -144,9 +144,7 @@ ObstacleCritic::OutlineMemo::OutlineMemo(const Costmap& map, const ObstacleCriti
   }
   epoch_ = t.epoch;
   slots_ = t.slots.data();
-  enabled_ =
-      footprint.size() <= 4 &&
-      static_cast<std::size_t>(map.width()) * static_cast<std::size_t>(map.height()) <= 65536;
+  enabled_ = footprint.size() <= 4 && CellLocator::smallIndices(map.width(), map.height());
 }
 
 bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, const Pose2D& pose,

@@ -10,6 +10,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
+#include <cstdint>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -37,6 +39,9 @@ class CellLocator {
     oy2_ = _mm_set1_pd(oy_);
     upper_x2_ = _mm_set1_pd(upper_x_);
     upper_y2_ = _mm_set1_pd(upper_y_);
+    // (1, width) per vertex, as 16-bit pairs; only used when smallIndices().
+    row_ =
+        _mm_set1_epi32(static_cast<int>((static_cast<unsigned>(map.width()) & 0xFFFFu) << 16 | 1u));
 #endif
   }
 
@@ -70,14 +75,17 @@ class CellLocator {
   // The cells (x0, y0, x1, y1, ...) of the four points (x, y) + R(c, s) (px[i], py[i]),
   // computed as ObstacleCritic's outline does, when every one is decided by the product
   // (the common case: one test for all, no branch per point); false leaves the caller to
-  // locate them one by one.
-  bool fourCells(double x, double y, double c, double s, const double* px, const double* py,
-                 int* v) const {
+  // locate them one by one. With `indices`, on a map of at most 65536 cells and sides
+  // below 32768 (smallIndices), it also receives their flat indices y * width + x as
+  // four 16-bit fields, the first lowest.
+  bool fourCells(double x, double y, double c, double s, const double* px, const double* py, int* v,
+                 std::uint64_t* indices = nullptr) const {
 #if defined(__SSE2__)
     const __m128d vc = _mm_set1_pd(c), vs = _mm_set1_pd(s);
     const __m128d vx = _mm_set1_pd(x), vy = _mm_set1_pd(y);
     const __m128d ox = ox2_, oy = oy2_, inv = inverse_, upper_x = upper_x2_, upper_y = upper_y2_;
     __m128d ok = _mm_castsi128_pd(_mm_set1_epi32(-1));
+    __m128i xy[2];
     for (int h = 0; h < 4; h += 2) {
       const __m128d qx = _mm_loadu_pd(px + h), qy = _mm_loadu_pd(py + h);
       const __m128d fx = _mm_mul_pd(
@@ -86,9 +94,19 @@ class CellLocator {
           _mm_sub_pd(_mm_add_pd(_mm_add_pd(vy, _mm_mul_pd(vs, qx)), _mm_mul_pd(vc, qy)), oy), inv);
       const __m128i cx = _mm_cvttpd_epi32(fx), cy = _mm_cvttpd_epi32(fy);
       ok = _mm_and_pd(ok, _mm_and_pd(decidedMask(fx, cx, upper_x), decidedMask(fy, cy, upper_y)));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(v + 2 * h), _mm_unpacklo_epi32(cx, cy));
+      xy[h / 2] = _mm_unpacklo_epi32(cx, cy);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(v + 2 * h), xy[h / 2]);
     }
-    return _mm_movemask_pd(ok) == 3;
+    if (_mm_movemask_pd(ok) != 3) return false;
+    if (indices != nullptr) {
+      // Decided cells lie on the map, so every coordinate fits a signed 16-bit lane:
+      // x + y * width per vertex in one multiply-add, whose 32-bit sums are below 65536;
+      // their low halves, gathered, are the four fields.
+      const __m128i m = _mm_madd_epi16(_mm_packs_epi32(xy[0], xy[1]), row_);
+      const __m128i low = _mm_shufflehi_epi16(_mm_shufflelo_epi16(m, 0x08), 0x08);
+      *indices = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_shuffle_epi32(low, 0x08)));
+    }
+    return true;
 #else
     double f[8];
     for (int i = 0; i < 4; ++i) {
@@ -103,8 +121,19 @@ class CellLocator {
       const double r = f[i] - v[i];
       ok &= r > kMargin && r < 1.0 - kMargin;
     }
+    if (ok && indices != nullptr) {
+      *indices = 0;
+      for (int i = 0; i < 4; ++i)
+        *indices |= static_cast<std::uint64_t>(v[2 * i] + v[2 * i + 1] * map_.width()) << (16 * i);
+    }
     return ok;
 #endif
+  }
+
+  // Whether fourCells can give the flat indices on a map of this size.
+  static bool smallIndices(int width, int height) {
+    return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) <= 65536 &&
+           width < 32768 && height < 32768;
   }
 
  private:
@@ -130,6 +159,7 @@ class CellLocator {
 #if defined(__SSE2__)
   // The same in both lanes or (x, y) pairs, built once for the many calls.
   __m128d origin_, inverse_, upper_, ox2_, oy2_, upper_x2_, upper_y2_;
+  __m128i row_;
 #endif
 };
 

@@ -71,7 +71,7 @@ class APPLD_API ObstacleCritic {
   // pose: neighbouring samples meet the same vertex cells for many steps. A
   // direct-mapped table of a thread's own (one slot per hash, the newest kept): a hit
   // gives the answer and a distance of an outline cell, for `probed`. Only footprints of
-  // at most four vertices on maps of at most 65536 cells are memoised.
+  // at most four vertices on maps of at most 65536 cells (CellLocator::smallIndices) are memoised.
   class APPLD_API OutlineMemo {
    public:
     // What earlier memos on this thread stored counts only when they were made for the
@@ -111,9 +111,9 @@ class APPLD_API ObstacleCritic {
     if (quad_ && memo != nullptr && memo->enabled()) {
       // The common case inline: a rectangle-like footprint whose outline was met before.
       int v[8];
-      if (locate.fourCells(pose.x, pose.y, cos_theta, sin_theta, quad_x_, quad_y_, v)) {
+      std::uint64_t key;  // memoKey(costmap, v, 4)
+      if (locate.fourCells(pose.x, pose.y, cos_theta, sin_theta, quad_x_, quad_y_, v, &key)) {
         if (sameCells(last_clear, v, 4)) return true;
-        const std::uint64_t key = memoKey(costmap, v, 4);
         OutlineMemo::Slot& slot = memo->slot(key);
         if (slot.epoch == memo->epoch() && slot.key == key) {
           if (slot.probed < 0.0f) return false;

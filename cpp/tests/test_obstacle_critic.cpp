@@ -72,17 +72,22 @@ TEST(ObstacleCritic, ShortcutsGiveTheReferenceAnswerAlongRollouts) {
   for (double radius : {0.1, 0.3, 0.6}) {
     const appld::InflationModel infl({fp.inscribedRadius(), radius, 10.0}, 0.05);
     const appld::dwa::ObstacleCritic critic(fp, infl);
+    // Outline distances from the memo's table too: filled by earlier rollouts (and the
+    // earlier radii: its distances do not depend on the inflation).
+    const appld::dwa::ObstacleCritic::OutlineMemo memo(map, critic);
     for (int trial = 0; trial < 150; ++trial) {
       const appld::Pose2D start{u(rng), u(rng), heading(rng)};
-      appld::dwa::RolloutObstacleState state;
+      appld::dwa::RolloutObstacleState state, memo_state;
       double ref = 0.0;
       bool ref_legal = true, legal = true;
       gen.rollout(start, {0.3, 0.0}, speed(rng), turn(rng),
                   [&](const appld::Pose2D& p, double c, double s) {
                     const double r = referenceCost(map, fp, infl, p);
-                    std::size_t cell;
+                    std::size_t cell, memo_cell;
                     const bool ok = critic.visit(map, p, c, s, state, cell);
                     EXPECT_EQ(ok, r >= 0) << "pose " << p.x << "," << p.y << "," << p.theta;
+                    EXPECT_EQ(critic.visit(map, p, c, s, memo_state, memo_cell, &memo), ok);
+                    EXPECT_EQ(critic.cost(memo_state), critic.cost(state));
                     if (r < 0) ref_legal = false;
                     if (!ok) legal = false;
                     ref = std::max(ref, r);

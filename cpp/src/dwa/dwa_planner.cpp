@@ -58,7 +58,8 @@ void DwaPlanner::reset() {
 
 DwaPlanner::Scored DwaPlanner::scoreRollout(const Costmap& map, const Grids& grids,
                                             const Pose2D& pose, const Velocity& velocity, double vx,
-                                            double vtheta) const {
+                                            double vtheta,
+                                            const ObstacleCritic::OutlineMemo* memo) const {
   const double unit = mapGridUnit(config(), map.resolution());
   RolloutObstacleState obstacle;
   MapGridScore last{0.0, 0.0, true};
@@ -67,7 +68,7 @@ DwaPlanner::Scored DwaPlanner::scoreRollout(const Costmap& map, const Grids& gri
   const int steps =
       generator_.rollout(pose, velocity, vx, vtheta, [&](const Pose2D& p, double c, double s) {
         std::size_t cell;
-        if (!obstacle_.visit(map, p, c, s, obstacle, cell)) {
+        if (!obstacle_.visit(map, p, c, s, obstacle, cell, memo)) {
           illegal = -1.0;
           return false;
         }
@@ -196,7 +197,7 @@ DwaPlanner::Choice DwaPlanner::searchPruned(const Costmap& map, const Grids& gri
     return bound(r, obstacle_.outlineDistance(map, r.closest, r.closest_c, r.closest_s, r.probed));
   };
   auto cost = [&](const VelocitySample& s) {
-    return scoreRollout(map, grids, start, current, s.vx, s.vtheta).cost;
+    return scoreRollout(map, grids, start, current, s.vx, s.vtheta, &screener.memo()).cost;
   };
   Choice best;
   // Forward samples: ROS keeps the first of the smallest cost in sample order, i.e. the

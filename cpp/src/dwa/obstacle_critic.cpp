@@ -71,9 +71,12 @@ float edgeDistance(const Costmap& map, int x0, int y0, float d0, int x1, int y1,
 }  // namespace
 
 bool ObstacleCritic::visit(const Costmap& map, const Pose2D& pose, double cos_theta,
-                           double sin_theta, RolloutObstacleState& state, std::size_t& cell) const {
+                           double sin_theta, RolloutObstacleState& state, std::size_t& cell,
+                           const OutlineMemo* memo) const {
   int cx, cy;
-  if (!map.worldToCell(pose.x, pose.y, cx, cy)) return false;
+  const bool on_map = memo != nullptr ? memo->locator().toCell(pose.x, pose.y, cx, cy)
+                                      : map.worldToCell(pose.x, pose.y, cx, cy);
+  if (!on_map) return false;
   cell = map.index(cx, cy);
   const double res = map.resolution();
   const float d_center = map.distanceAt(cx, cy);
@@ -87,7 +90,20 @@ bool ObstacleCritic::visit(const Costmap& map, const Pose2D& pose, double cos_th
                       map.origin().y + map.height() * res - c.y > reach;
   const double lower = d_center - reach;
   if (inside && (lower >= state.min_dist || lower > inflation_.cutoff())) return true;
-  const float d = outlineDistance(map, pose, cos_theta, sin_theta, state.min_dist);
+  int v[8];
+  std::uint64_t key;
+  float d;
+  if (memo != nullptr && quad_ && memo->enabled() &&
+      memo->locator().fourCells(pose.x, pose.y, cos_theta, sin_theta, quad_x_, quad_y_, v, &key)) {
+    OutlineMemo::Slot& slot = memo->distanceSlot(key);
+    if (slot.epoch != memo->epoch() || slot.key != key) {
+      const float inf = std::numeric_limits<float>::infinity();
+      slot = {key, memo->epoch(), cellsDistance(map, v, 4, inf, inf)};
+    }
+    d = std::min(state.min_dist, slot.probed);
+  } else {
+    d = outlineDistance(map, pose, cos_theta, sin_theta, state.min_dist);
+  }
   if (d <= 0.0f) return false;
   state.min_dist = d;
   return true;
@@ -107,7 +123,7 @@ namespace {
 constexpr int kMemoBits = ObstacleCritic::OutlineMemo::kBits;
 
 struct MemoTable {
-  std::vector<ObstacleCritic::OutlineMemo::Slot> slots;
+  std::vector<ObstacleCritic::OutlineMemo::Slot> slots, distances;
   std::uint32_t epoch = 0;
   // The map and the footprint the epoch's slots describe (a key holds cell indices
   // only). Holding a copy keeps the map's field alive, so a new map can never share its
@@ -123,7 +139,8 @@ MemoTable& memoTable() {
 
 }  // namespace
 
-ObstacleCritic::OutlineMemo::OutlineMemo(const Costmap& map, const ObstacleCritic& critic) {
+ObstacleCritic::OutlineMemo::OutlineMemo(const Costmap& map, const ObstacleCritic& critic)
+    : locate_(map, 1.0 / map.resolution()) {
   MemoTable& t = memoTable();
   const std::vector<Point2>& footprint = critic.footprint_.polygon();
   const bool same =
@@ -137,6 +154,8 @@ ObstacleCritic::OutlineMemo::OutlineMemo(const Costmap& map, const ObstacleCriti
     if (t.slots.empty() || ++t.epoch == 0) {
       // First use, or the epoch wrapped: no slot may match a new epoch by accident.
       t.slots.assign(std::size_t{1} << kMemoBits, Slot{0, 0, 0.0f});
+      t.distances.assign(std::size_t{1} << ObstacleCritic::OutlineMemo::kDistanceBits,
+                         Slot{0, 0, 0.0f});
       t.epoch = 1;
     }
     t.map = map;
@@ -144,6 +163,7 @@ ObstacleCritic::OutlineMemo::OutlineMemo(const Costmap& map, const ObstacleCriti
   }
   epoch_ = t.epoch;
   slots_ = t.slots.data();
+  distances_ = t.distances.data();
   enabled_ = footprint.size() <= 4 && CellLocator::smallIndices(map.width(), map.height());
 }
 
@@ -250,7 +270,7 @@ double ObstacleCritic::footprintCost(const Costmap& map, const Pose2D& pose) con
 float ObstacleCritic::outlineDistance(const Costmap& map, const Pose2D& pose, double c, double s,
                                       float bound) const {
   const std::vector<Point2>& poly = footprint_.polygon();
-  constexpr std::size_t kMax = 32;
+  constexpr std::size_t kMax = ClearOutline::kMaxVertices;
   int v[2 * kMax];
   const std::size_t n = std::min(poly.size(), kMax);
   for (std::size_t i = 0; i < n; ++i) {
@@ -258,14 +278,18 @@ float ObstacleCritic::outlineDistance(const Costmap& map, const Pose2D& pose, do
     const double wy = pose.y + s * poly[i].x + c * poly[i].y;
     if (!map.worldToCell(wx, wy, v[2 * i], v[2 * i + 1])) return -1.0f;
   }
-  float vd[kMax];
+  return cellsDistance(map, v, n, bound, static_cast<float>(inflation_.cutoff()));
+}
+
+float ObstacleCritic::cellsDistance(const Costmap& map, const int* v, std::size_t n, float bound,
+                                    float cutoff) const {
+  float vd[ClearOutline::kMaxVertices];
   float nearest = bound;
   for (std::size_t i = 0; i < n; ++i) {
     vd[i] = map.distanceAt(v[2 * i], v[2 * i + 1]);
     nearest = std::min(nearest, vd[i]);
   }
   const float res = static_cast<float>(map.resolution());
-  const float cutoff = static_cast<float>(inflation_.cutoff());
   for (std::size_t e = 0; e < n && nearest > 0.0f; ++e) {
     const std::size_t f = (e + 1) % n;
     nearest = edgeDistance(map, v[2 * e], v[2 * e + 1], vd[e], v[2 * f], v[2 * f + 1], vd[f],

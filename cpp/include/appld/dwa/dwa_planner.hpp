@@ -65,8 +65,10 @@ class APPLD_API DwaPlanner : public LocalPlanner {
     const DistanceGrid* path;
     const DistanceGrid* goal;
   };
+  // `memo`: outline distances from its table (the same cost, see ObstacleCritic::visit).
   Scored scoreRollout(const Costmap& map, const Grids& grids, const Pose2D& pose,
-                      const Velocity& velocity, double vx, double vtheta) const;
+                      const Velocity& velocity, double vx, double vtheta,
+                      const ObstacleCritic::OutlineMemo* memo = nullptr) const;
   // The sample createTrajectories ends with; cost < 0: no legal one.
   struct Choice {
     double cost = -1.0;

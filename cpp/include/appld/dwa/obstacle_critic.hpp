@@ -39,11 +39,16 @@ class APPLD_API ObstacleCritic {
  public:
   ObstacleCritic(const Footprint& footprint, const InflationModel& inflation);
 
+  class OutlineMemo;
+
   // Adds the footprint at `pose` (cos_theta, sin_theta of its heading, which the
   // caller has already) to the rollout; false when the pose is illegal. On success
-  // `cell` is the index of the centre's cell.
+  // `cell` is the index of the centre's cell. With `memo` (one of this map's), outline
+  // distances come from its distance table when it holds their vertex cells; the cost
+  // is the same (see OutlineMemo).
   bool visit(const Costmap& costmap, const Pose2D& pose, double cos_theta, double sin_theta,
-             RolloutObstacleState& state, std::size_t& cell) const;
+             RolloutObstacleState& state, std::size_t& cell,
+             const OutlineMemo* memo = nullptr) const;
   // The rollout's occ_cost so far.
   double cost(const RolloutObstacleState& state) const { return inflation_.cost(state.min_dist); }
 
@@ -71,7 +76,12 @@ class APPLD_API ObstacleCritic {
   // pose: neighbouring samples meet the same vertex cells for many steps. A
   // direct-mapped table of a thread's own (one slot per hash, the newest kept): a hit
   // gives the answer and a distance of an outline cell, for `probed`. Only footprints of
-  // at most four vertices on maps of at most 65536 cells (CellLocator::smallIndices) are memoised.
+  // at most four vertices on maps of at most 65536 cells (CellLocator::smallIndices) are
+  // memoised. A second, smaller table holds outlines' smallest distances, exact (no
+  // cutoff), for visit: the few rollouts a cycle scores in full are its best, which run
+  // close together. visit's cost stays the same: outlineDistance's answer differs from
+  // the exact one only past the inflation cutoff, where every distance costs 0, and
+  // both keep the rollout's smallest distance exact wherever it is within the cutoff.
   class APPLD_API OutlineMemo {
    public:
     // What earlier memos on this thread stored counts only when they were made for the
@@ -87,14 +97,23 @@ class APPLD_API ObstacleCritic {
     Slot& slot(std::uint64_t key) const {
       return slots_[(key * 0x9E3779B97F4A7C15ull) >> (64 - kBits)];
     }
+    // The same for the distance table: `probed` is the outline's smallest distance.
+    static constexpr int kDistanceBits = 12;
+    Slot& distanceSlot(std::uint64_t key) const {
+      return distances_[(key * 0x9E3779B97F4A7C15ull) >> (64 - kDistanceBits)];
+    }
     std::uint32_t epoch() const { return epoch_; }
     // Whether this map's cell indices fit a key's 16 bits.
     bool enabled() const { return enabled_; }
+    // A locator of the map, for visit.
+    const CellLocator& locator() const { return locate_; }
 
    private:
     std::uint32_t epoch_;
     Slot* slots_;
+    Slot* distances_;
     bool enabled_;
+    CellLocator locate_;
   };
 
   // Whether the footprint at `pose`, whose centre lies in cell (cx, cy) at distance
@@ -131,6 +150,10 @@ class APPLD_API ObstacleCritic {
   // past the inflation cutoff it may return any distance that is also past it.
   float outlineDistance(const Costmap& costmap, const Pose2D& pose, double c, double s,
                         float bound) const;
+  // The same for the outline with vertex cells `v` (on the map), with `cutoff` in place
+  // of the inflation's (infinity: the exact smallest distance).
+  float cellsDistance(const Costmap& costmap, const int* v, std::size_t n, float bound,
+                      float cutoff) const;
 
   // The single-pose form: -1 when illegal, else max(outline cost, centre cell cost).
   double footprintCost(const Costmap& costmap, const Pose2D& pose) const;

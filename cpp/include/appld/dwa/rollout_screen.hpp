@@ -53,6 +53,8 @@ class APPLD_API RolloutScreener {
                   const Velocity& current);
 
   RolloutScreen screen(double vx, double vtheta) const;
+  // The screens' outline memo, for scoring rollouts of this cycle in full.
+  const ObstacleCritic::OutlineMemo& memo() const { return memo_; }
 
  private:
   const TrajectoryGenerator& generator_;

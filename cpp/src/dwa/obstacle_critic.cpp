@@ -167,10 +167,10 @@ ObstacleCritic::OutlineMemo::OutlineMemo(const Costmap& map, const ObstacleCriti
   enabled_ = footprint.size() <= 4 && CellLocator::smallIndices(map.width(), map.height());
 }
 
-bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone, const Pose2D& pose,
-                                  double c, double s, float& probed, ClearOutline& last_clear,
+bool ObstacleCritic::outlineClear(const Costmap& map, const ClearZone& zone,
+                                  const CellLocator& locate, const Pose2D& pose, double c, double s,
+                                  float& probed, ClearOutline& last_clear,
                                   const OutlineMemo* memo) const {
-  const CellLocator locate(map, zone.inv_resolution);
   const std::vector<Point2>& poly = footprint_.polygon();
   constexpr std::size_t kMax = ClearOutline::kMaxVertices;
   int v[2 * kMax];

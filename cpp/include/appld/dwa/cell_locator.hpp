@@ -39,7 +39,7 @@ class CellLocator {
     oy2_ = _mm_set1_pd(oy_);
     upper_x2_ = _mm_set1_pd(upper_x_);
     upper_y2_ = _mm_set1_pd(upper_y_);
-    // (1, width) per vertex, as 16-bit pairs; only used when smallIndices().
+    // (1, width) per vertex, as 16-bit pairs; only used on maps where smallIndices holds.
     row_ =
         _mm_set1_epi32(static_cast<int>((static_cast<unsigned>(map.width()) & 0xFFFFu) << 16 | 1u));
 #endif

@@ -143,7 +143,8 @@ class APPLD_API ObstacleCritic {
         return outlineMiss(costmap, zone, v, 4, probed, last_clear, memo, &slot, key);
       }
     }
-    return outlineClear(costmap, zone, pose, cos_theta, sin_theta, probed, last_clear, memo);
+    return outlineClear(costmap, zone, locate, pose, cos_theta, sin_theta, probed, last_clear,
+                        memo);
   }
 
   // min(bound, smallest distance on the outline), or -1 when a vertex leaves the map;
@@ -167,8 +168,8 @@ class APPLD_API ObstacleCritic {
     return footprint_.circumscribedRadius() + 1.5 * M_SQRT2 * resolution;
   }
   // Whether every vertex lies in the map and no outline cell is lethal.
-  bool outlineClear(const Costmap& costmap, const ClearZone& zone, const Pose2D& pose, double c,
-                    double s, float& probed, ClearOutline& last_clear,
+  bool outlineClear(const Costmap& costmap, const ClearZone& zone, const CellLocator& locate,
+                    const Pose2D& pose, double c, double s, float& probed, ClearOutline& last_clear,
                     const OutlineMemo* memo) const;
   // The memo's key of n <= 4 vertex cells (v as x0, y0, x1, y1, ...; on a memoised map).
   static std::uint64_t memoKey(const Costmap& costmap, const int* v, std::size_t n) {
